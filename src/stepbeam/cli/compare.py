@@ -1,0 +1,9 @@
+"""Placeholder for the `stepbeam compare` command while it is being written."""
+
+from __future__ import annotations
+
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    sub.add_parser("compare", help="(not written yet)").set_defaults(run=None)

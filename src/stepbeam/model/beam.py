@@ -1,0 +1,298 @@
+"""Segments, attachments and the stepped beam itself."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..errors import BeamError
+from ._checks import finite, non_negative, positive
+from .material import Material
+from .section import Section
+from .support import CLAMPED, FREE, Support
+
+__all__ = ["Beam", "PointMass", "Segment", "Spring"]
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A uniform piece of the beam.
+
+    Parameters
+    ----------
+    length : float
+        Length [m].
+    section : Section
+        Cross-section (area [m^2], second moment of area [m^4]).
+    material : Material
+        Young's modulus [Pa] and density [kg/m^3].
+    """
+
+    length: float
+    section: Section
+    material: Material
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "length", positive("segment", "length", self.length, "m"))
+        if not isinstance(self.section, Section):
+            raise BeamError(f"segment: section must be a Section, got {self.section!r}")
+        if not isinstance(self.material, Material):
+            raise BeamError(f"segment: material must be a Material, got {self.material!r}")
+
+    @property
+    def bending_stiffness(self) -> float:
+        """E I [N*m^2]."""
+        return self.material.youngs_modulus * self.section.second_moment
+
+    @property
+    def mass_per_length(self) -> float:
+        """rho A [kg/m]."""
+        return self.material.density * self.section.area
+
+    @property
+    def mass(self) -> float:
+        """rho A L [kg]."""
+        return self.mass_per_length * self.length
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A concentrated mass attached to the beam.
+
+    Parameters
+    ----------
+    position : float
+        Distance from the left end [m], 0 <= position <= L.
+    mass : float
+        Mass [kg], >= 0.
+    rotary_inertia : float
+        Rotary inertia about the axis of bending [kg*m^2], >= 0.
+    """
+
+    position: float
+    mass: float
+    rotary_inertia: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "position", finite("mass", "position", self.position, "m"))
+        object.__setattr__(self, "mass", non_negative("mass", "mass", self.mass, "kg"))
+        object.__setattr__(
+            self,
+            "rotary_inertia",
+            non_negative("mass", "rotary_inertia", self.rotary_inertia, "kg*m^2"),
+        )
+
+
+@dataclass(frozen=True)
+class Spring:
+    """Springs from a point of the beam to the ground.
+
+    Parameters
+    ----------
+    position : float
+        Distance from the left end [m], 0 <= position <= L.
+    translational : float
+        Stiffness against deflection [N/m]; ``inf`` is a rigid intermediate support.
+    rotational : float
+        Stiffness against rotation [N*m/rad]; ``inf`` holds the slope.
+    """
+
+    position: float
+    translational: float = 0.0
+    rotational: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "position", finite("spring", "position", self.position, "m"))
+        for name, unit in (("translational", "N/m"), ("rotational", "N*m/rad")):
+            value = non_negative("spring", name, getattr(self, name), unit, allow_inf=True)
+            object.__setattr__(self, name, value)
+
+
+@dataclass(frozen=True)
+class Beam:
+    """A stepped Euler-Bernoulli beam: uniform segments from x = 0 (left) to x = L.
+
+    Parameters
+    ----------
+    segments : sequence of Segment
+        From the left end to the right end; segment 1 is the reference of the
+        frequency coefficient lambda.
+    left, right : Support
+        End supports (default: clamped at the left, free at the right).
+    masses : sequence of PointMass
+        Concentrated masses anywhere along the beam.
+    springs : sequence of Spring
+        Intermediate springs and rigid supports anywhere along the beam.
+    title : str
+        A name for reports.
+
+    Notes
+    -----
+    The non-dimensional frequency coefficient is
+    ``lambda_i = (omega_i^2 rho_1 A_1 L^4 / (E_1 I_1))^(1/4)`` with segment 1
+    the left one and L the total length (Salinic & Nikolic 2013; Naguleswaran 2002).
+
+    Examples
+    --------
+    >>> from stepbeam.model import Circle, STEEL
+    >>> beam = Beam([Segment(1.0, Circle(0.02), STEEL)])
+    >>> beam.length, beam.left.kind, beam.right.kind
+    (1.0, 'clamped', 'free')
+    """
+
+    segments: Sequence[Segment]
+    left: Support = CLAMPED
+    right: Support = FREE
+    masses: Sequence[PointMass] = ()
+    springs: Sequence[Spring] = ()
+    title: str = ""
+    _boundaries: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        segments = tuple(self.segments)
+        if not segments:
+            raise BeamError("segments: a beam needs at least one segment, got none")
+        for number, segment in enumerate(segments, start=1):
+            if not isinstance(segment, Segment):
+                raise BeamError(f"segment {number}: must be a Segment, got {segment!r}")
+        for side in ("left", "right"):
+            if not isinstance(getattr(self, side), Support):
+                raise BeamError(f"supports: {side} must be a Support, got {getattr(self, side)!r}")
+        object.__setattr__(self, "segments", segments)
+        object.__setattr__(self, "masses", tuple(self.masses))
+        object.__setattr__(self, "springs", tuple(self.springs))
+        bounds = np.concatenate([[0.0], np.cumsum([s.length for s in segments])])
+        bounds.flags.writeable = False
+        object.__setattr__(self, "_boundaries", bounds)
+        length = float(bounds[-1])
+        for kind, items, cls in (("mass", self.masses, PointMass), ("spring", self.springs, Spring)):
+            for number, item in enumerate(items, start=1):
+                if not isinstance(item, cls):
+                    raise BeamError(f"{kind} {number}: must be a {cls.__name__}, got {item!r}")
+                if not 0.0 <= item.position <= length * (1 + 1e-12):
+                    raise BeamError(
+                        f"{kind} {number}: position must lie on the beam, 0 <= x <= {length:g} m, "
+                        f"got {item.position!r}"
+                    )
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def length(self) -> float:
+        """Total length L [m]."""
+        return float(self._boundaries[-1])
+
+    @property
+    def boundaries(self) -> np.ndarray:
+        """x of the segment ends, shape (n_segments + 1,) [m], from 0 to L."""
+        return self._boundaries
+
+    @property
+    def n_segments(self) -> int:
+        return len(self.segments)
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the segments and the point masses [kg]."""
+        return sum(s.mass for s in self.segments) + sum(m.mass for m in self.masses)
+
+    def segment_index(self, x: float | np.ndarray) -> np.ndarray:
+        """0-based index of the segment holding each x (a boundary belongs to the left one)."""
+        idx = np.searchsorted(self._boundaries, np.asarray(x, dtype=float), side="left") - 1
+        return np.clip(idx, 0, self.n_segments - 1)
+
+    # ------------------------------------------------------------------ frequency coefficient
+    @property
+    def coefficient_scale(self) -> float:
+        """(rho_1 A_1 L^4 / (E_1 I_1))^(1/4) [s^(1/2)]: lambda = scale * sqrt(omega)."""
+        first = self.segments[0]
+        return float((first.mass_per_length * self.length**4 / first.bending_stiffness) ** 0.25)
+
+    def frequency_coefficient(self, omega: float | np.ndarray) -> np.ndarray:
+        """lambda = (omega^2 rho_1 A_1 L^4 / (E_1 I_1))^(1/4) for omega [rad/s]."""
+        return self.coefficient_scale * np.sqrt(np.asarray(omega, dtype=float))
+
+    def omega_from_coefficient(self, lam: float | np.ndarray) -> np.ndarray:
+        """Angular frequency [rad/s] for a frequency coefficient lambda."""
+        return (np.asarray(lam, dtype=float) / self.coefficient_scale) ** 2
+
+    # ------------------------------------------------------------------ derived beams
+    def split_at(self, positions: Iterable[float]) -> Beam:
+        """The same beam with segments split at ``positions`` [m] (a no-op where a boundary is)."""
+        cuts = sorted({float(x) for x in positions})
+        tol = 1e-12 * self.length
+        new: list[Segment] = []
+        for segment, start, end in zip(
+            self.segments, self._boundaries[:-1], self._boundaries[1:], strict=True
+        ):
+            inner = [x for x in cuts if start + tol < x < end - tol]
+            edges = [float(start), *inner, float(end)]
+            if not inner:
+                new.append(segment)
+                continue
+            for a, b in zip(edges[:-1], edges[1:], strict=True):
+                new.append(replace(segment, length=b - a))
+        return replace(self, segments=tuple(new))
+
+    def split_at_attachments(self) -> Beam:
+        """The beam with a segment boundary at every point mass and spring."""
+        return self.split_at([a.position for a in (*self.masses, *self.springs)])
+
+    def reversed(self) -> Beam:
+        """The mirror image: x -> L - x, segments reversed, supports swapped."""
+        length = self.length
+        return replace(
+            self,
+            segments=tuple(reversed(self.segments)),
+            left=self.right,
+            right=self.left,
+            masses=tuple(replace(m, position=length - m.position) for m in self.masses),
+            springs=tuple(replace(s, position=length - s.position) for s in self.springs),
+        )
+
+    def with_supports(self, left: Support | str, right: Support | str) -> Beam:
+        """A copy with other end supports (names or `Support` values)."""
+        as_support = (lambda s: s if isinstance(s, Support) else Support.from_name(s))
+        return replace(self, left=as_support(left), right=as_support(right))
+
+    def ground_springs(self) -> list[tuple[float, float, float]]:
+        """Every spring to ground as (x [m], k_t [N/m], k_r [N*m/rad]), supports included."""
+        springs = [(0.0, self.left.translational, self.left.rotational)]
+        springs += [(s.position, s.translational, s.rotational) for s in self.springs]
+        springs.append((self.length, self.right.translational, self.right.rotational))
+        return springs
+
+    def rigid_body_modes(self) -> np.ndarray:
+        """Rigid motions w(x) = a + b x that no support or spring resists.
+
+        Returns
+        -------
+        ndarray, shape (n_rigid, 2)
+            Rows (a [m], b [rad]) spanning the motions; n_rigid is 0, 1 or 2.
+        """
+        length = self.length
+        rows = []
+        for x, k_t, k_r in self.ground_springs():
+            if k_t > 0:
+                rows.append([1.0, x / length])
+            if k_r > 0:
+                rows.append([0.0, 1.0])
+        if not rows:
+            basis = np.eye(2)
+        else:
+            _, sing, vt = np.linalg.svd(np.array(rows))
+            rank = int(np.sum(sing > 1e-9 * sing[0]))
+            basis = vt[rank:]
+        return basis * np.array([1.0, 1.0 / length])
+
+    def describe(self) -> str:
+        """One line per segment, for tables and reports."""
+        lines = []
+        for number, (seg, x0) in enumerate(zip(self.segments, self._boundaries, strict=False), 1):
+            lines.append(
+                f"segment {number}: x = {x0:g}..{x0 + seg.length:g} m, "
+                f"A = {seg.section.area:.6g} m^2, I = {seg.section.second_moment:.6g} m^4, "
+                f"E = {seg.material.youngs_modulus:.6g} Pa, rho = {seg.material.density:.6g} kg/m^3"
+            )
+        return "\n".join(lines)

@@ -1,0 +1,159 @@
+"""Cross-sections: the area and second moment of area that bending needs.
+
+Every section is an immutable value with ``area`` [m^2], ``second_moment`` [m^4]
+(about the bending axis), ``depth`` [m] (its extent in the plane of bending, used
+for drawing) and ``to_dict()`` (the beam-file form).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+from ..errors import BeamError
+from ._checks import positive
+
+__all__ = ["Circle", "GenericSection", "Rectangle", "Section", "Tube"]
+
+
+@runtime_checkable
+class Section(Protocol):
+    """What every cross-section provides."""
+
+    @property
+    def area(self) -> float:
+        """Area A [m^2]."""
+        ...
+
+    @property
+    def second_moment(self) -> float:
+        """Second moment of area I about the bending axis [m^4]."""
+        ...
+
+    @property
+    def depth(self) -> float:
+        """Extent of the section in the plane of bending [m] (for drawing)."""
+        ...
+
+    def to_dict(self) -> dict[str, float | str]:
+        """The section as a beam-file table."""
+        ...
+
+
+@dataclass(frozen=True)
+class Circle:
+    """Solid circle of diameter ``diameter`` [m].
+
+    >>> round(Circle(0.03).second_moment * 1e9, 4)  # pi d^4 / 64, in mm^4 / 1e-3
+    39.7608
+    """
+
+    diameter: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "diameter", positive("section", "diameter", self.diameter, "m"))
+
+    @property
+    def area(self) -> float:
+        return math.pi * self.diameter**2 / 4.0
+
+    @property
+    def second_moment(self) -> float:
+        return math.pi * self.diameter**4 / 64.0
+
+    @property
+    def depth(self) -> float:
+        return self.diameter
+
+    def to_dict(self) -> dict[str, float | str]:
+        return {"shape": "circle", "diameter": self.diameter}
+
+
+@dataclass(frozen=True)
+class Tube:
+    """Circular tube of outer and inner diameters [m] (inner < outer; inner may be 0)."""
+
+    outer_diameter: float
+    inner_diameter: float
+
+    def __post_init__(self) -> None:
+        outer = positive("section", "outer_diameter", self.outer_diameter, "m")
+        inner = self.inner_diameter
+        if isinstance(inner, bool) or not isinstance(inner, int | float) or not (
+            math.isfinite(inner) and 0.0 <= inner < outer
+        ):
+            raise BeamError(
+                f"section: inner_diameter must be a finite number >= 0 and < outer_diameter "
+                f"({outer!r}) [m], got {inner!r}"
+            )
+        object.__setattr__(self, "outer_diameter", outer)
+        object.__setattr__(self, "inner_diameter", float(inner))
+
+    @property
+    def area(self) -> float:
+        return math.pi * (self.outer_diameter**2 - self.inner_diameter**2) / 4.0
+
+    @property
+    def second_moment(self) -> float:
+        return math.pi * (self.outer_diameter**4 - self.inner_diameter**4) / 64.0
+
+    @property
+    def depth(self) -> float:
+        return self.outer_diameter
+
+    def to_dict(self) -> dict[str, float | str]:
+        return {
+            "shape": "tube",
+            "outer_diameter": self.outer_diameter,
+            "inner_diameter": self.inner_diameter,
+        }
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    """Solid rectangle; ``height`` [m] lies in the plane of bending, ``width`` [m] across it."""
+
+    width: float
+    height: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "width", positive("section", "width", self.width, "m"))
+        object.__setattr__(self, "height", positive("section", "height", self.height, "m"))
+
+    @property
+    def area(self) -> float:
+        return self.width * self.height
+
+    @property
+    def second_moment(self) -> float:
+        return self.width * self.height**3 / 12.0
+
+    @property
+    def depth(self) -> float:
+        return self.height
+
+    def to_dict(self) -> dict[str, float | str]:
+        return {"shape": "rectangle", "width": self.width, "height": self.height}
+
+
+@dataclass(frozen=True)
+class GenericSection:
+    """Any section given by its area A [m^2] and second moment of area I [m^4]."""
+
+    area: float
+    second_moment: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "area", positive("section", "area", self.area, "m^2"))
+        object.__setattr__(
+            self, "second_moment", positive("section", "second_moment", self.second_moment, "m^4")
+        )
+
+    @property
+    def depth(self) -> float:
+        """Depth of the rectangle with the same A and I, sqrt(12 I / A) [m]."""
+        return math.sqrt(12.0 * self.second_moment / self.area)
+
+    def to_dict(self) -> dict[str, float | str]:
+        return {"area": self.area, "second_moment": self.second_moment}

@@ -1,0 +1,303 @@
+"""What a modal analysis returns: frozen result objects, never state on the beam."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+
+from .model import Beam
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+__all__ = ["ModalResult", "ModeShape", "Normalization", "RigidModeShape", "SolverInfo"]
+
+Normalization = Literal["max", "mass"]
+
+
+def _frozen_array(values: Any, dtype: Any = float) -> np.ndarray:
+    array = np.array(values, dtype=dtype)
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True, kw_only=True)
+class ModeShape:
+    """The shape of one mode, evaluable at any x along the beam.
+
+    Every method returns a subclass. Deflection w(x) is scaled as asked
+    (``normalization="max"``: max |w| = 1 at its largest, positive, excursion;
+    ``"mass"``: unit modal mass, w in m/sqrt(kg)); the other quantities follow
+    from the same scale:
+
+    - ``slope(x)``          w'(x) [1/m per unit of w]
+    - ``bending_moment(x)`` M(x) = E I w''(x) [N*m per unit of w]
+    - ``shear_force(x)``    V(x) = dM/dx [N per unit of w]
+
+    Attributes
+    ----------
+    number : int
+        Mode number, from 1 (rigid-body modes first).
+    omega : float
+        Angular frequency [rad/s].
+    rigid : bool
+        True for a rigid-body (zero-frequency) mode.
+    scale : float
+        Factor applied to the method's raw shape.
+    """
+
+    number: int
+    omega: float
+    rigid: bool = False
+    scale: float = 1.0
+
+    # -- to be provided by each method: the raw (unscaled) shape ------------------
+    def _deflection(self, x: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def _slope(self, x: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def _bending_moment(self, x: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def _shear_force(self, x: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def _modal_mass(self) -> float:
+        """Kinetic-energy mass of the raw shape, sum m w^2 + J w'^2 [kg per unit of w^2]."""
+        raise NotImplementedError
+
+    def _sample_points(self) -> np.ndarray:
+        """x [m] where the raw shape is sampled to find its largest deflection."""
+        raise NotImplementedError
+
+    # -- public API ----------------------------------------------------------------
+    def deflection(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
+        """Deflection w at ``x`` [m]."""
+        return self.scale * self._deflection(np.asarray(x, dtype=float))
+
+    def slope(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
+        """Slope w' at ``x`` [m]."""
+        return self.scale * self._slope(np.asarray(x, dtype=float))
+
+    def bending_moment(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
+        """Bending moment M = E I w'' at ``x`` [m]."""
+        return self.scale * self._bending_moment(np.asarray(x, dtype=float))
+
+    def shear_force(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
+        """Shear force V = dM/dx at ``x`` [m]."""
+        return self.scale * self._shear_force(np.asarray(x, dtype=float))
+
+    @property
+    def modal_mass(self) -> float:
+        """Modal mass of the scaled shape [kg per unit of w^2]."""
+        return self.scale**2 * self._modal_mass()
+
+    @property
+    def points(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The method's own discrete points (x [m], w): RMB particles, FEM nodes, or None."""
+        return None
+
+    def normalized(self, normalization: Normalization) -> ModeShape:
+        """A copy scaled to unit maximum deflection (``"max"``) or unit modal mass (``"mass"``)."""
+        if normalization == "mass":
+            raw = self._modal_mass()
+            return replace(self, scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
+        if normalization == "max":
+            values = self._deflection(self._sample_points())
+            k = int(np.argmax(np.abs(values)))
+            peak = float(values[k])
+            return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
+        raise ValueError(f"normalization must be 'max' or 'mass', got {normalization!r}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class RigidModeShape(ModeShape):
+    """A rigid-body mode w(x) = a + b x of an unrestrained beam (omega = 0).
+
+    ``mass_matrix`` is the 2x2 matrix of the beam's kinetic energy in (a, b).
+    """
+
+    a: float
+    b: float
+    length: float
+    mass_matrix: tuple[tuple[float, float], tuple[float, float]]
+    rigid: bool = True
+
+    def _deflection(self, x: np.ndarray) -> np.ndarray:
+        return self.a + self.b * x
+
+    def _slope(self, x: np.ndarray) -> np.ndarray:
+        return np.full_like(x, self.b)
+
+    def _bending_moment(self, x: np.ndarray) -> np.ndarray:
+        return np.zeros_like(x)
+
+    def _shear_force(self, x: np.ndarray) -> np.ndarray:
+        return np.zeros_like(x)
+
+    def _modal_mass(self) -> float:
+        v = np.array([self.a, self.b])
+        return float(v @ np.array(self.mass_matrix) @ v)
+
+    def _sample_points(self) -> np.ndarray:
+        return np.array([0.0, self.length])
+
+
+@dataclass(frozen=True)
+class SolverInfo:
+    """Facts about one solver run.
+
+    Attributes
+    ----------
+    method : str
+        ``"rmb"``, ``"exact"`` or ``"fem"``.
+    options : Mapping
+        The options the method ran with, defaults filled in.
+    degrees_of_freedom : int
+        Size of the discrete model (RMB: joint coordinates; FEM: free nodal
+        displacements; exact: unknowns of the assembled dynamic stiffness).
+    time : float
+        Wall-clock time of the run [s].
+    iterations : int or None
+        Iterations of the eigensolver or root finder, where it counts them.
+    warnings : tuple of str
+        Accuracy trouble the method noticed (also issued as `AccuracyWarning`).
+    details : Mapping
+        Method-specific facts (formulation, ranks, condition numbers ...).
+    """
+
+    method: str
+    options: Mapping[str, Any] = field(default_factory=dict)
+    degrees_of_freedom: int = 0
+    time: float = 0.0
+    iterations: int | None = None
+    warnings: tuple[str, ...] = ()
+    details: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
+        object.__setattr__(self, "details", MappingProxyType(dict(self.details)))
+        object.__setattr__(self, "warnings", tuple(self.warnings))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "method": self.method,
+            "options": _plain(dict(self.options)),
+            "degrees_of_freedom": self.degrees_of_freedom,
+            "time": self.time,
+            "iterations": self.iterations,
+            "warnings": list(self.warnings),
+            "details": _plain(dict(self.details)),
+        }
+
+
+def _plain(value: Any) -> Any:
+    """JSON-ready copy: numpy scalars and arrays to Python, inf/nan to strings."""
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return [_plain(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        return _plain(value.item())
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    return value
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Natural frequencies and mode shapes of a beam, from one method.
+
+    Attributes
+    ----------
+    beam : Beam
+        The beam analysed (unchanged).
+    method : str
+        The method's name.
+    omega : ndarray, shape (n_modes,)
+        Angular frequencies [rad/s], ascending; rigid-body modes (0) first.
+    rigid : ndarray of bool, shape (n_modes,)
+        True for rigid-body modes.
+    shapes : tuple of ModeShape
+        One shape per mode.
+    info : SolverInfo
+        Solver facts: degrees of freedom, time, warnings.
+
+    Examples
+    --------
+    >>> from stepbeam import modal_analysis, paper_beam
+    >>> result = modal_analysis(paper_beam(), method="rmb", n_modes=3, divisions=1)
+    >>> [round(v, 5) for v in result.lam]
+    [2.50875, 4.41772, 5.75408]
+    """
+
+    beam: Beam
+    method: str
+    omega: np.ndarray
+    rigid: np.ndarray
+    shapes: tuple[ModeShape, ...]
+    info: SolverInfo
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "omega", _frozen_array(self.omega))
+        object.__setattr__(self, "rigid", _frozen_array(self.rigid, dtype=bool))
+        object.__setattr__(self, "shapes", tuple(self.shapes))
+        if not (len(self.omega) == len(self.rigid) == len(self.shapes)):
+            raise ValueError("omega, rigid and shapes must have one entry per mode")
+
+    @property
+    def n_modes(self) -> int:
+        return len(self.omega)
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """Natural frequencies f = omega / (2 pi) [Hz]."""
+        return _frozen_array(self.omega / (2.0 * math.pi))
+
+    @property
+    def lam(self) -> np.ndarray:
+        """Frequency coefficients lambda_i = (omega_i^2 rho_1 A_1 L^4 / (E_1 I_1))^(1/4) [-]."""
+        return _frozen_array(self.beam.frequency_coefficient(self.omega))
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON: method, beam title, modes and solver facts."""
+        modes = [
+            {
+                "number": int(k + 1),
+                "omega": float(w),
+                "frequency": float(f),
+                "lambda": float(lam),
+                "rigid": bool(r),
+            }
+            for k, (w, f, lam, r) in enumerate(
+                zip(self.omega, self.frequency, self.lam, self.rigid, strict=True)
+            )
+        ]
+        return {
+            "method": self.method,
+            "beam": self.beam.title,
+            "modes": modes,
+            "info": self.info.to_dict(),
+        }
+
+    def plot(self, modes: Sequence[int] | None = None, ax: Any = None) -> Figure:
+        """Plot the mode shapes (needs matplotlib); see `stepbeam.post.plots.mode_shapes_plot`."""
+        from .post.plots import mode_shapes_plot
+
+        return mode_shapes_plot(self, modes=modes, ax=ax)
+
+    def __repr__(self) -> str:
+        lam = ", ".join(f"{v:.6g}" for v in self.lam)
+        return (
+            f"ModalResult(method={self.method!r}, n_modes={self.n_modes}, lambda=[{lam}], "
+            f"dofs={self.info.degrees_of_freedom}, time={self.info.time:.3g} s)"
+        )
