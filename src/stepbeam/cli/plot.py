@@ -1,9 +1,183 @@
-"""Placeholder for the `stepbeam plot` command while it is being written."""
+"""``stepbeam plot {beam,modes,convergence}``: a figure written to a PNG, SVG or PDF file."""
 
 from __future__ import annotations
 
+import argparse
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
+
+from ..analysis import METHODS, modal_analysis
+from ..analysis import method_options as solver_options
+from ..model import Beam
+from ._common import add_beam_argument, beam_from_argument, fail, int_list, positive_int, write
+
+_APPROXIMATE = tuple(m for m in METHODS if m != "exact")
 
 
 def register(sub: Any) -> None:
-    sub.add_parser("plot", help="(not written yet)").set_defaults(run=None)
+    parser = sub.add_parser(
+        "plot",
+        help="draw the beam, its mode shapes or a convergence study to a PNG/SVG/PDF file",
+        description="Draw a figure to FILE; the format follows its extension (.png, .svg, "
+        ".pdf). Needs matplotlib (pip install 'stepbeam[plot]').",
+    )
+    kinds = parser.add_subparsers(dest="figure", metavar="FIGURE", required=True)
+
+    beam = kinds.add_parser("beam", help="the beam to scale: segments, supports, attachments",
+                            description="The beam drawn to scale (section depth magnified).")
+    _common_arguments(beam)
+    beam.set_defaults(run=_run_beam)
+
+    modes = kinds.add_parser(
+        "modes", help="mode shapes: exact curves with the RMB particles and FEM nodes",
+        description="Mode shapes: the exact continuous shapes, with the discrete points of "
+        "the approximate methods (RMB particles, FEM nodes) drawn on them.",
+    )
+    _common_arguments(modes)
+    modes.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    modes.add_argument("--methods", type=_method_list, default=list(_APPROXIMATE),
+                       help=f"methods whose points are drawn (default {','.join(_APPROXIMATE)})")
+    group = modes.add_argument_group("method options")
+    group.add_argument("--divisions", type=positive_int, default=None,
+                       help="rmb: divisions p of each segment (method default if not given)")
+    group.add_argument("--elements", type=positive_int, default=None,
+                       help="fem: elements per segment (method default if not given)")
+    _other_method_arguments(group)
+    modes.set_defaults(run=_run_modes)
+
+    conv = kinds.add_parser(
+        "convergence", help="log-log error of lambda against degrees of freedom",
+        description="Convergence of the approximate methods: |error| of the frequency "
+        "coefficients against the exact ones, against the degrees of freedom.",
+    )
+    _common_arguments(conv)
+    conv.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    conv.add_argument("--methods", type=_method_list, default=list(_APPROXIMATE),
+                      help=f"methods studied (default {','.join(_APPROXIMATE)})")
+    group = conv.add_argument_group("method options")
+    group.add_argument("--divisions", type=int_list, default=None,
+                       help="rmb: divisions per segment to run, e.g. 1,2,3 (study default if "
+                       "not given)")
+    group.add_argument("--elements", type=int_list, default=None,
+                       help="fem: elements per segment to run, e.g. 1,2,4,8 (study default if "
+                       "not given)")
+    _other_method_arguments(group)
+    conv.set_defaults(run=_run_convergence)
+
+
+def _common_arguments(parser: argparse.ArgumentParser) -> None:
+    add_beam_argument(parser)
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="figure file: .png, .svg or .pdf")
+    parser.add_argument("--size", type=_size, default=None, metavar="WxH",
+                        help="figure size in inches, e.g. 8x4.5 (default: the figure's own)")
+    parser.add_argument("--dpi", type=float, default=150.0, help="PNG resolution (default 150)")
+
+
+def _other_method_arguments(group: Any) -> None:
+    group.add_argument("--disposition", choices=("paper", "simpson"), default=None,
+                       help="rmb: particles of a division (default paper)")
+    group.add_argument("--formulation", choices=("paper", "fast", "auto"), default=None,
+                       help="rmb: formulation (default auto)")
+    group.add_argument("--mass", choices=("consistent", "lumped"), default=None,
+                       help="fem: mass matrix (default consistent)")
+
+
+def _method_list(text: str) -> list[str]:
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    bad = [n for n in names if n not in _APPROXIMATE]
+    if not names or bad:
+        raise argparse.ArgumentTypeError(
+            f"expected a comma-separated list of {', '.join(_APPROXIMATE)}, got {text!r}"
+        )
+    return list(dict.fromkeys(names))
+
+
+def _size(text: str) -> tuple[float, float]:
+    try:
+        width, height = (float(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected WxH in inches like 8x4.5, got {text!r}"
+        ) from None
+    if not (0 < width <= 100 and 0 < height <= 100):
+        raise argparse.ArgumentTypeError(f"expected sizes in (0, 100] inches, got {text!r}")
+    return width, height
+
+
+_FLAGS = ("divisions", "elements", "disposition", "formulation", "mass")
+
+
+def _options_by_method(
+    args: argparse.Namespace, methods: Sequence[str]
+) -> dict[str, dict[str, Any]]:
+    """The method options given on the command line, split by the method that takes them."""
+    given = {flag: getattr(args, flag) for flag in _FLAGS if getattr(args, flag, None) is not None}
+    options: dict[str, dict[str, Any]] = {m: {} for m in methods}
+    for flag, value in given.items():
+        takers = [m for m in methods if flag in solver_options(m)]
+        if not takers:
+            raise fail(f"--{flag} applies to none of the methods {', '.join(methods)}")
+        for m in takers:
+            options[m][flag] = value
+    return options
+
+
+def _prepare(args: argparse.Namespace) -> tuple[Beam, Path]:
+    """Check the output name and matplotlib before any work; read the beam."""
+    from ..post._mpl import figure_format, require_matplotlib
+
+    try:
+        figure_format(args.output)
+        require_matplotlib()
+    except (ValueError, ImportError) as err:
+        raise fail(str(err)) from None
+    return beam_from_argument(args.beam), Path(args.output)
+
+
+def _finish(fig: Any, path: Path, args: argparse.Namespace) -> int:
+    from ..post._mpl import save_figure
+
+    if args.size is not None:
+        fig.set_size_inches(*args.size)
+    try:
+        save_figure(fig, path, dpi=args.dpi)
+    except OSError as err:
+        raise fail(f"{path}: cannot write the figure ({err.strerror or err})") from None
+    write(f"wrote {path}")
+    return 0
+
+
+def _run_beam(args: argparse.Namespace) -> int:
+    beam, path = _prepare(args)
+    from ..post.plots import beam_plot
+
+    return _finish(beam_plot(beam), path, args)
+
+
+def _run_modes(args: argparse.Namespace) -> int:
+    beam, path = _prepare(args)
+    from ..post.plots import mode_shapes_plot
+
+    options = _options_by_method(args, args.methods)
+    results = [modal_analysis(beam, m, args.modes, **options[m]) for m in args.methods]
+    fig = mode_shapes_plot(results[0], others=results[1:], reference="exact")
+    return _finish(fig, path, args)
+
+
+def _run_convergence(args: argparse.Namespace) -> int:
+    beam, path = _prepare(args)
+    from ..post.plots import convergence_plot
+    from ..study.convergence import convergence_study
+
+    options = _options_by_method(args, args.methods)
+    studies = []
+    for method in args.methods:
+        opts = dict(options[method])
+        steps = opts.pop("divisions", None) if method == "rmb" else opts.pop("elements", None)
+        if steps is not None:
+            opts["divisions"] = tuple(steps)
+        studies.append(convergence_study(beam, method, n_modes=args.modes, **opts))
+    return _finish(convergence_plot(studies), path, args)
+

@@ -1,0 +1,379 @@
+"""Figures: the beam, its mode shapes, and the convergence of the approximate methods.
+
+Every function draws on ``ax`` (or on a new figure when ``ax`` is None) and
+returns the `matplotlib.figure.Figure`; none calls ``plt.show()``. matplotlib
+is imported only inside the functions (install it with ``pip install
+'stepbeam[plot]'``); without it they raise ImportError with that advice.
+
+References
+----------
+S. Salinic, A. Nikolic, On the free vibration of a multiple-stepped cantilever
+beam, 4th Serbian Congress on Theoretical and Applied Mechanics, 2013.
+S. Naguleswaran, Vibration of an Euler-Bernoulli beam on elastic end supports
+and with up to three step changes in cross-section, Int. J. Mech. Sci. 44
+(2002) 2541-2555.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Literal, Protocol
+
+import numpy as np
+
+from ..errors import BeamError, SolverError
+from ..model import Beam
+from ..results import ModalResult, ModeShape
+from ._mpl import new_axes
+from ._symbols import INK, STEEL_FILL, Drawing, support_label
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["beam_plot", "convergence_plot", "mode_shapes_plot"]
+
+#: Marker of each method's discrete points on the mode shapes and convergence lines.
+MARKERS = {"rmb": "o", "fem": "s", "exact": "D"}
+#: How each method calls its discrete points.
+POINT_NAMES = {"rmb": "particles", "fem": "nodes"}
+_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2",
+           "#17becf")
+
+
+def _color(k: int) -> str:
+    return _COLORS[k % len(_COLORS)]
+
+
+# ---------------------------------------------------------------------------- beam
+def beam_plot(beam: Beam, ax: Axes | None = None, *, depth_scale: float | None = None) -> Figure:
+    """Draw the beam to scale: segments, supports, springs, masses and dimensions.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when None.
+    depth_scale : float, optional
+        Drawn depth per real section depth [-]; by default the deepest section
+        is drawn 8 % of the length deep. The factor is printed under the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    Symbols: a hatched wall for a clamped end, a triangle on hatched ground for
+    a pinned end or a rigid intermediate support, an end plate on two rollers
+    against a wall for a sliding (guided) end, a zig-zag for a translational
+    spring, a spiral for a rotational spring, a block for a point mass.
+
+    Examples
+    --------
+    >>> from stepbeam import paper_beam
+    >>> fig = beam_plot(paper_beam())
+    >>> fig.axes[0].get_title()
+    'Three-stepped cantilever (Salinic & Nikolic 2013)'
+    """
+    created = ax is None
+    fig, ax = new_axes(ax, (8.0, 3.2))
+    length = beam.length
+    deepest = max(s.section.depth for s in beam.segments)
+    scale = depth_scale if depth_scale is not None else 0.08 * length / deepest
+    if not (scale > 0 and math.isfinite(scale)):
+        raise ValueError(f"depth_scale must be a finite number > 0, got {depth_scale!r}")
+    draw = Drawing(ax, beam, scale)
+
+    from matplotlib.patches import Rectangle as RectanglePatch
+
+    margin = 0.03 * length
+    draw.line([-margin, length + margin], [0.0, 0.0], lw=0.6, color="0.55", ls=(0, (8, 3, 1, 3)))
+    bounds = beam.boundaries
+    for seg, x0 in zip(beam.segments, bounds[:-1], strict=True):
+        half = 0.5 * scale * seg.section.depth
+        ax.add_patch(
+            RectanglePatch((x0, -half), seg.length, 2 * half, facecolor=STEEL_FILL,
+                           edgecolor=INK, lw=1.1, zorder=2)
+        )
+        draw._extent([-half, half])
+        inner = getattr(seg.section, "inner_diameter", 0.0)
+        if inner:
+            for y in (-0.5 * scale * inner, 0.5 * scale * inner):
+                draw.line([x0, x0 + seg.length], [y, y], lw=0.6, ls="--", zorder=3)
+
+    for x, support, outward in ((0.0, beam.left, -1), (length, beam.right, +1)):
+        draw.restraint(x, support.translational, support.rotational, outward)
+    for spring in beam.springs:
+        draw.restraint(spring.position, spring.translational, spring.rotational, 0)
+    for pm in beam.masses:
+        draw.mass(pm.position, pm.mass, pm.rotary_inertia)
+    draw.dimensions()
+
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    pad = 0.12 * length
+    ax.set_xlim(-pad, length + pad)
+    ymin, ymax = draw.ymin - 0.01 * length, draw.ymax + 0.03 * length
+    ax.set_ylim(ymin, ymax)
+    if created:  # a figure as tall as the drawing, plus room for the title
+        width = fig.get_figwidth()
+        fig.set_figheight(width * (ymax - ymin) / (length + 2 * pad) + 0.3)
+    ax.set_title(beam.title or "Beam", fontsize=10, loc="left")
+    supports = (f"left: {support_label(beam.left.translational, beam.left.rotational)}, "
+                f"right: {support_label(beam.right.translational, beam.right.rotational)}")
+    ax.text(1.0, 1.0, f"{supports}\nsection depth drawn ×{scale:.3g}", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=7, color="0.35")
+    return fig
+
+
+# ---------------------------------------------------------------------------- mode shapes
+def _normalization(result: ModalResult) -> str:
+    return str(result.info.options.get("normalization", "max"))
+
+
+def _reference(
+    result: ModalResult, reference: ModalResult | Literal["exact", "self"]
+) -> ModalResult:
+    """The result whose shapes are drawn as continuous curves."""
+    if isinstance(reference, ModalResult):
+        return reference
+    if reference == "self" or result.method == "exact":
+        return result
+    if reference != "exact":
+        raise ValueError(f"reference must be a ModalResult, 'exact' or 'self', got {reference!r}")
+    from ..analysis import modal_analysis
+
+    try:
+        return modal_analysis(
+            result.beam, "exact", result.n_modes, normalization=_normalization(result)
+        )
+    except (SolverError, BeamError):
+        return result  # the exact method cannot do this beam: the result's own curves, so labelled
+
+
+def _fitted(curve: ModeShape, shape: ModeShape, x: np.ndarray, w: np.ndarray,
+            same_scale: bool) -> np.ndarray:
+    """``w`` (points of ``shape``) flipped, or also rescaled, to lie on ``curve``."""
+    ref = curve.deflection(x)
+    dot = float(np.dot(ref, w))
+    if not same_scale:
+        norm = float(np.dot(w, w))
+        return w * (dot / norm) if norm > 0 else w
+    return -w if dot < 0 else w
+
+
+def _describe(result: ModalResult) -> str:
+    options = dict(result.info.options)
+    if result.method == "rmb" and "divisions" in options:
+        return f"rmb (p = {options['divisions']})"
+    if result.method == "fem" and "elements" in options:
+        return f"fem ({options['elements']} el./segment)"
+    return result.method
+
+
+def mode_shapes_plot(
+    result: ModalResult,
+    modes: Sequence[int] | None = None,
+    ax: Axes | None = None,
+    *,
+    others: Sequence[ModalResult] = (),
+    reference: ModalResult | Literal["exact", "self"] = "exact",
+    samples: int = 401,
+) -> Figure:
+    """Draw mode shapes: continuous curves, with the methods' discrete points on them.
+
+    Parameters
+    ----------
+    result : ModalResult
+        The result to show; its discrete points (RMB particles, FEM nodes) are
+        drawn as markers.
+    modes : sequence of int, optional
+        Mode numbers, from 1 (rigid-body modes count); default all of ``result``.
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when None.
+    others : sequence of ModalResult
+        More results of the same beam whose discrete points are drawn too
+        (e.g. the FEM nodes next to the RMB particles).
+    reference : ModalResult, "exact" or "self"
+        Where the curves come from: a given result; ``"exact"`` (default) the
+        exact solution (``result`` itself if it is exact, else computed; if the
+        exact method fails the curves are ``result``'s own); ``"self"``
+        ``result``'s own shapes.
+    samples : int
+        Points per curve.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    Points are matched to the curves by mode number; their sign is flipped to
+    agree with the curve, and if the two results were normalized differently
+    the points are rescaled (least squares) onto the curve. The legend gives
+    each mode's frequency coefficient lambda = (omega^2 rho1 A1 L^4/(E1 I1))^(1/4)
+    from the curves' method, and the discrete points' own lambda.
+
+    Examples
+    --------
+    >>> from stepbeam import modal_analysis, paper_beam
+    >>> rmb = modal_analysis(paper_beam(), "rmb", n_modes=3, divisions=2)
+    >>> fig = mode_shapes_plot(rmb)
+    """
+    if modes is None:
+        numbers = list(range(1, result.n_modes + 1))
+    else:
+        numbers = [int(k) for k in modes]
+        bad = [k for k in numbers if not 1 <= k <= result.n_modes]
+        if bad:
+            raise ValueError(f"modes must lie in 1..{result.n_modes}, got {bad[0]}")
+    curves = _reference(result, reference)
+    fig, ax = new_axes(ax, (8.0, 4.5))
+    beam = result.beam
+    x = np.linspace(0.0, beam.length, samples)
+    for xb in beam.boundaries[1:-1]:
+        ax.axvline(xb, color="0.85", lw=0.8, zorder=0)
+    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+
+    marked = [result, *others]
+    for k, number in enumerate(numbers):
+        color = _color(k)
+        lam = curves.lam[number - 1] if number <= curves.n_modes else math.nan
+        shape = curves.shapes[number - 1]
+        label = f"mode {number}: λ = {lam:.5f}" + (" (rigid)" if shape.rigid else "")
+        ax.plot(x, shape.deflection(x), color=color, lw=1.6, label=label, zorder=2)
+        for other in marked:
+            if number > other.n_modes:
+                continue
+            own = other.shapes[number - 1]
+            pts = own.points
+            if pts is None:
+                continue
+            xp, wp = np.asarray(pts[0], dtype=float), np.asarray(pts[1], dtype=float)
+            same = _normalization(other) == _normalization(curves)
+            wp = _fitted(shape, own, xp, wp, same) if other is not curves else wp
+            ax.plot(xp, wp, ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5,
+                    mfc="white", mec=color, mew=1.1, zorder=3)
+
+    for other in marked:
+        if all(s.points is None for s in other.shapes):
+            continue
+        label = f"{_describe(other)} {POINT_NAMES.get(other.method, 'points')}"
+        if other is not curves:
+            lams = ", ".join(f"{other.lam[n - 1]:.5f}" for n in numbers if n <= other.n_modes)
+            label += f": λ = {lams}"
+        ax.plot([], [], ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5, mfc="white",
+                mec="0.3", mew=1.1, label=label)
+
+    ax.set_xlim(0.0, beam.length)
+    ax.set_xlabel("x [m]")
+    norm = _normalization(curves)
+    ax.set_ylabel("w / max|w|  [-]" if norm == "max" else "w  [m/√kg]  (unit modal mass)")
+    source = (
+        "exact solution" if curves.method == "exact" else f"{_describe(curves)} shape functions"
+    )
+    ax.set_title(f"{beam.title or 'Beam'}\nmode shapes; curves: {source}", fontsize=10,
+                 loc="left")
+    ax.legend(fontsize=8, loc="best", framealpha=0.9)
+    ax.grid(True, lw=0.4, color="0.92")
+    return fig
+
+
+# ---------------------------------------------------------------------------- convergence
+class ConvergenceLike(Protocol):
+    """What `convergence_plot` reads from a convergence study."""
+
+    @property
+    def method(self) -> str: ...
+    @property
+    def degrees_of_freedom(self) -> np.ndarray: ...
+    @property
+    def lam(self) -> np.ndarray: ...
+    @property
+    def exact(self) -> np.ndarray | None: ...
+    @property
+    def richardson(self) -> np.ndarray | None: ...
+    @property
+    def observed_order(self) -> np.ndarray: ...
+
+
+def _errors(study: ConvergenceLike) -> tuple[np.ndarray, str]:
+    """|lambda / reference - 1| * 100 [%] and the reference's name."""
+    lam = np.asarray(study.lam, dtype=float)
+    if study.exact is not None:
+        ref, name = np.asarray(study.exact, dtype=float), "exact"
+    elif study.richardson is not None:
+        ref, name = np.asarray(study.richardson, dtype=float), "Richardson extrapolation"
+    else:
+        raise ValueError(
+            f"{study.method} study has neither exact values nor a Richardson extrapolation"
+        )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.abs(lam / ref - 1.0) * 100.0, name
+
+
+def convergence_plot(
+    studies: ConvergenceLike | Sequence[ConvergenceLike],
+    ax: Axes | None = None,
+    *,
+    modes: Sequence[int] | None = None,
+) -> Figure:
+    """Log-log |error| of lambda against degrees of freedom, one line per method and mode.
+
+    Parameters
+    ----------
+    studies : ConvergenceStudy or sequence of them
+        Results of `stepbeam.study.convergence.convergence_study` (RMB, FEM ...).
+    ax : matplotlib Axes, optional
+        Where to draw; a new figure when None.
+    modes : sequence of int, optional
+        Mode numbers (from 1) to draw; default every mode of the studies.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    The error is (lambda / lambda_exact - 1) * 100 % (the paper's eq. 16), or
+    against the Richardson extrapolation when a study has no exact values.
+    The legend gives each line's observed order of convergence in the
+    divisions (RMB) or elements (FEM) per segment; the degrees of freedom grow
+    in proportion to them, so it is also the slope of the line. Errors that
+    are zero to round-off are left out (a log axis cannot show them).
+    """
+    items: list[ConvergenceLike] = (
+        [studies] if not isinstance(studies, Sequence) else list(studies)
+    )
+    if not items:
+        raise ValueError("convergence_plot needs at least one study")
+    fig, ax = new_axes(ax, (7.0, 4.8))
+    styles = ("-", "--", ":", "-.")
+    references = set()
+    for m, study in enumerate(items):
+        errors, ref = _errors(study)
+        references.add(ref)
+        dof = np.asarray(study.degrees_of_freedom, dtype=float)
+        numbers = modes if modes is not None else range(1, errors.shape[1] + 1)
+        for k, number in enumerate(numbers):
+            if not 1 <= number <= errors.shape[1]:
+                raise ValueError(f"modes must lie in 1..{errors.shape[1]}, got {number}")
+            err = errors[:, number - 1]
+            keep = np.isfinite(err) & (err > 0)
+            order = float(np.asarray(study.observed_order)[number - 1])
+            text = f"order {order:.2f}" if math.isfinite(order) else "order n/a"
+            ax.loglog(dof[keep], err[keep], ls=styles[m % len(styles)],
+                      marker=MARKERS.get(study.method, "^"), ms=5, mfc="white",
+                      color=_color(k), lw=1.3,
+                      label=f"{study.method}, mode {number}: {text}")
+    ax.set_xlabel("degrees of freedom")
+    ax.set_ylabel("|error of λ|  [%]")
+    against = " and ".join(sorted(references))
+    ax.set_title(f"Convergence of λ (error against the {against} value)", fontsize=10,
+                 loc="left")
+    ax.grid(True, which="both", lw=0.4, color="0.9")
+    ax.legend(fontsize=8, loc="best", framealpha=0.9)
+    return fig
