@@ -35,7 +35,9 @@ def _solver(method: str) -> Any:
         ) from None
 
 
-def modal_analysis(beam: Beam, method: str = "rmb", n_modes: int = 5, **options: Any) -> ModalResult:
+def modal_analysis(
+    beam: Beam, method: str = "rmb", n_modes: int = 5, **options: Any
+) -> ModalResult:
     """Natural frequencies and mode shapes of a stepped beam.
 
     Parameters

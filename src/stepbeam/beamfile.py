@@ -74,7 +74,9 @@ def _table(value: Any, where: str) -> Mapping[str, Any]:
     return value
 
 
-def _check_keys(table: Mapping[str, Any], where: str, allowed: set[str], required: tuple[str, ...]) -> None:
+def _check_keys(
+    table: Mapping[str, Any], where: str, allowed: set[str], required: tuple[str, ...]
+) -> None:
     unknown = sorted(set(table) - allowed)
     if unknown:
         raise BeamError(
@@ -149,7 +151,9 @@ def beam_from_dict(data: Mapping[str, Any]) -> Beam:
         raise BeamError("segments: a beam needs at least one [[segments]] table, got none")
     for number, table in enumerate(seg_tables, start=1):
         where = f"segment {number}"
-        _check_keys(table, where, {"length", "section", "youngs_modulus", "density"}, ("length", "section"))
+        _check_keys(
+            table, where, {"length", "section", "youngs_modulus", "density"}, ("length", "section")
+        )
         props = {**default, **{k: table[k] for k in ("youngs_modulus", "density") if k in table}}
         for key in ("youngs_modulus", "density"):
             if key not in props:
@@ -169,7 +173,9 @@ def beam_from_dict(data: Mapping[str, Any]) -> Beam:
         where = f"mass {number}"
         _check_keys(table, where, {"position", "mass", "rotary_inertia"}, ("position", "mass"))
         try:
-            masses.append(PointMass(table["position"], table["mass"], table.get("rotary_inertia", 0.0)))
+            masses.append(
+                PointMass(table["position"], table["mass"], table.get("rotary_inertia", 0.0))
+            )
         except BeamError as err:
             raise _relabel(err, where) from None
 
@@ -181,7 +187,9 @@ def beam_from_dict(data: Mapping[str, Any]) -> Beam:
             raise BeamError(f"{where}: give 'translational' and/or 'rotational' stiffness")
         try:
             springs.append(
-                Spring(table["position"], table.get("translational", 0.0), table.get("rotational", 0.0))
+                Spring(
+                    table["position"], table.get("translational", 0.0), table.get("rotational", 0.0)
+                )
             )
         except BeamError as err:
             raise _relabel(err, where) from None
@@ -259,8 +267,11 @@ def beam_to_dict(beam: Beam) -> dict[str, Any]:
         ]
     if beam.springs:
         out["springs"] = [
-            {"position": s.position, "translational": _number(s.translational),
-             "rotational": _number(s.rotational)}
+            {
+                "position": s.position,
+                "translational": _number(s.translational),
+                "rotational": _number(s.rotational),
+            }
             for s in beam.springs
         ]
     return out
@@ -268,7 +279,9 @@ def beam_to_dict(beam: Beam) -> dict[str, Any]:
 
 def _toml_value(value: Any) -> str:
     if isinstance(value, str):
-        return "inf" if value == "inf" else '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        return (
+            "inf" if value == "inf" else '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        )
     if isinstance(value, Mapping):
         return "{ " + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + " }"
     if isinstance(value, float):

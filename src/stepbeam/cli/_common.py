@@ -132,26 +132,36 @@ def add_method_arguments(parser: argparse.ArgumentParser, *, divisions: bool = T
     group = parser.add_argument_group("method options")
     if divisions:
         group.add_argument(
-            "--divisions", type=positive_int, default=None,
+            "--divisions",
+            type=positive_int,
+            default=None,
             help="rmb: divisions p of each segment (default 3, the paper's finest)",
         )
     group.add_argument(
-        "--disposition", choices=("paper", "simpson"), default=None,
+        "--disposition",
+        choices=("paper", "simpson"),
+        default=None,
         help="rmb: particles of a division: paper = 5m/9, m/3, m/9 at l/4, 3l/4, l (default); "
         "simpson = m/6, 2m/3, m/6 at 0, l/2, l (the paper's ref. [6])",
     )
     group.add_argument(
-        "--formulation", choices=("paper", "fast", "auto"), default=None,
+        "--formulation",
+        choices=("paper", "fast", "auto"),
+        default=None,
         help="rmb: paper = the dense eqs. (9)-(15); fast = compliance sweeps and Lanczos; "
         "auto (default) = fast above a measured size",
     )
     if divisions:
         group.add_argument(
-            "--elements", type=positive_int, default=None,
+            "--elements",
+            type=positive_int,
+            default=None,
             help="fem: elements per segment (default 10)",
         )
     group.add_argument(
-        "--mass", choices=("consistent", "lumped"), default=None,
+        "--mass",
+        choices=("consistent", "lumped"),
+        default=None,
         help="fem: mass matrix (default consistent)",
     )
 

@@ -7,7 +7,6 @@ Each entry is a function ``solve(beam, n_modes, *, ...options) -> ModalResult``;
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
 from ..results import ModalResult
 from . import exact, fem, rmb

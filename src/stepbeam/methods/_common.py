@@ -58,7 +58,11 @@ def rigid_modes(beam: Beam, normalization: Normalization) -> list[RigidModeShape
     frozen = tuple(tuple(float(x) for x in row) for row in mass)
     shapes = [
         RigidModeShape(
-            number=k + 1, omega=0.0, a=float(v[0]), b=float(v[1]), length=beam.length,
+            number=k + 1,
+            omega=0.0,
+            a=float(v[0]),
+            b=float(v[1]),
+            length=beam.length,
             mass_matrix=frozen,  # type: ignore[arg-type]
         ).normalized(normalization)
         for k, v in enumerate(vectors)

@@ -19,7 +19,9 @@ def positive(owner: str, field: str, value: Any, unit: str) -> float:
     return float(value)
 
 
-def non_negative(owner: str, field: str, value: Any, unit: str, *, allow_inf: bool = False) -> float:
+def non_negative(
+    owner: str, field: str, value: Any, unit: str, *, allow_inf: bool = False
+) -> float:
     """Return ``value`` as a float if it is >= 0 (and finite unless ``allow_inf``)."""
     ok = _is_number(value) and not math.isnan(value) and value >= 0
     if ok and not allow_inf and math.isinf(value):

@@ -167,7 +167,10 @@ class Beam:
         bounds.flags.writeable = False
         object.__setattr__(self, "_boundaries", bounds)
         length = float(bounds[-1])
-        for kind, items, cls in (("mass", self.masses, PointMass), ("spring", self.springs, Spring)):
+        for kind, items, cls in (
+            ("mass", self.masses, PointMass),
+            ("spring", self.springs, Spring),
+        ):
             for number, item in enumerate(items, start=1):
                 if not isinstance(item, cls):
                     raise BeamError(f"{kind} {number}: must be a {cls.__name__}, got {item!r}")
@@ -237,7 +240,7 @@ class Beam:
 
     def split_at_attachments(self) -> Beam:
         """The beam with a segment boundary at every point mass and spring."""
-        return self.split_at([a.position for a in (*self.masses, *self.springs)])
+        return self.split_at([m.position for m in self.masses] + [s.position for s in self.springs])
 
     def reversed(self) -> Beam:
         """The mirror image: x -> L - x, segments reversed, supports swapped."""
@@ -253,7 +256,10 @@ class Beam:
 
     def with_supports(self, left: Support | str, right: Support | str) -> Beam:
         """A copy with other end supports (names or `Support` values)."""
-        as_support = (lambda s: s if isinstance(s, Support) else Support.from_name(s))
+
+        def as_support(s: Support | str) -> Support:
+            return s if isinstance(s, Support) else Support.from_name(s)
+
         return replace(self, left=as_support(left), right=as_support(right))
 
     def ground_springs(self) -> list[tuple[float, float, float]]:

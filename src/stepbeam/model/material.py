@@ -31,7 +31,9 @@ class Material:
 
     def __post_init__(self) -> None:
         object.__setattr__(
-            self, "youngs_modulus", positive("material", "youngs_modulus", self.youngs_modulus, "Pa")
+            self,
+            "youngs_modulus",
+            positive("material", "youngs_modulus", self.youngs_modulus, "Pa"),
         )
         object.__setattr__(self, "density", positive("material", "density", self.density, "kg/m^3"))
 

@@ -80,8 +80,10 @@ class Tube:
     def __post_init__(self) -> None:
         outer = positive("section", "outer_diameter", self.outer_diameter, "m")
         inner = self.inner_diameter
-        if isinstance(inner, bool) or not isinstance(inner, int | float) or not (
-            math.isfinite(inner) and 0.0 <= inner < outer
+        if (
+            isinstance(inner, bool)
+            or not isinstance(inner, int | float)
+            or not (math.isfinite(inner) and 0.0 <= inner < outer)
         ):
             raise BeamError(
                 f"section: inner_diameter must be a finite number >= 0 and < outer_diameter "

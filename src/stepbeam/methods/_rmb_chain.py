@@ -1,0 +1,303 @@
+"""The rigid multibody (RMB) model of a stepped beam, shared by both formulations.
+
+Each segment is cut into ``divisions`` equal parts of length l; each part is replaced by
+three of Routh's equimomental particles (Salinic & Nikolic 2013, eqs. 1 and 3)
+
+============  ==========================  =======================================
+disposition   positions in the division   masses (m = rho A l)
+============  ==========================  =======================================
+``paper``     l/4, 3l/4, l                5m/9, m/3, m/9
+``simpson``   0, l/2, l                   m/6, 2m/3, m/6 (the paper's ref. [6])
+============  ==========================  =======================================
+
+Between consecutive mass points (and between x = 0 and the first one) lies a massless
+flexible piece of length a, replaced by two rigid bodies joined at its midpoint by a
+prismatic joint (spring 12 E I / a^3) and a revolute joint (spring E I / a); these two
+springs reproduce the piece's end-load flexibility exactly. For the paper's disposition
+the pieces are l/4, l/2, l/4 and the springs are the paper's eqs. (4)-(5).
+
+The chain is stored as *nodes* 0..n (mass points, x_0 = 0 the left end) alternating with
+*joints* 0..n-1 (joint j at the middle of the piece between nodes j and j+1). Node k sits
+on rigid body k, which carries its deflection w_k and slope theta_k. Point masses and
+springs sit on nodes (segments are split at attachments first). Springs to the ground,
+end supports included, are *attachments* on a node's deflection or slope.
+
+The two sweeps below apply the cantilever (clamped at x = 0) compliance of the chain
+without forming a matrix: tip to root for the joint forces (shear and moment), root to
+tip for slope and deflection. Both are running sums of local products; no large numbers
+are subtracted, so their rounding error does not grow with the size of the model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+
+from ..errors import BeamError
+from ..model import Beam
+from ..results import ModeShape
+
+__all__ = ["Attachment", "Chain", "Disposition", "RmbModeShape", "build_chain"]
+
+Disposition = Literal["paper", "simpson"]
+
+#: (offsets in units of l, masses in units of the division's mass)
+_DISPOSITIONS: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {
+    "paper": ((0.25, 0.75, 1.0), (5.0 / 9.0, 1.0 / 3.0, 1.0 / 9.0)),
+    "simpson": ((0.0, 0.5, 1.0), (1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0)),
+}
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """A spring to the ground on one node: ``kind`` "w" (deflection) or "theta" (slope)."""
+
+    node: int
+    kind: Literal["w", "theta"]
+    stiffness: float  # N/m or N*m/rad, > 0, inf = rigid
+
+
+@dataclass(frozen=True, eq=False)
+class Chain:
+    """Nodes, joints and attachments of the rigid multibody model.
+
+    Attributes
+    ----------
+    x : ndarray, shape (n + 1,)
+        Node positions [m]; x[0] = 0 is the left end, x[n] = L.
+    mass, inertia : ndarray, shape (n + 1,)
+        Particle mass [kg] and rotary inertia [kg*m^2] on each node.
+    half : ndarray, shape (n,)
+        Half-length a/2 of the piece between nodes j and j+1 [m]; joint j is at x[j] + half[j].
+    c_t, c_r : ndarray, shape (n,)
+        Prismatic (12 E I / a^3 [N/m]) and revolute (E I / a [N*m/rad]) joint springs.
+    attachments : tuple of Attachment
+        Springs to the ground (supports, intermediate springs), merged per node and kind.
+    length : float
+        Beam length L [m].
+    """
+
+    x: np.ndarray
+    mass: np.ndarray
+    inertia: np.ndarray
+    half: np.ndarray
+    c_t: np.ndarray
+    c_r: np.ndarray
+    attachments: tuple[Attachment, ...]
+    length: float
+
+    @property
+    def n_joints(self) -> int:
+        return len(self.half)
+
+    @property
+    def joints(self) -> np.ndarray:
+        """Joint positions s_j [m]."""
+        return self.x[:-1] + self.half
+
+    @property
+    def clamped_left(self) -> bool:
+        """True if node 0 is rigidly held in deflection and slope (the paper's clamp)."""
+        fixed = {a.kind for a in self.attachments if a.node == 0 and math.isinf(a.stiffness)}
+        return fixed == {"w", "theta"}
+
+    # ------------------------------------------------------------------ sweeps
+    def joint_forces(self, force: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Shear and moment in every joint of the cantilever under node loads.
+
+        Parameters
+        ----------
+        force, moment : ndarray, shape (n + 1, ...)
+            Transverse force [N] and moment [N*m] on each node (trailing axes are batches).
+
+        Returns
+        -------
+        shear, bending : ndarray, shape (n, ...)
+            ``shear[j]`` = sum of the forces on nodes beyond joint j [N] and
+            ``bending[j]`` = their moment about joint j, plus the moments [N*m].
+        """
+        f, c = force[1:], moment[1:]
+        shear = np.cumsum(f[::-1], axis=0)[::-1]
+        half = self.half.reshape((-1,) + (1,) * (f.ndim - 1))
+        step = f * half + c
+        # moment carried from joint j+1 to joint j by the shear beyond it
+        step[:-1] += shear[1:] * (half[:-1] + half[1:])
+        bending = np.cumsum(step[::-1], axis=0)[::-1]
+        return shear, bending
+
+    def node_motion(self, q_t: np.ndarray, q_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Deflection and slope of every node for joint coordinates, with node 0 held.
+
+        Parameters
+        ----------
+        q_t, q_r : ndarray, shape (n, ...)
+            Prismatic [m] and revolute [rad] joint coordinates.
+
+        Returns
+        -------
+        w, theta : ndarray, shape (n + 1, ...)
+            Node deflections [m] and slopes [rad].
+        """
+        zero = np.zeros((1,) + q_r.shape[1:])
+        theta = np.concatenate([zero, np.cumsum(q_r, axis=0)])
+        half = self.half.reshape((-1,) + (1,) * (q_r.ndim - 1))
+        w = np.concatenate([zero, np.cumsum((theta[:-1] + theta[1:]) * half + q_t, axis=0)])
+        return w, theta
+
+    def cantilever(self, force: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Static response of the chain clamped at node 0: (w, theta, q_t, q_r)."""
+        shear, bending = self.joint_forces(force, moment)
+        shape = (-1,) + (1,) * (force.ndim - 1)
+        q_t = shear / self.c_t.reshape(shape)
+        q_r = bending / self.c_r.reshape(shape)
+        w, theta = self.node_motion(q_t, q_r)
+        return w, theta, q_t, q_r
+
+
+def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") -> Chain:
+    """The RMB chain of ``beam`` with ``divisions`` equal divisions per segment.
+
+    Segments are first split at point masses and springs, so that every attachment
+    falls on a division end, where both dispositions have a particle.
+    """
+    if disposition not in _DISPOSITIONS:
+        raise BeamError(
+            f"disposition must be one of {', '.join(map(repr, _DISPOSITIONS))}, got {disposition!r}"
+        )
+    beam = beam.split_at_attachments()
+    offsets, fractions = (np.array(v) for v in _DISPOSITIONS[disposition])
+    length = beam.length
+    positions = [np.zeros(1)]
+    masses = [np.zeros(1)]
+    for seg, x0, x1 in zip(beam.segments, beam.boundaries[:-1], beam.boundaries[1:], strict=True):
+        t = (np.arange(divisions)[:, None] + offsets[None, :]).ravel() / divisions
+        xs = x0 + (x1 - x0) * t
+        xs[t == 1.0] = x1
+        positions.append(xs)
+        masses.append(np.tile(fractions * seg.mass / divisions, divisions))
+    x_all = np.concatenate(positions)
+    m_all = np.concatenate(masses)
+    order = np.argsort(x_all, kind="stable")
+    x_all, m_all = x_all[order], m_all[order]
+    # merge coincident points (Simpson's shared division ends, x = 0)
+    tol = 1e-12 * length
+    new = np.concatenate([[True], np.diff(x_all) > tol])
+    group = np.cumsum(new) - 1
+    x = x_all[new]
+    mass = np.bincount(group, weights=m_all)
+    inertia = np.zeros_like(mass)
+
+    def node_at(position: float, what: str) -> int:
+        k = int(np.argmin(np.abs(x - position)))
+        if abs(x[k] - position) > 1e-9 * length:  # pragma: no cover - guaranteed by the split
+            raise BeamError(f"{what}: position {position!r} is not on a node of the model")
+        return k
+
+    for number, pm in enumerate(beam.masses, start=1):
+        k = node_at(pm.position, f"mass {number}")
+        mass[k] += pm.mass
+        inertia[k] += pm.rotary_inertia
+
+    stiff: dict[tuple[int, str], float] = {}
+    for position, k_t, k_r in beam.ground_springs():
+        k = node_at(position, "spring")
+        for kind, value in (("w", k_t), ("theta", k_r)):
+            if value > 0:
+                stiff[(k, kind)] = stiff.get((k, kind), 0.0) + value
+    attachments = tuple(
+        Attachment(node, kind, value)  # type: ignore[arg-type]
+        for (node, kind), value in sorted(stiff.items())
+    )
+
+    a = np.diff(x)
+    mid = x[:-1] + a / 2
+    segment = beam.segment_index(mid)
+    ei = np.array([s.bending_stiffness for s in beam.segments])[segment]
+    return Chain(
+        x=x,
+        mass=mass,
+        inertia=inertia,
+        half=a / 2,
+        c_t=12.0 * ei / a**3,
+        c_r=ei / a,
+        attachments=attachments,
+        length=length,
+    )
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class RmbModeShape(ModeShape):
+    """A mode of the rigid multibody model.
+
+    Held as joint coordinates (``q_t``, ``q_r``) plus the rigid motion (``w0``, ``theta0``)
+    of the first body. The deflection is piecewise linear (rigid bodies between joints),
+    the slope piecewise constant; the bending moment and shear force are those carried
+    by the joint springs (M = c_r q_r, shear = c_t q_t), linear and constant between a
+    joint and the next particle, as the statics of massless rigid bodies require.
+    ``points`` are the particles (nodes with mass) and their deflections.
+    """
+
+    chain: Chain
+    q_t: np.ndarray
+    q_r: np.ndarray
+    w0: float = 0.0
+    theta0: float = 0.0
+
+    @cached_property
+    def _motion(self) -> tuple[np.ndarray, np.ndarray]:
+        w, theta = self.chain.node_motion(self.q_t, self.q_r)
+        return w + self.w0 + self.theta0 * self.chain.x, theta + self.theta0
+
+    def _body(self, x: np.ndarray) -> np.ndarray:
+        return np.searchsorted(self.chain.joints, x, side="left")
+
+    def _deflection(self, x: np.ndarray) -> np.ndarray:
+        w, theta = self._motion
+        k = self._body(x)
+        return w[k] + theta[k] * (x - self.chain.x[k])
+
+    def _slope(self, x: np.ndarray) -> np.ndarray:
+        return self._motion[1][self._body(x)]
+
+    def _bending_moment(self, x: np.ndarray) -> np.ndarray:
+        chain = self.chain
+        s = chain.joints
+        shear = chain.c_t * self.q_t
+        moment = chain.c_r * self.q_r
+        k = self._body(x)
+        n = chain.n_joints
+        left = np.clip(k - 1, 0, n - 1)  # the joint left of body k
+        right = np.clip(k, 0, n - 1)  # the joint right of body k
+        from_left = moment[left] - shear[left] * (x - s[left])
+        from_right = moment[right] + shear[right] * (s[right] - x)
+        out = np.where(x < chain.x[k], from_left, from_right)
+        out = np.where((k == 0) & (x < chain.x[0]), 0.0, out)
+        return np.where(k >= n, np.where(x < chain.x[-1], from_left, 0.0), out)
+
+    def _shear_force(self, x: np.ndarray) -> np.ndarray:
+        chain = self.chain
+        shear = chain.c_t * self.q_t
+        k = self._body(x)
+        n = chain.n_joints
+        left = np.clip(k - 1, 0, n - 1)
+        right = np.clip(k, 0, n - 1)
+        beyond = np.where(x < chain.x[k], shear[left], np.where(k >= n, 0.0, shear[right]))
+        return -beyond  # V = dM/dx = -(sum of the forces beyond x)
+
+    def _modal_mass(self) -> float:
+        w, theta = self._motion
+        return float(np.sum(self.chain.mass * w**2) + np.sum(self.chain.inertia * theta**2))
+
+    def _sample_points(self) -> np.ndarray:
+        return np.concatenate([self.chain.x, self.chain.joints])
+
+    @property
+    def points(self) -> tuple[np.ndarray, np.ndarray]:
+        """Particle positions [m] and their (scaled) deflections."""
+        w, _ = self._motion
+        has_mass = self.chain.mass > 0
+        return self.chain.x[has_mass], self.scale * w[has_mass]

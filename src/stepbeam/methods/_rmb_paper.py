@@ -1,0 +1,186 @@
+"""The RMB eigenproblem exactly as the paper writes it: dense eqs. (9)-(15).
+
+Salinic & Nikolic (2013): joint coordinates q_1..q_N (odd: prismatic, even: revolute),
+particle Jacobians J, M = J^T m J (eq. 10), K = diag(c) (eq. 8), the odd/even partition
+(eq. 11), the change of coordinates q1 = q~1 + M11^{-1} M12 q~2, q2 = -q~2 (eq. 12), and
+
+    B~ = M11^{-1} (K~11 - K~12 K~22^{-1} K~21)                  (eq. 13)
+    K~11 = K11,  K~12 = K11 M11^{-1} M12,  K~21 = M21 M11^{-1} K11,
+    K~22 = K22 + M21 M11^{-1} K11 M11^{-1} M12                  (eq. 14)
+
+whose eigenvalues are omega^2 (eq. 15).
+
+Beyond the paper's clamped-free chain, the same steps carry over faithfully when the left
+end stays clamped:
+
+- elastic springs (right end, intermediate) add k g g^T to K, so K gains off-diagonal
+  terms and eq. (14) takes its general form K~ = T^T K T;
+- rigid constraints g q = 0 that involve a massless coordinate (a held slope: sliding or
+  clamped right end) are condensed together with q~2 (bordered K~22);
+- rigid constraints on a particle's deflection (pinned or clamped right end, intermediate
+  supports) remove that direction of q~1 (a null-space basis Z: B~ -> (Z^T M11 Z)^{-1}
+  Z^T M11 B~ Z).
+
+Other left supports need the rigid motion of the first body as extra coordinates, and
+rotary inertia makes rank M exceed the number of particles; both break the paper's
+reduction and are refused with a one-line message (use the fast formulation).
+
+Forming B~ explicitly is ill-conditioned: M11 grows ill-conditioned with the number of
+bodies, and the computed frequencies lose digits accordingly (measured in docs/rmb.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import BeamError, SolverError
+from ._rmb_chain import Chain
+
+__all__ = ["PaperSolution", "paper_applicable", "solve_paper"]
+
+
+@dataclass(frozen=True)
+class PaperSolution:
+    omega2: np.ndarray
+    q_t: np.ndarray  # (n_joints, n_modes)
+    q_r: np.ndarray
+    mass_rank: int
+    n_particles: int
+    m11_condition: float
+    max_imaginary: float
+
+
+def paper_applicable(chain: Chain) -> str | None:
+    """Why the paper's formulation cannot take this chain, or None if it can."""
+    if not chain.clamped_left:
+        return (
+            "formulation 'paper' is the paper's chain from a clamped left end; "
+            "this beam's left end is not clamped: use formulation='fast' (or 'auto')"
+        )
+    if np.any(chain.inertia > 0):
+        return (
+            "formulation 'paper' needs rank M = number of particles, which rotary inertia "
+            "breaks: use formulation='fast' (or 'auto')"
+        )
+    return None
+
+
+def jacobians(chain: Chain, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Dense d(w_k)/dq and d(theta_k)/dq for the given nodes, columns q_1..q_N of the paper.
+
+    Column 2j is the prismatic joint j, column 2j+1 its revolute joint: a particle at x
+    moves by the sum of the prismatic coordinates left of it plus (x - s_j) times the
+    revolute ones (Salinic & Nikolic 2013, eq. 10 with r_M linearised at q = 0).
+    """
+    s = chain.joints
+    x = chain.x[nodes]
+    left = (s[None, :] < x[:, None]).astype(float)
+    jw = np.zeros((len(nodes), 2 * chain.n_joints))
+    jw[:, 0::2] = left
+    jw[:, 1::2] = left * (x[:, None] - s[None, :])
+    jt = np.zeros_like(jw)
+    jt[:, 1::2] = left
+    return jw, jt
+
+
+def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
+    """Lowest ``n_modes`` modes from the paper's dense reduction (left end clamped)."""
+    reason = paper_applicable(chain)
+    if reason:
+        raise BeamError(reason)
+    n = chain.n_joints
+    particles = np.flatnonzero((chain.mass > 0) & (np.arange(len(chain.x)) > 0))
+    n_p = len(particles)
+    jw, _ = jacobians(chain, particles)
+    m = chain.mass[particles]
+    mass = jw.T @ (m[:, None] * jw)  # eq. (10)
+    stiff = np.diag(np.ravel(np.column_stack([chain.c_t, chain.c_r])))  # eq. (8)
+
+    constraints: list[tuple[np.ndarray, bool]] = []  # (row in q, acts on a particle?)
+    for att in chain.attachments:
+        if att.node == 0:
+            continue  # the clamp: the chain starts there
+        g_w, g_t = jacobians(chain, np.array([att.node]))
+        g = (g_w if att.kind == "w" else g_t)[0]
+        if math.isinf(att.stiffness):
+            constraints.append((g, att.kind == "w" and chain.mass[att.node] > 0))
+        else:
+            stiff += att.stiffness * np.outer(g, g)
+
+    odd, even = np.arange(0, 2 * n, 2), np.arange(1, 2 * n, 2)  # the paper's q1 and q2
+    m11, m12 = mass[np.ix_(odd, odd)], mass[np.ix_(odd, even)]
+    m21 = mass[np.ix_(even, odd)]
+    k11, k12 = stiff[np.ix_(odd, odd)], stiff[np.ix_(odd, even)]
+    k21, k22 = stiff[np.ix_(even, odd)], stiff[np.ix_(even, even)]
+
+    rank = int(np.linalg.matrix_rank(np.sqrt(m)[:, None] * jw))
+    if rank != n_p:  # pragma: no cover - holds by construction
+        raise SolverError(f"rmb (paper): rank M = {rank}, expected {n_p} (number of particles)")
+    cond = float(np.linalg.cond(m11))
+    if not math.isfinite(cond) or cond * np.finfo(float).eps > 1e-2:
+        raise SolverError(f"rmb (paper): M11 is singular to working precision (cond = {cond:.3g})")
+
+    lu = scipy.linalg.lu_factor(m11)
+    x = scipy.linalg.lu_solve(lu, m12)  # M11^{-1} M12
+    inv_k11 = scipy.linalg.lu_solve(lu, k11)  # M11^{-1} K11
+    kt11 = k11
+    kt12 = k11 @ x - k12  # eq. (14), plus the general-K term
+    kt21 = m21 @ inv_k11 - k21
+    kt22 = k22 + m21 @ scipy.linalg.lu_solve(lu, k11 @ x) - m21 @ scipy.linalg.lu_solve(lu, k12)
+    kt22 = kt22 - k21 @ x
+
+    cond_rows = [g for g, on_particle in constraints if not on_particle]
+    part_rows = [g for g, on_particle in constraints if on_particle]
+    if cond_rows:
+        g = np.array(cond_rows)
+        g1 = g[:, odd]
+        g2 = g[:, odd] @ x - g[:, even]  # the constraint in (q~1, q~2)
+        nc = len(cond_rows)
+        bordered = np.block([[kt22, g2.T], [g2, np.zeros((nc, nc))]])
+        coupling = np.vstack([kt21, g1])
+        left = np.hstack([kt12, g1.T])
+    else:
+        bordered, coupling, left = kt22, kt21, kt12
+    condensed = scipy.linalg.solve(bordered, coupling)  # [q~2; multipliers] per unit q~1
+    reduced = kt11 - left @ condensed
+    if part_rows:
+        g1 = np.array(part_rows)[:, odd]
+        # a particle's deflection depends on q~1 only: J T = [J1, 0]
+        basis = scipy.linalg.null_space(g1)
+        mz = basis.T @ m11 @ basis
+        b_tilde = np.linalg.solve(mz, basis.T @ reduced @ basis)
+    else:
+        basis = None
+        b_tilde = scipy.linalg.lu_solve(lu, reduced)  # eq. (13)
+
+    values, vectors = np.linalg.eig(b_tilde)  # eq. (15)
+    order = np.argsort(values.real)
+    if n_modes > len(order):
+        raise BeamError(
+            f"n_modes: this RMB model has {len(order)} modes; ask for fewer modes or more divisions"
+        )
+    order = order[:n_modes]
+    omega2 = values.real[order]
+    scale = np.abs(values[order])
+    max_imag = float(np.max(np.abs(values.imag[order]) / scale)) if len(order) else 0.0
+    if np.any(omega2 <= 0):
+        raise SolverError("rmb (paper): B~ has non-positive eigenvalues; the model is unstable")
+    v = vectors[:, order].real
+    q1t = basis @ v if basis is not None else v
+    q2t = -(condensed @ q1t)[: len(even)]
+    q = np.zeros((2 * n, len(order)))
+    q[odd] = q1t + x @ q2t  # eq. (12)
+    q[even] = -q2t
+    return PaperSolution(
+        omega2=omega2,
+        q_t=q[odd],
+        q_r=q[even],
+        mass_rank=rank,
+        n_particles=n_p,
+        m11_condition=cond,
+        max_imaginary=max_imag,
+    )

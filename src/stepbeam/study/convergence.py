@@ -1,0 +1,293 @@
+"""Convergence studies in the layout of the paper's Table 1.
+
+For a list of divisions p (RMB) or elements per segment (FEM), the frequency coefficients
+lambda_i with their error against the exact solution (eq. 16 of Salinic & Nikolic 2013),
+
+    error = (approximate value / exact value - 1) * 100 %,
+
+the observed order of convergence, and a Richardson-extrapolated row built from the two
+finest results.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..analysis import modal_analysis
+from ..errors import BeamError
+from ..model import Beam
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+__all__ = ["ConvergenceStudy", "convergence_study"]
+
+#: Relative errors below this are taken as rounding, not discretization, in order fits.
+ROUNDING_FLOOR = 1e-12
+
+_DISCRETIZATION = {"rmb": "divisions", "fem": "elements"}
+
+
+def _frozen(values: Any, dtype: Any = float) -> np.ndarray:
+    array = np.array(values, dtype=dtype)
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True)
+class ConvergenceStudy:
+    """Frequency coefficients of one method for a sequence of refinements.
+
+    Attributes
+    ----------
+    beam : Beam
+        The beam studied.
+    method : str
+        ``"rmb"`` or ``"fem"``.
+    divisions : ndarray of int, shape (n_rows,)
+        Divisions per segment (RMB) or elements per segment (FEM), ascending.
+    lam : ndarray, shape (n_rows, n_modes)
+        Frequency coefficients lambda_i of each row.
+    degrees_of_freedom : ndarray of int, shape (n_rows,)
+        Size of each model.
+    times : ndarray, shape (n_rows,)
+        Solution time of each row [s].
+    exact : ndarray, shape (n_modes,) or None
+        Exact lambda_i (the reference), None if it was not computed.
+    options : Mapping
+        The method options given for every row.
+    row_options : tuple of Mapping
+        The options each row ran with, defaults resolved (e.g. the formulation
+        that ``formulation="auto"`` chose).
+    """
+
+    beam: Beam
+    method: str
+    divisions: np.ndarray
+    lam: np.ndarray
+    degrees_of_freedom: np.ndarray
+    times: np.ndarray
+    exact: np.ndarray | None
+    options: Mapping[str, Any] = field(default_factory=dict)
+    row_options: tuple[Mapping[str, Any], ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "divisions", _frozen(self.divisions, int))
+        object.__setattr__(self, "lam", _frozen(self.lam))
+        object.__setattr__(self, "degrees_of_freedom", _frozen(self.degrees_of_freedom, int))
+        object.__setattr__(self, "times", _frozen(self.times))
+        if self.exact is not None:
+            object.__setattr__(self, "exact", _frozen(self.exact))
+        object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
+        object.__setattr__(
+            self, "row_options", tuple(MappingProxyType(dict(o)) for o in self.row_options)
+        )
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.lam.shape[1])
+
+    @property
+    def error_percent(self) -> np.ndarray | None:
+        """(lambda / exact - 1) * 100 [%] (eq. 16), shape (n_rows, n_modes); None without exact."""
+        if self.exact is None:
+            return None
+        return _frozen((self.lam / self.exact - 1.0) * 100.0)
+
+    @property
+    def relative_error(self) -> np.ndarray | None:
+        """|lambda / exact - 1|, shape (n_rows, n_modes); None without exact."""
+        if self.exact is None:
+            return None
+        return _frozen(np.abs(self.lam / self.exact - 1.0))
+
+    @property
+    def local_order(self) -> np.ndarray:
+        """Order between each row and the previous one, shape (n_rows, n_modes); NaN for row 1.
+
+        From the errors against the exact solution where it is known (and both errors are
+        above `ROUNDING_FLOOR`), else from three successive rows.
+        """
+        p = self.divisions.astype(float)
+        out = np.full(self.lam.shape, np.nan)
+        err = self.relative_error
+        if err is not None:
+            for i in range(1, len(p)):
+                ok = (err[i - 1] > ROUNDING_FLOOR) & (err[i] > ROUNDING_FLOOR)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    order = np.log(err[i - 1] / err[i]) / np.log(p[i] / p[i - 1])
+                out[i] = np.where(ok, order, np.nan)
+            return _frozen(out)
+        for i in range(2, len(p)):
+            d1 = np.abs(self.lam[i - 1] - self.lam[i - 2])
+            d2 = np.abs(self.lam[i] - self.lam[i - 1])
+            r1, r2 = p[i - 1] / p[i - 2], p[i] / p[i - 1]
+            ok = (d2 > ROUNDING_FLOOR * np.abs(self.lam[i])) & (d1 > 0) & np.isclose(r1, r2)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                order = np.log(d1 / d2) / np.log(r2)
+            out[i] = np.where(ok, order, np.nan)
+        return _frozen(out)
+
+    @property
+    def observed_order(self) -> np.ndarray:
+        """Order of convergence of each mode from the finest rows it can be measured on."""
+        local = self.local_order
+        out = np.full(self.n_modes, np.nan)
+        for k in range(self.n_modes):
+            valid = np.flatnonzero(np.isfinite(local[:, k]))
+            if len(valid):
+                out[k] = local[valid[-1], k]
+        return _frozen(out)
+
+    @property
+    def richardson_order(self) -> int | None:
+        """The integer order used for extrapolation: the rounded median observed order."""
+        orders = self.observed_order
+        orders = orders[np.isfinite(orders)]
+        if len(orders) == 0 or len(self.divisions) < 2:
+            return None
+        return max(1, int(round(float(np.median(orders)))))
+
+    @property
+    def richardson(self) -> np.ndarray | None:
+        """Richardson extrapolation of the two finest rows with `richardson_order`."""
+        order = self.richardson_order
+        if order is None:
+            return None
+        p_c, p_f = float(self.divisions[-2]), float(self.divisions[-1])
+        coarse, fine = self.lam[-2], self.lam[-1]
+        return _frozen(fine + (fine - coarse) / ((p_f / p_c) ** order - 1.0))
+
+    @property
+    def richardson_error_percent(self) -> np.ndarray | None:
+        rich = self.richardson
+        if rich is None or self.exact is None:
+            return None
+        return _frozen((rich / self.exact - 1.0) * 100.0)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON (NaN orders become None)."""
+
+        def clean(values: np.ndarray | None) -> list[float | None] | None:
+            if values is None:
+                return None
+            return [float(v) if math.isfinite(v) else None for v in values]
+
+        errors = self.error_percent
+        local = self.local_order
+        rows = [
+            {
+                "divisions": int(p),
+                "degrees_of_freedom": int(n),
+                "time": float(t),
+                "lambda": clean(self.lam[i]),
+                "error_percent": clean(errors[i]) if errors is not None else None,
+                "order": clean(local[i]),
+                "options": dict(self.row_options[i]) if self.row_options else {},
+            }
+            for i, (p, n, t) in enumerate(
+                zip(self.divisions, self.degrees_of_freedom, self.times, strict=True)
+            )
+        ]
+        return {
+            "method": self.method,
+            "beam": self.beam.title,
+            "n_modes": self.n_modes,
+            "discretization": _DISCRETIZATION.get(self.method, "divisions"),
+            "options": {k: v for k, v in self.options.items()},
+            "exact": clean(self.exact),
+            "rows": rows,
+            "observed_order": clean(self.observed_order),
+            "richardson": {
+                "order": self.richardson_order,
+                "lambda": clean(self.richardson),
+                "error_percent": clean(self.richardson_error_percent),
+            },
+        }
+
+    def plot(self, ax: Any = None) -> Figure:
+        """Log-log error against degrees of freedom (needs matplotlib)."""
+        from ..post.plots import convergence_plot
+
+        return convergence_plot([self], ax=ax)
+
+
+def convergence_study(
+    beam: Beam,
+    method: str = "rmb",
+    divisions: Sequence[int] = (1, 2, 3),
+    n_modes: int = 3,
+    *,
+    reference: bool = True,
+    progress: Callable[[int, int, int], None] | None = None,
+    **options: Any,
+) -> ConvergenceStudy:
+    """Run ``method`` for every number of divisions and compare with the exact solution.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam.
+    method : {"rmb", "fem"}
+        The discrete method to study.
+    divisions : sequence of int
+        Divisions per segment (RMB ``divisions``) or elements per segment (FEM
+        ``elements``); sorted ascending, duplicates removed.
+    n_modes : int
+        Number of modes in each row.
+    reference : bool
+        Compute the exact solution as the reference (default True).
+    progress : callable, optional
+        Called as ``progress(row, n_rows, divisions)`` after each row.
+    **options
+        Further options of the method (``formulation``, ``disposition``, ``mass`` ...).
+
+    Returns
+    -------
+    ConvergenceStudy
+
+    Examples
+    --------
+    >>> from stepbeam import paper_beam
+    >>> study = convergence_study(paper_beam(), "rmb", [1, 2, 3])
+    >>> [round(v, 3) for v in study.error_percent[0]]
+    [-0.054, -0.623, -1.126]
+    """
+    if method not in _DISCRETIZATION:
+        raise BeamError(
+            f"method must be one of 'rmb', 'fem' for a convergence study, got {method!r}"
+        )
+    key = _DISCRETIZATION[method]
+    if key in options:
+        raise BeamError(f"give the {key} as the list 'divisions', not as an option")
+    values = sorted({int(p) for p in divisions})
+    if not values or values[0] < 1:
+        raise BeamError(f"divisions must be integers >= 1, got {list(divisions)!r}")
+    lam, dofs, times = [], [], []
+    resolved: list[dict[str, Any]] = []
+    for row, p in enumerate(values, start=1):
+        result = modal_analysis(beam, method, n_modes, **{key: p}, **options)
+        lam.append(result.lam)
+        dofs.append(result.info.degrees_of_freedom)
+        times.append(result.info.time)
+        resolved.append({k: v for k, v in result.info.options.items() if k != key})
+        if progress is not None:
+            progress(row, len(values), p)
+    exact = modal_analysis(beam, "exact", n_modes).lam if reference else None
+    return ConvergenceStudy(
+        beam=beam,
+        method=method,
+        divisions=np.array(values),
+        lam=np.array(lam),
+        degrees_of_freedom=np.array(dofs),
+        times=np.array(times),
+        exact=exact,
+        options=options,
+        row_options=tuple(resolved),
+    )
