@@ -1,9 +1,63 @@
-"""Placeholder for the `stepbeam report` command while it is being written."""
+"""``stepbeam report``: one beam, every method, in an HTML page or a Markdown file."""
 
 from __future__ import annotations
 
+import argparse
+import sys
 from typing import Any
+
+from ._common import add_beam_argument, beam_from_argument, fail, int_list, positive_int, write
 
 
 def register(sub: Any) -> None:
-    sub.add_parser("report", help="(not written yet)").set_defaults(run=None)
+    parser = sub.add_parser(
+        "report",
+        help="write a report (HTML or Markdown) on a beam: data, frequencies, modes, convergence",
+        description="Write a report on a beam: its data, the frequencies by the exact, RMB "
+        "and FEM methods side by side, a convergence study like Table 1 of Salinic & "
+        "Nikolic (2013), and figures. FILE.html gives one self-contained page (figures "
+        "inline); FILE.md gives Markdown with the figures as SVG files beside it.",
+    )
+    add_beam_argument(parser)
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="report file: .html or .md")
+    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    parser.add_argument("--divisions", type=positive_int, default=3,
+                        help="rmb: divisions per segment for the frequencies and modes (default 3)")
+    parser.add_argument("--elements", type=positive_int, default=10,
+                        help="fem: elements per segment for the frequencies and modes (default 10)")
+    parser.add_argument("--study-divisions", type=int_list, default=[1, 2, 3], metavar="LIST",
+                        help="rmb: divisions of the convergence study (default 1,2,3)")
+    parser.add_argument("--study-elements", type=int_list, default=[1, 2, 4, 8], metavar="LIST",
+                        help="fem: elements per segment of the convergence study (default 1,2,4,8)")
+    parser.add_argument("--no-figures", action="store_true", help="leave the figures out")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..post._mpl import require_matplotlib
+    from ..post.report import report_format, write_report
+
+    try:
+        report_format(args.output)
+    except ValueError as err:
+        raise fail(str(err)) from None
+    figures = not args.no_figures
+    if figures:
+        try:
+            require_matplotlib()
+        except ImportError as err:
+            print(f"stepbeam: warning: the report has no figures: {err}", file=sys.stderr)
+    beam = beam_from_argument(args.beam)
+    try:
+        written = write_report(
+            beam, args.output, n_modes=args.modes, divisions=args.divisions,
+            elements=args.elements, study_divisions=args.study_divisions,
+            study_elements=args.study_elements, figures=figures,
+        )
+    except OSError as err:
+        raise fail(f"{err.filename or args.output}: cannot write the report "
+                   f"({err.strerror or err})") from None
+    extra = f" and {len(written) - 1} figure file(s)" if len(written) > 1 else ""
+    write(f"wrote {written[0]}{extra}")
+    return 0

@@ -231,7 +231,8 @@ def mode_shapes_plot(
         if bad:
             raise ValueError(f"modes must lie in 1..{result.n_modes}, got {bad[0]}")
     curves = _reference(result, reference)
-    fig, ax = new_axes(ax, (8.0, 4.5))
+    created = ax is None
+    fig, ax = new_axes(ax, (8.0, 4.2))
     beam = result.beam
     x = np.linspace(0.0, beam.length, samples)
     for xb in beam.boundaries[1:-1]:
@@ -277,8 +278,14 @@ def mode_shapes_plot(
     )
     ax.set_title(f"{beam.title or 'Beam'}\nmode shapes; curves: {source}", fontsize=10,
                  loc="left")
-    ax.legend(fontsize=8, loc="best", framealpha=0.9)
+    # Below the axes, modes in the first column and the methods' points in the second:
+    # inside, it would hide the shapes.
+    n_rows = max(len(numbers), len(ax.get_legend_handles_labels()[0]) - len(numbers))
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.13), ncols=2,
+              frameon=False, handlelength=2.2, columnspacing=2.5)
     ax.grid(True, lw=0.4, color="0.92")
+    if created:  # room for the legend rows
+        fig.set_figheight(fig.get_figheight() + 0.18 * n_rows)
     return fig
 
 
@@ -369,6 +376,11 @@ def convergence_plot(
                       marker=MARKERS.get(study.method, "^"), ms=5, mfc="white",
                       color=_color(k), lw=1.3,
                       label=f"{study.method}, mode {number}: {text}")
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    ax.xaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("degrees of freedom")
     ax.set_ylabel("|error of λ|  [%]")
     against = " and ".join(sorted(references))

@@ -1,0 +1,501 @@
+"""The report: one beam, every method, in a self-contained HTML page or a Markdown file.
+
+`write_report` runs the three methods through the front door and the
+convergence studies of `stepbeam.study`, then writes what a reader needs
+without the README: the beam's data, the frequencies from every method side
+by side with their errors, the paper's Table-1-style convergence study, and
+the figures (beam, mode shapes, convergence), with short explanations, units
+and citations.
+
+The HTML page holds its figures as inline SVG and its style sheet inline: it
+needs no network and no other file. The Markdown report writes its figures as
+SVG files beside the ``.md`` file.
+
+References
+----------
+S. Salinic, A. Nikolic, On the free vibration of a multiple-stepped cantilever
+beam, 4th Serbian Congress on Theoretical and Applied Mechanics, 2013.
+S. Naguleswaran, Vibration of an Euler-Bernoulli beam on elastic end supports
+and with up to three step changes in cross-section, Int. J. Mech. Sci. 44
+(2002) 2541-2555.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from .. import __version__
+from ..analysis import modal_analysis
+from ..errors import BeamError, SolverError
+from ..model import Beam
+from ..results import ModalResult
+from ._document import (
+    Block,
+    Figure,
+    Heading,
+    Items,
+    Note,
+    Paragraph,
+    Table,
+    render_html,
+    render_markdown,
+)
+from ._symbols import section_label, support_label
+
+__all__ = ["REPORT_FORMATS", "write_report"]
+
+#: Report file extensions and the format each one gives.
+REPORT_FORMATS: dict[str, Literal["html", "markdown"]] = {
+    ".html": "html", ".htm": "html", ".md": "markdown", ".markdown": "markdown",
+}
+
+PAPER = (
+    "S. Šalinić, A. Nikolić, On the free vibration of a multiple-stepped cantilever beam, "
+    "4th Serbian Congress on Theoretical and Applied Mechanics, Vrnjačka Banja, 2013, A-15."
+)
+NAGULESWARAN = (
+    "S. Naguleswaran, Vibration of an Euler–Bernoulli beam on elastic end supports and with "
+    "up to three step changes in cross-section, International Journal of Mechanical Sciences "
+    "44 (2002) 2541–2555."
+)
+LAMBDA = "λ = (ω² ρ₁A₁ L⁴ / (E₁I₁))^(1/4)"
+DASH = "—"
+
+
+def report_format(path: str | Path) -> Literal["html", "markdown"]:
+    """``"html"`` or ``"markdown"`` from the extension of ``path``, else ValueError."""
+    suffix = Path(path).suffix.lower()
+    try:
+        return REPORT_FORMATS[suffix]
+    except KeyError:
+        known = ", ".join(REPORT_FORMATS)
+        raise ValueError(
+            f"cannot tell the report format of {str(path)!r}: the file name must end in {known}"
+        ) from None
+
+
+# ---------------------------------------------------------------------------- numbers
+def _g(value: float, digits: int = 4) -> str:
+    if math.isinf(value):
+        return "∞ (rigid)"
+    return f"{value:.{digits}g}"
+
+
+def _lam(value: float) -> str:
+    return f"{value:.6f}" if math.isfinite(value) else DASH
+
+
+def _err(value: float) -> str:
+    if not math.isfinite(value):
+        return DASH
+    return f"{value:+.2g}" if abs(value) >= 1e-12 else "0"
+
+
+def _error_percent(approx: float, exact: float) -> float:
+    """The paper's eq. (16): (approximate / exact - 1) * 100 [%]; nan where undefined."""
+    if not (math.isfinite(approx) and math.isfinite(exact)) or exact == 0:
+        return math.nan
+    return (approx / exact - 1.0) * 100.0
+
+
+# ---------------------------------------------------------------------------- computing
+@dataclass(frozen=True)
+class _Run:
+    """One method's result, or why there is none."""
+
+    method: str
+    options: dict[str, Any]
+    result: ModalResult | None
+    failure: str = ""
+
+    @property
+    def title(self) -> str:
+        names = {"exact": "exact", "rmb": "RMB", "fem": "FEM"}
+        opts = {"rmb": "p = {divisions}", "fem": "{elements} el./segment"}
+        name = names.get(self.method, self.method)
+        if self.method in opts and self.result is not None:
+            return f"{name} ({opts[self.method].format(**self.result.info.options)})"
+        return name
+
+
+def _run(beam: Beam, method: str, n_modes: int, **options: Any) -> _Run:
+    try:
+        return _Run(method, options, modal_analysis(beam, method, n_modes, **options))
+    except (SolverError, BeamError) as err:
+        return _Run(method, options, None, f"{type(err).__name__}: {err}")
+
+
+@dataclass(frozen=True)
+class _Study:
+    method: str
+    study: Any  # stepbeam.study.convergence.ConvergenceStudy, or None
+    failure: str = ""
+
+
+def _study(beam: Beam, method: str, steps: Sequence[int], n_modes: int, reference: bool
+           ) -> _Study:
+    from ..study.convergence import convergence_study
+
+    try:
+        return _Study(method, convergence_study(beam, method, divisions=tuple(steps),
+                                                n_modes=n_modes, reference=reference))
+    except (SolverError, BeamError) as err:
+        return _Study(method, None, f"{type(err).__name__}: {err}")
+
+
+# ---------------------------------------------------------------------------- sections
+def _beam_section(beam: Beam, figures: bool) -> list[Block]:
+    first = beam.segments[0]
+    blocks: list[Block] = [
+        Heading("1  The beam"),
+        Paragraph(
+            f"An Euler–Bernoulli beam of length L = {beam.length:.6g} m made of "
+            f"{beam.n_segments} uniform segment{'s' if beam.n_segments > 1 else ''}, numbered "
+            f"from the left end (x = 0); total mass {beam.total_mass:.5g} kg (segments and "
+            "point masses). Each segment has a constant cross-section (area A, second moment of "
+            "area I about the bending axis) and material (Young's modulus E, density ρ)."
+        ),
+    ]
+    rows = []
+    for number, (seg, x0) in enumerate(zip(beam.segments, beam.boundaries, strict=False), 1):
+        rows.append([
+            str(number), f"{x0:.6g} – {x0 + seg.length:.6g}", f"{seg.length:.6g}",
+            section_label(seg.section), f"{seg.section.area:.5g}",
+            f"{seg.section.second_moment:.5g}", f"{seg.material.youngs_modulus / 1e9:.5g}",
+            f"{seg.material.density:.5g}", f"{seg.bending_stiffness:.5g}",
+            f"{seg.mass_per_length:.5g}", f"{seg.mass:.5g}",
+        ])
+    blocks.append(Table(
+        ["segment", "x [m]", "length [m]", "section", "A [m²]", "I [m⁴]", "E [GPa]",
+         "ρ [kg/m³]", "EI [N·m²]", "ρA [kg/m]", "mass [kg]"],
+        rows, caption="Table 1.1  Segments (from the left end)", align="<<><",
+    ))
+    supports = [
+        [side, f"{x:.6g}", support_label(s.translational, s.rotational).split(" (")[0],
+         _g(s.translational), _g(s.rotational)]
+        for side, x, s in (("left", 0.0, beam.left), ("right", beam.length, beam.right))
+    ]
+    blocks.append(Table(
+        ["end", "x [m]", "support", "k_t [N/m]", "k_r [N·m/rad]"], supports,
+        caption="Table 1.2  End supports: translational and rotational spring stiffness "
+        "(0 = free, ∞ = rigid)", align="<><",
+    ))
+    if beam.masses:
+        blocks.append(Table(
+            ["mass", "x [m]", "m [kg]", "J [kg·m²]"],
+            [[str(n), f"{m.position:.6g}", f"{m.mass:.5g}", f"{m.rotary_inertia:.5g}"]
+             for n, m in enumerate(beam.masses, 1)],
+            caption="Table 1.3  Point masses (J: rotary inertia about the bending axis)",
+        ))
+    if beam.springs:
+        blocks.append(Table(
+            ["spring", "x [m]", "k_t [N/m]", "k_r [N·m/rad]"],
+            [[str(n), f"{s.position:.6g}", _g(s.translational), _g(s.rotational)]
+             for n, s in enumerate(beam.springs, 1)],
+            caption="Table 1.4  Intermediate springs and supports to the ground (∞ = rigid)",
+        ))
+    if not beam.masses and not beam.springs:
+        blocks.append(Paragraph("No point masses and no intermediate springs or supports."))
+    blocks.append(Paragraph(
+        f"Frequencies are given as the non-dimensional frequency coefficient {LAMBDA}, with "
+        f"segment 1's ρ₁A₁ = {first.mass_per_length:.6g} kg/m and E₁I₁ = "
+        f"{first.bending_stiffness:.6g} N·m² (the convention of Šalinić & Nikolić 2013 and "
+        f"Naguleswaran 2002), and as the angular frequency ω [rad/s] and the frequency "
+        f"f = ω/2π [Hz]. For this beam ω = (λ / {beam.coefficient_scale:.6g} s^½)²."
+    ))
+    if figures:
+        from .plots import beam_plot
+
+        blocks.append(Figure(
+            "beam", "Figure 1  The beam to scale along x; the section depth is magnified (factor "
+            "in the corner). Supports: hatched wall = clamped, triangle = pinned, plate on "
+            "rollers = sliding, zig-zag = translational spring, spiral = rotational spring; "
+            "blocks are point masses.",
+            lambda: beam_plot(beam),
+        ))
+    return blocks
+
+
+def _methods_text(runs: Sequence[_Run]) -> list[Block]:
+    opts = {r.method: r.result.info.options if r.result else r.options for r in runs}
+    p = opts.get("rmb", {}).get("divisions", "p")
+    n = opts.get("fem", {}).get("elements", "N")
+    return [Items([
+        "exact: the transcendental solution of the Euler–Bernoulli equation on each uniform "
+        "segment, assembled as an exact dynamic stiffness matrix; its roots are bracketed with "
+        "the Wittrick–Williams count, so no frequency is missed. It is the reference (the exact "
+        "values of the paper's Table 1 come from Naguleswaran 2002).",
+        f"RMB: the rigid multibody method of Šalinić & Nikolić (2013). Each segment is cut into "
+        f"p = {p} divisions; each division's mass is replaced by three equimomental particles "
+        "(Routh: 5m/9, m/3, m/9 at ℓ/4, 3ℓ/4, ℓ) on massless rigid bodies joined by prismatic and "
+        "revolute joints with springs 12EI/a³ and EI/a; the eigenvalues of the reduced "
+        "equations of motion are ω².",
+        f"FEM: cubic Hermite beam finite elements, {n} elements per segment.",
+    ])]
+
+
+def _frequency_section(beam: Beam, runs: Sequence[_Run], n_modes: int) -> list[Block]:
+    blocks: list[Block] = [
+        Heading("2  Natural frequencies"),
+        Paragraph(
+            f"The lowest {n_modes} modes by three methods (rigid-body modes, if the supports "
+            "allow any, come first with ω = 0). The errors of the approximate methods are the "
+            "paper's eq. (16), (λ_approximate / λ_exact − 1) · 100 %."
+        ),
+        *_methods_text(runs),
+    ]
+    for run in runs:
+        if run.result is None:
+            blocks.append(Note(f"The {run.method} method failed on this beam: {run.failure}"))
+        else:
+            blocks += [Note(f"{run.title}: {text}") for text in run.result.info.warnings]
+    exact = next((r.result for r in runs if r.method == "exact" and r.result), None)
+    approx = [r for r in runs if r.method != "exact" and r.result is not None]
+    header = ["mode", "λ exact", "ω exact [rad/s]", "f exact [Hz]"]
+    for r in approx:
+        header += [f"λ {r.title}", "error [%]"]
+    rows = []
+    for k in range(n_modes):
+        rigid = any(r.result.rigid[k] for r in runs if r.result and k < r.result.n_modes)
+        row = [f"{k + 1}{' (rigid)' if rigid else ''}"]
+        ref = float(exact.lam[k]) if exact is not None and k < exact.n_modes else math.nan
+        if exact is not None and k < exact.n_modes:
+            row += [_lam(ref), f"{exact.omega[k]:.6g}", f"{exact.frequency[k]:.6g}"]
+        else:
+            row += [DASH, DASH, DASH]
+        for r in approx:
+            assert r.result is not None
+            lam = float(r.result.lam[k]) if k < r.result.n_modes else math.nan
+            row += [_lam(lam), DASH if rigid else _err(_error_percent(lam, ref))]
+        rows.append(row)
+    if exact is None and approx:
+        for r in approx:
+            assert r.result is not None
+            blocks.append(Table(
+                ["mode", f"λ {r.title}", "ω [rad/s]", "f [Hz]"],
+                [[str(k + 1), _lam(float(v)), f"{w:.6g}", f"{f:.6g}"] for k, (v, w, f) in
+                 enumerate(zip(r.result.lam, r.result.omega, r.result.frequency, strict=True))],
+                caption=f"Table 2.1  Frequencies by {r.title} (no exact values to compare with)",
+            ))
+    else:
+        blocks.append(Table(header, rows, caption="Table 2.1  Frequency coefficients λ [-], "
+                            "the exact angular frequency ω and frequency f, and the errors"))
+    facts = [
+        [r.title, ", ".join(f"{k}={v}" for k, v in r.result.info.options.items()),
+         str(r.result.info.degrees_of_freedom), f"{r.result.info.time:.3g}"]
+        for r in runs if r.result is not None
+    ]
+    if facts:
+        blocks.append(Table(["method", "options", "degrees of freedom", "time [s]"], facts,
+                            caption="Table 2.2  Solver facts (wall-clock time of one run)",
+                            align="<<"))
+    return blocks
+
+
+def _modes_section(runs: Sequence[_Run], figures: bool) -> list[Block]:
+    done = [r.result for r in runs if r.result is not None]
+    if not figures or not done:
+        return []
+    from .plots import mode_shapes_plot
+
+    exact = next((r for r in done if r.method == "exact"), None)
+    main = exact or done[0]
+    others = [r for r in done if r is not main]
+    what = "the exact solution" if exact else f"the {main.method} method's own shape functions"
+    return [
+        Heading("3  Mode shapes"),
+        Paragraph(
+            "Each mode shape w(x) is scaled so that its largest deflection is +1. The lines are "
+            f"the continuous shapes of {what}; the markers are the discrete points of the "
+            "approximate methods, drawn on them: the particles of the rigid multibody model "
+            "(circles) and the nodes of the finite elements (squares)."
+        ),
+        Figure("modes", f"Figure 2  Mode shapes against x [m]; curves from {what}, markers "
+               "from the approximate methods; the legend gives λ.",
+               lambda: mode_shapes_plot(main, others=others, reference=main)),
+    ]
+
+
+def _study_table(item: _Study, number: int) -> list[Block]:
+    name = {"rmb": "RMB", "fem": "FEM"}.get(item.method, item.method)
+    if item.study is None:
+        return [Note(f"The {name} convergence study failed on this beam: {item.failure}")]
+    s = item.study
+    lam = np.asarray(s.lam, dtype=float)
+    n_modes = lam.shape[1]
+    exact = None if s.exact is None else np.asarray(s.exact, dtype=float)
+    step = "p" if item.method == "rmb" else "elements per segment"
+    header = [step] + [f"λ{k + 1} (error %)" for k in range(n_modes)]
+    header += ["degrees of freedom", "time [s]"]
+    rows = []
+    for i, steps in enumerate(np.asarray(s.divisions)):
+        cells = [str(int(steps))]
+        for k in range(n_modes):
+            err = _error_percent(lam[i, k], exact[k]) if exact is not None else math.nan
+            cells.append(_lam(lam[i, k]) + ("" if math.isnan(err) else f" ({_err(err)})"))
+        cells += [str(int(s.degrees_of_freedom[i])), f"{float(s.times[i]):.3g}"]
+        rows.append(cells)
+    if exact is not None:
+        rows.append(["exact"] + [_lam(v) for v in exact] + [DASH, DASH])
+    if s.richardson is not None:
+        rows.append(["Richardson"] + [_lam(float(v)) for v in s.richardson] + [DASH, DASH])
+    rows.append(["observed order"] + [f"{float(v):.2f}" if math.isfinite(v) else DASH
+                                      for v in s.observed_order] + [DASH, DASH])
+    return [Table(header, rows, caption=f"Table 4.{number}  {name}: λ and its error against "
+                  "the exact value as the model is refined")]
+
+
+def _convergence_section(studies: Sequence[_Study], figures: bool) -> list[Block]:
+    blocks: list[Block] = [
+        Heading("4  Convergence"),
+        Paragraph(
+            "How the approximate frequency coefficients approach the exact ones as the models "
+            "are refined, laid out like Table 1 of Šalinić & Nikolić (2013): the RMB model with "
+            "p divisions per segment, the finite elements with a number of elements per "
+            "segment. Each entry is λ with its error (λ/λ_exact − 1) · 100 % in parentheses. "
+            "The observed order is the slope of log |error| against log of the refinement; "
+            "the Richardson row extrapolates the finest rows with that order."
+        ),
+    ]
+    for number, item in enumerate(studies, 1):
+        blocks += _study_table(item, number)
+    done = [item.study for item in studies if item.study is not None]
+    if figures and done and any(s.exact is not None or s.richardson is not None for s in done):
+        from .plots import convergence_plot
+
+        blocks.append(Figure(
+            "convergence", "Figure 3  |error| of λ [%] against the degrees of freedom, log–log; "
+            "the legend gives each line's observed order of convergence.",
+            lambda: convergence_plot(done),
+        ))
+    return blocks
+
+
+def _document(
+    beam: Beam, *, n_modes: int, divisions: int, elements: int,
+    study_divisions: Sequence[int], study_elements: Sequence[int], figures: bool,
+) -> tuple[str, list[Block]]:
+    title = beam.title or "Stepped beam"
+    blocks: list[Block] = [Heading(f"Modal analysis: {title}", 1)]
+    blocks.append(Paragraph(
+        "Natural frequencies and mode shapes of a stepped Euler–Bernoulli beam, computed by "
+        "three methods: the exact solution, the rigid multibody (RMB) method of Šalinić & "
+        "Nikolić (2013) and cubic finite elements (FEM). Section 1 gives the beam, section 2 "
+        "its frequencies by every method, section 3 its mode shapes and section 4 how the "
+        "approximate methods converge. SI units throughout."
+    ))
+    if figures:
+        from ._mpl import require_matplotlib
+
+        try:
+            require_matplotlib()
+        except ImportError as err:
+            figures = False
+            blocks.append(Note(f"The figures are left out: {err}."))
+    runs = [
+        _run(beam, "exact", n_modes),
+        _run(beam, "rmb", n_modes, divisions=divisions),
+        _run(beam, "fem", n_modes, elements=elements),
+    ]
+    exact = runs[0].result is not None  # the studies' reference, when it can be had
+    studies = [_study(beam, "rmb", study_divisions, n_modes, exact),
+               _study(beam, "fem", study_elements, n_modes, exact)]
+    blocks += _beam_section(beam, figures)
+    blocks += _frequency_section(beam, runs, n_modes)
+    blocks += _modes_section(runs, figures)
+    blocks += _convergence_section(studies, figures)
+    blocks += [Heading("References"), Items([PAPER, NAGULESWARAN])]
+    return title, blocks
+
+
+def write_report(
+    beam: Beam,
+    path: str | Path,
+    *,
+    n_modes: int = 3,
+    divisions: int = 3,
+    elements: int = 10,
+    study_divisions: Sequence[int] = (1, 2, 3),
+    study_elements: Sequence[int] = (1, 2, 4, 8),
+    figures: bool = True,
+) -> list[Path]:
+    """Write a report on ``beam``: HTML (``.html``) or Markdown (``.md``), by the extension.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam.
+    path : str or Path
+        The report file. A Markdown report writes its figures beside it as
+        ``<stem>-beam.svg``, ``<stem>-modes.svg``, ``<stem>-convergence.svg``.
+    n_modes : int
+        Number of modes, lowest first (rigid-body modes count).
+    divisions : int
+        RMB divisions p per segment for the frequency table and mode shapes.
+    elements : int
+        FEM elements per segment for the frequency table and mode shapes.
+    study_divisions, study_elements : sequence of int
+        The refinements of the RMB and FEM convergence studies (per segment).
+    figures : bool
+        Draw the figures (needs matplotlib; without it the report says they are
+        left out).
+
+    Returns
+    -------
+    list of Path
+        The files written, the report first.
+
+    Raises
+    ------
+    ValueError
+        If the extension is not .html, .htm, .md or .markdown.
+    OSError
+        If a file cannot be written.
+
+    Notes
+    -----
+    A method that fails on the beam (SolverError or BeamError) is reported as
+    such in the report, and the rest goes on.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from stepbeam import paper_beam
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "report.html"
+    >>> [p.name for p in write_report(paper_beam(), out, figures=False)]
+    ['report.html']
+    """
+    path = Path(path)
+    form = report_format(path)
+    title, blocks = _document(
+        beam, n_modes=n_modes, divisions=divisions, elements=elements,
+        study_divisions=study_divisions, study_elements=study_elements, figures=figures,
+    )
+    footer = f"Written by stepbeam {__version__} (https://pypi.org/project/stepbeam)."
+    written = [path]
+    if form == "html":
+        from ._mpl import svg_text
+
+        def svg(figure: Figure) -> str:
+            return svg_text(figure.draw(), prefix=f"fig-{figure.name}")
+
+        path.write_text(render_html(title, blocks, svg, footer), encoding="utf-8")
+        return written
+
+    from ._mpl import save_figure
+
+    def image(figure: Figure) -> Path:
+        target = path.with_name(f"{path.stem}-{figure.name}.svg")
+        save_figure(figure.draw(), target)
+        written.append(target)
+        return Path(target.name)
+
+    text = render_markdown(title, blocks, image, footer)
+    path.write_text(text, encoding="utf-8")
+    return written
