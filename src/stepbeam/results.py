@@ -111,7 +111,9 @@ class ModeShape:
             return replace(self, scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
         if normalization == "max":
             values = self._deflection(self._sample_points())
-            k = int(np.argmax(np.abs(values)))
+            size = np.abs(values)
+            # the largest excursion made positive; of (near) ties, the one farthest right
+            k = int(np.flatnonzero(size >= (1 - 1e-9) * size.max())[-1])
             peak = float(values[k])
             return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
         raise ValueError(f"normalization must be 'max' or 'mass', got {normalization!r}")

@@ -102,10 +102,10 @@ def to_table(header: Sequence[str], rows: Sequence[Sequence[str]], *, align: str
         widths = [max(w, len(c)) for w, c in zip(widths, row, strict=True)]
     aligns = list(align) + [">"] * (len(header) - len(align))
     lines = ["  ".join(f"{h:{a}{w}}" for h, a, w in zip(header, aligns, widths, strict=True))]
-    lines.append("  ".join("-" * w for w in widths))
+    lines.append("  ".join("-" * w for w in widths if w))
     for row in rows:
         lines.append("  ".join(f"{c:{a}{w}}" for c, a, w in zip(row, aligns, widths, strict=True)))
-    return "\n".join(lines)
+    return "\n".join(line.rstrip() for line in lines)
 
 
 def fail(message: str) -> BeamError:

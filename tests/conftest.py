@@ -1,0 +1,24 @@
+"""Shared fixtures."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from stepbeam import Beam, GenericSection, Material, Segment, paper_beam  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def beam():
+    """The paper's three-stepped cantilever."""
+    return paper_beam()
+
+
+def uniform_beam(left: str = "clamped", right: str = "free", pieces: int = 1) -> Beam:
+    """A uniform beam with E I = rho A = L = 1, cut into ``pieces`` identical segments."""
+    segment = Segment(1.0 / pieces, GenericSection(area=1.0, second_moment=1.0), Material(1.0, 1.0))
+    return Beam([segment] * pieces).with_supports(left, right)

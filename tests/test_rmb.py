@@ -1,0 +1,238 @@
+"""The rigid multibody method: structure, convergence, supports, attachments, formulations.
+
+References: closed-form frequency equations of uniform beams (tests/closed_form.py:
+Blevins 1979, Table 8-1); an extended-precision (long double) dense evaluation of the same
+discrete model written here; the exact method (dynamic stiffness) for attachments.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from closed_form import EQUATIONS, RIGID, roots
+from conftest import uniform_beam
+
+from stepbeam import BeamError, PointMass, Spring, modal_analysis
+from stepbeam.methods._rmb_chain import build_chain
+from stepbeam.methods.rmb import model
+
+PAIRS = sorted(EQUATIONS)
+
+
+def _elastic(result):
+    return result.lam[~result.rigid]
+
+
+def discrete_reference(chain, n_modes):
+    """Lowest omega^2 of the clamped-left chain from its dense flexibility in long double.
+
+    Independent of both formulations: J from the kinematics of eq. (10), F = J C^-1 J^T,
+    eigenvectors from double precision, eigenvalues as long-double Rayleigh quotients.
+    """
+    ld = np.longdouble
+    moving = np.flatnonzero(chain.mass > 0)
+    moving = moving[moving > 0]
+    x = chain.x[moving].astype(ld)
+    s = (chain.x[:-1].astype(ld) + chain.half.astype(ld))
+    left = (s[None, :] < x[:, None]).astype(ld)
+    jt, jr = left, left * (x[:, None] - s[None, :])
+    flex = (jt / chain.c_t.astype(ld)) @ jt.T + (jr / chain.c_r.astype(ld)) @ jr.T
+    root_m = np.sqrt(chain.mass[moving].astype(ld))
+    a = root_m[:, None] * flex * root_m[None, :]
+    values, vectors = np.linalg.eigh(a.astype(float))
+    vectors = vectors[:, np.argsort(values)[::-1][:n_modes]].astype(ld)
+    mu = np.einsum("ik,ij,jk->k", vectors, a, vectors) / np.einsum("ik,ik->k", vectors, vectors)
+    return 1 / mu
+
+
+def test_chain_matches_the_paper(beam):
+    """3np particles, 6np joints, the springs of eqs. (4)-(5) and masses of eq. (3)."""
+    p = 2
+    chain = build_chain(beam, p)
+    n = beam.n_segments
+    assert 2 * chain.n_joints == 6 * n * p  # a prismatic and a revolute joint per piece
+    assert np.count_nonzero(chain.mass) == 3 * n * p
+    seg = beam.segments[0]
+    ei, length, m = seg.bending_stiffness, seg.length, seg.mass
+    expected_c = [768 * p**3 * ei / length**3, 4 * p * ei / length,
+                  96 * p**3 * ei / length**3, 2 * p * ei / length,
+                  768 * p**3 * ei / length**3, 4 * p * ei / length]
+    got = np.ravel(np.column_stack([chain.c_t[:3], chain.c_r[:3]]))
+    assert got == pytest.approx(expected_c, rel=1e-12)
+    assert chain.mass[1:4] == pytest.approx([5 * m / (9 * p), m / (3 * p), m / (9 * p)], rel=1e-12)
+    assert chain.joints[:3] == pytest.approx(np.array([1, 4, 7]) * length / (8 * p), rel=1e-12)
+    assert chain.x[-1] == beam.length
+
+
+@pytest.mark.parametrize("p", [1, 3, 5])
+def test_mass_rank_is_3np(beam, p):
+    result = modal_analysis(beam, "rmb", 3, divisions=p, formulation="paper")
+    assert result.info.details["mass_rank"] == 3 * beam.n_segments * p
+    assert result.info.degrees_of_freedom == 6 * beam.n_segments * p
+
+
+def test_uniform_cantilever_order_three():
+    """lambda converges to the closed form at order 3 for the paper's disposition."""
+    reference = np.array(roots("clamped", "free", 4))
+    divisions = np.array([32, 64, 128])
+    errors = np.array(
+        [np.abs(modal_analysis(uniform_beam(), "rmb", 4, divisions=int(p)).lam / reference - 1)
+         for p in divisions]
+    )
+    for k in range(4):
+        slope = np.polyfit(np.log(divisions), np.log(errors[:, k]), 1)[0]
+        assert -slope == pytest.approx(3.0, abs=0.05)
+    assert np.all(errors[-1] < 3e-7)
+    # the closed-form values themselves (Blevins): 1.875104, 4.694091, 7.854757, 10.995541
+    fine = modal_analysis(uniform_beam(), "rmb", 4, divisions=2000).lam
+    assert fine == pytest.approx([1.875104, 4.694091, 7.854757, 10.995541], abs=1e-6)
+
+
+def test_simpson_disposition_order_four():
+    reference = np.array(roots("clamped", "free", 3))
+    divisions = np.array([16, 32, 64])
+    errors = np.array(
+        [np.abs(modal_analysis(uniform_beam(), "rmb", 3, divisions=int(p),
+                               disposition="simpson").lam / reference - 1) for p in divisions]
+    )
+    slopes = [np.polyfit(np.log(divisions), np.log(errors[:, k]), 1)[0] for k in range(3)]
+    assert np.array(slopes) == pytest.approx(-4.0, abs=0.25)
+
+
+def test_simpson_disposition_against_the_paper_claim(beam):
+    """The paper says its disposition is more accurate than its ref. [6] (m/6, 2m/3, m/6).
+
+    Built as specified (springs from the massless pieces between mass points), the ref. [6]
+    disposition is *more* accurate on the paper's own beam for p = 1, 2, 3, every mode: the
+    claim is not reproduced. This test pins what is measured.
+    """
+    exact = np.array([2.51010, 4.44542, 5.81961])
+    for p in (1, 2, 3):
+        paper = modal_analysis(beam, "rmb", 3, divisions=p).lam
+        simpson = modal_analysis(beam, "rmb", 3, divisions=p, disposition="simpson").lam
+        assert np.all(np.abs(simpson / exact - 1) < np.abs(paper / exact - 1))
+
+
+@pytest.mark.parametrize("pair", PAIRS, ids=["-".join(p) for p in PAIRS])
+def test_every_classical_support_converges_at_its_order(pair):
+    """Order 3 in general; order 4 when both ends have the same support (measured: the
+    leading error term of the one-sided particle layout is odd under x -> L - x and cancels
+    between the two halves of a beam whose ends are alike)."""
+    left, right = pair
+    expected = 4.0 if left == right else 3.0
+    reference = np.array(roots(left, right, 3))
+    beam = uniform_beam(left, right)
+    errs = []
+    for p in (16, 32):
+        result = modal_analysis(beam, "rmb", RIGID.get(pair, 0) + 3, divisions=p)
+        assert int(result.rigid.sum()) == RIGID.get(pair, 0)
+        assert np.all(result.omega[result.rigid] == 0)
+        errs.append(np.abs(_elastic(result) / reference - 1))
+    order = np.log(errs[0] / errs[1]) / math.log(2)
+    assert np.all(errs[1] < 2e-5)
+    assert order == pytest.approx(expected, abs=0.25)
+
+
+def test_free_free_two_rigid_modes_then_elastic():
+    result = modal_analysis(uniform_beam("free", "free"), "rmb", 4, divisions=200)
+    assert list(result.rigid) == [True, True, False, False]
+    assert list(result.omega[:2]) == [0.0, 0.0]
+    assert _elastic(result) == pytest.approx(roots("free", "free", 2), rel=1e-7)
+    # rigid shapes: translation and rotation about the centre, mass-orthogonal to the rest
+    x = np.linspace(0, 1, 5)
+    assert result.shapes[0].deflection(x) == pytest.approx(np.ones(5))
+    assert result.shapes[1].deflection(x) == pytest.approx(2 * x - 1)
+
+
+@pytest.mark.parametrize("right", ["free", "pinned", "clamped", "sliding"])
+def test_formulations_agree_on_small_models(beam, right):
+    """Up to 12 divisions in all, the dense and the structured formulation agree to 1e-9."""
+    b = beam.with_supports("clamped", right)
+    b = b.__class__(b.segments, b.left, b.right,
+                    masses=[PointMass(1.1, 0.4)], springs=[Spring(0.5, 2e3, 50.0)], title="")
+    for p in (1, 2, 3):
+        paper = modal_analysis(b, "rmb", 4, divisions=p, formulation="paper").lam
+        fast = modal_analysis(b, "rmb", 4, divisions=p, formulation="fast").lam
+        assert fast == pytest.approx(paper, rel=1e-9)
+
+
+@pytest.mark.parametrize("p", [3, 10, 30])
+def test_fast_formulation_is_exact_for_the_discrete_model(beam, p):
+    """The fast formulation equals an extended-precision evaluation to ~1e-14, at any size;
+    the literal one drifts (measured, docs/rmb.md) but stays within its own error bound."""
+    chain = model(beam, p)
+    reference = discrete_reference(chain, 3).astype(float)
+    fast = modal_analysis(beam, "rmb", 3, divisions=p, formulation="fast").omega ** 2
+    paper = modal_analysis(beam, "rmb", 3, divisions=p, formulation="paper").omega ** 2
+    assert fast == pytest.approx(reference, rel=1e-13)
+    paper_error = np.max(np.abs(paper / reference - 1))
+    assert np.max(np.abs(fast / paper - 1)) <= 1.01 * paper_error + 1e-13
+    if p >= 10:  # the literal formulation's rounding error is far above the fast one's
+        assert paper_error > 100 * np.max(np.abs(fast / reference - 1))
+
+
+def test_intermediate_support_and_tip_mass_against_exact():
+    """A two-span beam with a tip mass and a spring: RMB converges to the exact method."""
+    base = uniform_beam("pinned", "free")
+    b = base.__class__(base.segments, base.left, base.right,
+                       masses=[PointMass(1.0, 0.2, 0.01)],
+                       springs=[Spring(0.6, math.inf, 0.0), Spring(0.3, 50.0, 2.0)])
+    exact = modal_analysis(b, "exact", 4).lam
+    errs = [np.abs(modal_analysis(b, "rmb", 4, divisions=p).lam / exact - 1) for p in (8, 16)]
+    assert errs[1] < 1e-4
+    assert np.log2(errs[0] / errs[1]) == pytest.approx(3.0, abs=0.3)
+
+
+def test_large_model_is_exact(beam):
+    """p = 2000 (24 000 particles): the discretisation error is below 1e-9 and nothing drifts."""
+    result = modal_analysis(beam, "rmb", 3, divisions=2000)
+    assert result.info.details["formulation"] == "fast"
+    # Naguleswaran's values to the paper's 5 decimals
+    assert result.lam == pytest.approx([2.51010, 4.44542, 5.81961], abs=1e-5)
+    richer = modal_analysis(beam, "rmb", 3, divisions=4000).lam
+    assert result.lam == pytest.approx(richer, rel=1e-9)
+
+
+def test_mode_shapes_are_particle_displacements(beam):
+    result = modal_analysis(beam, "rmb", 3, divisions=2, formulation="paper", normalization="mass")
+    fast = modal_analysis(beam, "rmb", 3, divisions=2, formulation="fast", normalization="mass")
+    for a, b in zip(result.shapes, fast.shapes, strict=True):
+        xa, wa = a.points
+        xb, wb = b.points
+        assert len(xa) == 3 * beam.n_segments * 2
+        assert xa == pytest.approx(xb)
+        sign = np.sign(wa @ wb)
+        assert sign * wb == pytest.approx(wa, rel=1e-7, abs=1e-9)
+        assert a.modal_mass == pytest.approx(1.0)
+    # mass orthogonality of the particle displacements
+    chain = model(beam, 2)
+    m = chain.mass[chain.mass > 0]
+    w = np.array([s.points[1] for s in result.shapes])
+    assert (w * m) @ w.T == pytest.approx(np.eye(3), abs=1e-9)
+
+
+def test_bending_moment_of_the_chain_matches_statics(beam):
+    """Root moment of a cantilever mode = sum of inertial forces times their lever arms."""
+    result = modal_analysis(beam, "rmb", 2, divisions=4, formulation="fast")
+    chain = model(beam, 4)
+    for shape in result.shapes:
+        w = shape.deflection(chain.x)
+        force = shape.omega**2 * chain.mass * w
+        assert shape.bending_moment(0.0) == pytest.approx(np.sum(force * chain.x), rel=1e-9)
+        assert shape.shear_force(0.0) == pytest.approx(-np.sum(force), rel=1e-9)
+        assert shape.bending_moment(beam.length) == 0.0
+
+
+def test_bad_options(beam):
+    with pytest.raises(BeamError, match="divisions must be an integer >= 1, got 0"):
+        modal_analysis(beam, "rmb", 3, divisions=0)
+    with pytest.raises(BeamError, match="formulation must be one of"):
+        modal_analysis(beam, "rmb", 3, formulation="dense")
+    with pytest.raises(BeamError, match="unknown option 'p' for method 'rmb'"):
+        modal_analysis(beam, "rmb", 3, p=3)
+    with pytest.raises(BeamError, match="left end is not clamped"):
+        modal_analysis(beam.with_supports("pinned", "pinned"), "rmb", 3, formulation="paper")
+    with pytest.raises(BeamError, match="this RMB model has 12 modes"):
+        modal_analysis(beam, "rmb", 13, divisions=1, formulation="paper")
