@@ -77,6 +77,10 @@ class ModeShape:
         """x [m] where the raw shape is sampled to find its largest deflection."""
         raise NotImplementedError
 
+    def _samples(self) -> np.ndarray:
+        """Raw deflections among which the largest is sought (default: at `_sample_points`)."""
+        return self._deflection(self._sample_points())
+
     # -- public API ----------------------------------------------------------------
     def deflection(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """Deflection w at ``x`` [m]."""
@@ -110,7 +114,7 @@ class ModeShape:
             raw = self._modal_mass()
             return replace(self, scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
         if normalization == "max":
-            values = self._deflection(self._sample_points())
+            values = self._samples()
             size = np.abs(values)
             # the largest excursion made positive; of (near) ties, the one farthest right
             k = int(np.flatnonzero(size >= (1 - 1e-9) * size.max())[-1])

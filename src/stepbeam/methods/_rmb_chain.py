@@ -106,13 +106,20 @@ class Chain:
         return fixed == {"w", "theta"}
 
     # ------------------------------------------------------------------ sweeps
-    def joint_forces(self, force: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    @cached_property
+    def _weights(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """1/c_t, 1/c_r and the joint spacing half[j] + half[j+1], computed once."""
+        return 1.0 / self.c_t, 1.0 / self.c_r, self.half[:-1] + self.half[1:]
+
+    def joint_forces(
+        self, force: np.ndarray, moment: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Shear and moment in every joint of the cantilever under node loads.
 
         Parameters
         ----------
-        force, moment : ndarray, shape (n + 1, ...)
-            Transverse force [N] and moment [N*m] on each node (trailing axes are batches).
+        force, moment : ndarray, shape (n + 1,) or (n + 1, batch)
+            Transverse force [N] and moment [N*m] (or None) on each node.
 
         Returns
         -------
@@ -120,13 +127,21 @@ class Chain:
             ``shear[j]`` = sum of the forces on nodes beyond joint j [N] and
             ``bending[j]`` = their moment about joint j, plus the moments [N*m].
         """
-        f, c = force[1:], moment[1:]
-        shear = np.cumsum(f[::-1], axis=0)[::-1]
-        half = self.half.reshape((-1,) + (1,) * (f.ndim - 1))
-        step = f * half + c
+        if force.ndim > 1:
+            pairs = [
+                self.joint_forces(force[:, k], None if moment is None else moment[:, k])
+                for k in range(force.shape[1])
+            ]
+            return np.stack([p[0] for p in pairs], 1), np.stack([p[1] for p in pairs], 1)
+        f = force[1:]
+        spacing = self._weights[2]
+        shear = np.cumsum(f[::-1])[::-1]
+        step = f * self.half
+        if moment is not None:
+            step += moment[1:]
         # moment carried from joint j+1 to joint j by the shear beyond it
-        step[:-1] += shear[1:] * (half[:-1] + half[1:])
-        bending = np.cumsum(step[::-1], axis=0)[::-1]
+        step[:-1] += shear[1:] * spacing
+        bending = np.cumsum(step[::-1])[::-1]
         return shear, bending
 
     def node_motion(self, q_t: np.ndarray, q_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -134,26 +149,39 @@ class Chain:
 
         Parameters
         ----------
-        q_t, q_r : ndarray, shape (n, ...)
+        q_t, q_r : ndarray, shape (n,) or (n, batch)
             Prismatic [m] and revolute [rad] joint coordinates.
 
         Returns
         -------
-        w, theta : ndarray, shape (n + 1, ...)
+        w, theta : ndarray, shape (n + 1,) or (n + 1, batch)
             Node deflections [m] and slopes [rad].
         """
-        zero = np.zeros((1,) + q_r.shape[1:])
-        theta = np.concatenate([zero, np.cumsum(q_r, axis=0)])
-        half = self.half.reshape((-1,) + (1,) * (q_r.ndim - 1))
-        w = np.concatenate([zero, np.cumsum((theta[:-1] + theta[1:]) * half + q_t, axis=0)])
+        if q_t.ndim > 1:
+            pairs = [self.node_motion(q_t[:, k], q_r[:, k]) for k in range(q_t.shape[1])]
+            return np.stack([p[0] for p in pairs], 1), np.stack([p[1] for p in pairs], 1)
+        theta = np.empty(len(q_r) + 1)
+        theta[0] = 0.0
+        np.cumsum(q_r, out=theta[1:])
+        step = theta[:-1] + theta[1:]
+        step *= self.half
+        step += q_t
+        w = np.empty_like(theta)
+        w[0] = 0.0
+        np.cumsum(step, out=w[1:])
         return w, theta
 
-    def cantilever(self, force: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Static response of the chain clamped at node 0: (w, theta, q_t, q_r)."""
+    def cantilever(self, force: np.ndarray, moment: np.ndarray | None) -> tuple[np.ndarray, ...]:
+        """Static response of the chain clamped at node 0: (w, theta, q_t, q_r).
+
+        ``force`` and ``moment`` have shape (n + 1,) or (n + 1, batch); ``moment`` may be
+        None (no moments). Batches are swept one column at a time (faster than 2-D sums).
+        """
         shear, bending = self.joint_forces(force, moment)
+        inv_t, inv_r, _ = self._weights
         shape = (-1,) + (1,) * (force.ndim - 1)
-        q_t = shear / self.c_t.reshape(shape)
-        q_r = bending / self.c_r.reshape(shape)
+        q_t = shear * inv_t.reshape(shape)
+        q_r = bending * inv_r.reshape(shape)
         w, theta = self.node_motion(q_t, q_r)
         return w, theta, q_t, q_r
 
@@ -294,6 +322,12 @@ class RmbModeShape(ModeShape):
 
     def _sample_points(self) -> np.ndarray:
         return np.concatenate([self.chain.x, self.chain.joints])
+
+    def _samples(self) -> np.ndarray:
+        # the deflection is linear on each body: its extremes are at the body ends (joints)
+        w, theta = self._motion
+        half = self.chain.half
+        return np.concatenate([w, w[:-1] + theta[:-1] * half, w[1:] - theta[1:] * half])
 
     @property
     def points(self) -> tuple[np.ndarray, np.ndarray]:

@@ -40,8 +40,8 @@ class FastSolution:
     """Eigenpairs of the chain: omega^2 [rad^2/s^2] and the joint coordinates of each mode."""
 
     omega2: np.ndarray
-    q_t: np.ndarray  # (n_joints, n_modes)
-    q_r: np.ndarray
+    q_t: list[np.ndarray]  # per mode, shape (n_joints,)
+    q_r: list[np.ndarray]
     w0: np.ndarray  # (n_modes,)
     theta0: np.ndarray
     iterations: int
@@ -95,23 +95,28 @@ class _Supported:
     def _field_at(self, fields: tuple[np.ndarray, ...], col: int | slice) -> np.ndarray:
         """Value of every real attachment's functional in ``fields`` = (w, theta, ...)."""
         w, theta = fields[0], fields[1]
+        if w.ndim == 1:
+            return np.array([(w if a.kind == "w" else theta)[a.node] for a in self.real])
         out = np.zeros((len(self.real),) + w[0, col].shape)
         for i, a in enumerate(self.real):
             out[i] = (w if a.kind == "w" else theta)[a.node, col]
         return out
 
-    def solve(self, force: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Response (w, theta, q_t, q_r, w0, theta0) to node loads, shape (n + 1, batch)."""
+    def solve(self, force: np.ndarray, moment: np.ndarray | None) -> tuple[np.ndarray, ...]:
+        """Response (w, theta, q_t, q_r, w0, theta0) to node loads.
+
+        ``force`` and ``moment`` (or None) have shape (n + 1,) or (n + 1, batch).
+        """
         chain = self.chain
         w, theta, q_t, q_r = chain.cantilever(force, moment)
         n_att = self.e_matrix.shape[1]
-        rhs = np.zeros((2 + n_att, force.shape[1]))
+        rhs = np.zeros((2 + n_att,) + force.shape[1:])
         rhs[0] = force.sum(axis=0)
-        rhs[1] = chain.x @ force + moment.sum(axis=0)
+        rhs[1] = chain.x @ force + (0.0 if moment is None else moment.sum(axis=0))
         rhs[2 : 2 + len(self.real)] = -self._field_at((w, theta), slice(None))
-        sol = (
-            scipy.linalg.lu_solve(self.lu, rhs * self.row_scale[:, None]) * self.col_scale[:, None]
-        )
+        shape = (-1,) + (1,) * (rhs.ndim - 1)
+        sol = scipy.linalg.lu_solve(self.lu, rhs * self.row_scale.reshape(shape))
+        sol *= self.col_scale.reshape(shape)
         w0, theta0 = sol[0], sol[1]
         reactions = sol[2 + np.array(self.loaded, dtype=int)]
         if self.loaded:
@@ -120,7 +125,10 @@ class _Supported:
             theta = theta - pth @ reactions
             q_t = q_t - pqt @ reactions
             q_r = q_r - pqr @ reactions
-        w = w + w0 + np.outer(chain.x, theta0)
+        if w.ndim == 1:
+            w += w0 + chain.x * theta0
+        else:
+            w = w + w0 + np.outer(chain.x, theta0)
         theta = theta + theta0
         return w, theta, q_t, q_r, w0, theta0
 
@@ -179,22 +187,33 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
             "or more divisions"
         )
 
-    def loads(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    # the particles are usually nodes 1..n: then slices replace fancy indexing
+    w_index: slice | np.ndarray = i_w
+    if n_w and i_w[-1] - i_w[0] == n_w - 1:
+        w_index = slice(int(i_w[0]), int(i_w[-1]) + 1)
+    s_ww = s_w
+
+    def loads(u: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         if psi.shape[1]:
             u = u - psi @ (psi.T @ u)
-        force = np.zeros((n_nodes, u.shape[1]))
+        scale_w = s_ww if u.ndim == 1 else s_ww[:, None]
+        force = np.zeros((n_nodes,) + u.shape[1:])
+        force[w_index] = scale_w * u[:n_w]
+        if not len(i_t):
+            return force, None
         moment = np.zeros_like(force)
-        force[i_w] = s_w[:, None] * u[:n_w]
-        moment[i_t] = s_t[:, None] * u[n_w:]
+        moment[i_t] = (s_t if u.ndim == 1 else s_t[:, None]) * u[n_w:]
         return force, moment
 
     def response(u: np.ndarray) -> tuple[np.ndarray, ...]:
         return supported.solve(*loads(u))
 
     def operator(u: np.ndarray) -> np.ndarray:
-        u = u.reshape(n_dof, -1)
         w, theta = response(u)[:2]
-        out = np.vstack([s_w[:, None] * w[i_w], s_t[:, None] * theta[i_t]])
+        if u.ndim == 1:
+            out = np.concatenate([s_ww * w[w_index], s_t * theta[i_t]])
+        else:
+            out = np.vstack([s_ww[:, None] * w[w_index], s_t[:, None] * theta[i_t]])
         if psi.shape[1]:
             out = out - psi @ (psi.T @ out)
         return out
@@ -211,8 +230,10 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
     else:
 
         def matvec(v: np.ndarray) -> np.ndarray:
-            count[0] += 1 if v.ndim == 1 else v.shape[1]
-            return operator(v).reshape(v.shape)
+            count[0] += 1 if v.ndim == 1 or v.shape[1] == 1 else v.shape[1]
+            return operator(v.reshape(-1) if v.ndim == 2 and v.shape[1] == 1 else v).reshape(
+                v.shape
+            )
 
         op = LinearOperator((n_dof, n_dof), matvec=matvec, matmat=matvec, dtype=float)
         ncv = min(n_dof, max(2 * n_elastic + 1, 20))
@@ -225,25 +246,26 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
         solver = f"Lanczos (ARPACK eigsh, ncv={ncv}) on the compliance operator"
     if np.any(mu <= 0):
         raise SolverError("rmb: non-positive compliance eigenvalue; the model is unstable")
-    w, theta, q_t, q_r, w0, theta0 = response(vec)
-    # rigid part of each shape removed as in the operator (inertia relief)
     if psi.shape[1]:
-        out = np.vstack([s_w[:, None] * w[i_w], s_t[:, None] * theta[i_t]])
-        coef = psi.T @ out  # components along the orthonormal rigid modes
-        # back to (a, b) of each orthonormal rigid mode
-        basis = np.linalg.lstsq(
-            np.vstack(
-                [
-                    s_w[:, None] * np.column_stack([np.ones(n_w), chain.x[i_w]]),
-                    s_t[:, None] * np.column_stack([np.zeros(len(i_t)), np.ones(len(i_t))]),
-                ]
-            ),
-            psi,
-            rcond=None,
-        )[0]  # (2, n_rigid): psi = [1 x] (a, b)
-        ab = basis @ coef
-        w0 = w0 - ab[0]
-        theta0 = theta0 - ab[1]
+        # (a, b) of each orthonormal rigid mode: psi = M^(1/2) [1 x; 0 1] (a, b)
+        rows = np.vstack(
+            [
+                s_w[:, None] * np.column_stack([np.ones(n_w), chain.x[i_w]]),
+                s_t[:, None] * np.column_stack([np.zeros(len(i_t)), np.ones(len(i_t))]),
+            ]
+        )
+        rigid_ab = np.linalg.lstsq(rows, psi, rcond=None)[0]
+    q_t, q_r, w0, theta0 = [], [], [], []
+    for k in range(vec.shape[1]):  # one mode at a time: 1-D sweeps are the fast ones
+        w, theta, qt_k, qr_k, w0_k, theta0_k = response(np.ascontiguousarray(vec[:, k]))
+        if psi.shape[1]:  # remove the rigid part, as the operator does (inertia relief)
+            out = np.concatenate([s_ww * w[w_index], s_t * theta[i_t]])
+            ab = rigid_ab @ (psi.T @ out)
+            w0_k, theta0_k = w0_k - ab[0], theta0_k - ab[1]
+        q_t.append(qt_k)
+        q_r.append(qr_k)
+        w0.append(float(w0_k))
+        theta0.append(float(theta0_k))
     eps = np.finfo(float).eps
     rounding = 50 * eps * (mu[0] / mu)
     return FastSolution(

@@ -46,7 +46,7 @@ __all__ = ["PaperSolution", "paper_applicable", "solve_paper"]
 @dataclass(frozen=True)
 class PaperSolution:
     omega2: np.ndarray
-    q_t: np.ndarray  # (n_joints, n_modes)
+    q_t: np.ndarray  # (n_modes, n_joints)
     q_r: np.ndarray
     mass_rank: int
     n_particles: int
@@ -177,8 +177,8 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
     q[even] = -q2t
     return PaperSolution(
         omega2=omega2,
-        q_t=q[odd],
-        q_r=q[even],
+        q_t=np.ascontiguousarray(q[odd].T),
+        q_r=np.ascontiguousarray(q[even].T),
         mass_rank=rank,
         n_particles=n_p,
         m11_condition=cond,

@@ -113,7 +113,7 @@ def solve(
     iterations: int | None = None
     if n_elastic == 0:
         omega2 = np.zeros(0)
-        q_t = q_r = np.zeros((chain.n_joints, 0))
+        q_t = q_r = np.zeros((0, chain.n_joints))
         w0 = theta0 = np.zeros(0)
     elif formulation == "paper":
         sol = solve_paper(chain, n_elastic)
@@ -143,8 +143,8 @@ def solve(
             number=n_rigid + k + 1,
             omega=float(math.sqrt(omega2[k])),
             chain=chain,
-            q_t=np.ascontiguousarray(q_t[:, k]),
-            q_r=np.ascontiguousarray(q_r[:, k]),
+            q_t=q_t[k],
+            q_r=q_r[k],
             w0=float(w0[k]),
             theta0=float(theta0[k]),
         ).normalized(normalization)
