@@ -24,6 +24,7 @@ E. J. Routh, Treatise on the Dynamics of a System of Rigid Bodies, 1905.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -111,6 +112,8 @@ def solve(
     }
     warnings: list[str] = []
     iterations: int | None = None
+    q_t: Sequence[np.ndarray]
+    q_r: Sequence[np.ndarray]
     if n_elastic == 0:
         omega2 = np.zeros(0)
         q_t = q_r = np.zeros((0, chain.n_joints))
