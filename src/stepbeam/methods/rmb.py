@@ -116,11 +116,11 @@ def solve(
     q_r: Sequence[np.ndarray]
     if n_elastic == 0:
         omega2 = np.zeros(0)
-        q_t = q_r = np.zeros((0, chain.n_joints))
+        q_t = q_r = []
         w0 = theta0 = np.zeros(0)
     elif formulation == "paper":
         sol = solve_paper(chain, n_elastic)
-        omega2, q_t, q_r = sol.omega2, sol.q_t, sol.q_r
+        omega2, q_t, q_r = sol.omega2, list(sol.q_t), list(sol.q_r)
         w0 = theta0 = np.zeros(len(omega2))
         details.update(
             mass_rank=sol.mass_rank,
