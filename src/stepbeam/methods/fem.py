@@ -1,13 +1,271 @@
-"""Placeholder while the fem method is being written."""
+"""Finite elements: cubic Hermite Euler-Bernoulli elements, ``method="fem"``.
+
+Each segment is cut into ``elements`` equal elements (a segment that carries a
+point mass or a spring is cut there first, so every attachment sits on a node
+and no element crosses a step). Element matrices, in (w1, theta1, w2, theta2)::
+
+    K_e = E I / h^3 [[ 12,   6h,  -12,   6h ],     M_e = rho A h / 420 [[156,  22h,  54, -13h],
+                     [ 6h,  4h^2, -6h,  2h^2],                          [22h, 4h^2, 13h, -3h^2],
+                     [-12,  -6h,   12,  -6h ],                          [54,  13h, 156, -22h],
+                     [ 6h,  2h^2, -6h,  4h^2]]                          [-13h, -3h^2, -22h, 4h^2]]
+
+(consistent mass) or rho A h / 2 on each deflection and nothing on the slopes
+(lumped mass). K and M are assembled sparse; a support or spring adds k_t and
+k_r to the diagonal, or removes the unknown when it is rigid; a point mass adds
+its mass and rotary inertia to its node.
+
+The eigenproblem K x = omega^2 M x is solved in shift-invert form about 0,
+G M x = x / omega^2, with G = K^-1 applied by a static sweep (exact for Hermite
+elements and free of the N^4 growth of cond(K) that a factorization of K
+suffers); rigid-body modes are deflated. See ``docs/fem.md``.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+import math
 
-from ..errors import SolverError
+import numpy as np
+
+from ..errors import BeamError
 from ..model import Beam
-from ..results import ModalResult
+from ..results import ModalResult, ModeShape, Normalization, SolverInfo
+from ._common import check_choice, check_count, rigid_modes
+from ._fem_eigen import Eigensolver, mass_factor, solve_eigen
+from ._fem_flex import flexibility
+from ._fem_mesh import (
+    ELEMENT_MASS_CONSISTENT,
+    MassKind,
+    Mesh,
+    Model,
+    assemble,
+    build_mesh,
+)
+from ._fem_shape import FEMModeShape
+
+__all__ = ["FEMModeShape", "solve"]
+
+EPS = float(np.finfo(float).eps)
+#: Largest eigenvalue of (K, M) times rho A h^4 / (E I): the element bound for the
+#: consistent mass (8400), the alternating mode of a uniform mesh for the lumped mass (48).
+_ELEMENT_MAX = {"consistent": 8400.0, "lumped": 48.0}
+#: Measured rounding: the relative error of omega_i^2 stays below
+#: eps * (ROUNDING * elements * sqrt(r) + r), r = omega_i^2 / omega_1^2 (docs/fem.md).
+ROUNDING = 1.0
 
 
-def solve(beam: Beam, n_modes: int, **options: Any) -> ModalResult:
-    raise SolverError("method 'fem' is not written yet")
+def solve(
+    beam: Beam,
+    n_modes: int,
+    *,
+    normalization: Normalization = "max",
+    elements: int = 10,
+    mass: MassKind = "consistent",
+    eigensolver: Eigensolver = "auto",
+) -> ModalResult:
+    """Natural frequencies and mode shapes by cubic Hermite finite elements.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam; any supports, point masses and springs.
+    n_modes : int
+        Number of modes, rigid-body modes (omega = 0) first.
+    normalization : {"max", "mass"}
+        Scaling of the shapes: unit largest deflection, or unit modal mass.
+    elements : int
+        Elements per segment (default 10); a segment cut by attachments shares
+        them among its pieces in proportion to their length.
+    mass : {"consistent", "lumped"}
+        Consistent mass (eigenvalue error ~ h^4, from above) or lumped mass
+        (rho A h / 2 on the deflections, no rotary inertia; error ~ h^2, from below).
+    eigensolver : {"auto", "dense", "sparse"}
+        Dense ``eigh`` or Lanczos ``eigsh``; ``"auto"`` takes dense up to
+        ``DENSE_LIMIT`` mass-carrying unknowns (the measured crossover).
+
+    Returns
+    -------
+    ModalResult
+        ``info.degrees_of_freedom`` is the number of free nodal unknowns;
+        ``info.details`` holds the mesh size, the eigensolver, the condition
+        estimate of the pencil (K, M) and per-mode estimates of the
+        discretization and rounding errors of omega^2.
+
+    Raises
+    ------
+    BeamError
+        For an invalid option, or more modes than the mesh has.
+    SolverError
+        If the eigensolver fails.
+
+    Notes
+    -----
+    A warning (``info.warnings``, issued as `AccuracyWarning`) says when the
+    estimated rounding error of a mode exceeds its estimated discretization
+    error: more elements then cost time and no longer gain accuracy.
+
+    Examples
+    --------
+    >>> from stepbeam import modal_analysis, paper_beam
+    >>> result = modal_analysis(paper_beam(), "fem", n_modes=3, elements=10)
+    >>> [round(v, 5) for v in result.lam]
+    [2.5101, 4.44542, 5.81961]
+    """
+    elements = check_count("elements", elements)
+    mass = check_choice("mass", mass, ("consistent", "lumped"))  # type: ignore[assignment]
+    eigensolver = check_choice(  # type: ignore[assignment]
+        "eigensolver", eigensolver, ("auto", "dense", "sparse")
+    )
+    normalization = check_choice("normalization", normalization, ("max", "mass"))  # type: ignore[assignment]
+
+    mesh = build_mesh(beam, elements)
+    model = assemble(beam, mesh, mass)
+    flex = flexibility(beam, model)
+    rigid = rigid_modes(beam, normalization)
+    n_rigid = len(rigid)
+    if n_rigid != flex.rigid.shape[1]:  # pragma: no cover - both come from the beam
+        raise AssertionError("rigid-body mode count differs")
+    n_massive = mass_factor(model).shape[1]
+    available = n_massive - n_rigid
+    wanted = max(n_modes - n_rigid, 0)
+    if wanted > available:
+        raise BeamError(
+            f"n_modes must be <= {available + n_rigid} for elements={elements} with {mass} mass "
+            f"(the mesh has {available} elastic modes), got {n_modes}; raise elements"
+        )
+
+    shapes: list[ModeShape] = list(rigid[:n_modes])
+    omega = [0.0] * len(shapes)
+    details: dict[str, object] = {
+        "elements": mesh.n_elements,
+        "elements_per_segment": elements,
+        "mass": mass,
+        "rigid_body_modes": n_rigid,
+    }
+    warnings: list[str] = []
+    applications = None
+    if flex.smallest_singular_value < 1e-10:
+        warnings.append(
+            "fem: the supports and springs nearly allow a rigid-body motion (support system "
+            f"singular value {flex.smallest_singular_value:.1e}); the lowest modes may lose digits"
+        )
+    if wanted:
+        eig = solve_eigen(flex, wanted, eigensolver)
+        applications = eig.applications
+        disc = _discretization_error(model, eig.vectors, eig.omega2)
+        condition = _pencil_max(model) / float(eig.omega2[0])
+        ratio = eig.omega2 / eig.omega2[0]
+        rounding = EPS * (ROUNDING * mesh.n_elements * np.sqrt(ratio) + ratio)
+        details.update(
+            eigensolver=eig.solver,
+            operator_applications=applications,
+            condition_estimate=condition,
+            discretization_error=disc,
+            rounding_error=rounding,
+        )
+        worse = np.flatnonzero(rounding > disc)
+        if len(worse):
+            i = int(worse[0])
+            best = _balance(elements, float(disc[i]), float(rounding[i]), mass)
+            warnings.append(
+                f"fem: with elements={elements} the estimated rounding error of mode "
+                f"{n_rigid + i + 1} (omega^2 to ~{rounding[i]:.0e}) exceeds its discretization "
+                f"error (~{disc[i]:.0e}); about elements={best} is as accurate and faster"
+            )
+        w_nodes, theta_nodes = model.full_vector(eig.vectors)
+        for k in range(wanted):
+            omega.append(math.sqrt(float(eig.omega2[k])))
+            shape = FEMModeShape(
+                number=n_rigid + k + 1,
+                omega=omega[-1],
+                nodes=_frozen(mesh.nodes),
+                nodal_deflection=_frozen(w_nodes[:, k]),
+                nodal_slope=_frozen(theta_nodes[:, k]),
+                bending_stiffness=_frozen(mesh.stiffness),
+                raw_modal_mass=1.0,
+            )
+            shapes.append(shape.normalized(normalization))
+    else:
+        details.update(eigensolver="none (rigid-body modes only)")
+    info = SolverInfo(
+        method="fem",
+        options={
+            "normalization": normalization,
+            "elements": elements,
+            "mass": mass,
+            "eigensolver": eigensolver,
+        },
+        degrees_of_freedom=model.size,
+        iterations=applications,
+        warnings=tuple(warnings),
+        details=details,
+    )
+    return ModalResult(
+        beam=beam,
+        method="fem",
+        omega=np.array(omega),
+        rigid=np.array([s.rigid for s in shapes]),
+        shapes=tuple(shapes),
+        info=info,
+    )
+
+
+def _frozen(values: np.ndarray) -> np.ndarray:
+    array = np.array(values, dtype=float)
+    array.flags.writeable = False
+    return array
+
+
+def _element_vectors(model: Model, vectors: np.ndarray) -> np.ndarray:
+    """Element end values (w1, h theta1, w2, h theta2), shape (n_elements, 4, k)."""
+    mesh = model.mesh
+    w, theta = model.full_vector(vectors)
+    h = mesh.length[:, None]
+    return np.stack([w[:-1], h * theta[:-1], w[1:], h * theta[1:]], axis=1)
+
+
+def _discretization_error(model: Model, vectors: np.ndarray, omega2: np.ndarray) -> np.ndarray:
+    """Estimated relative error of omega^2 per mode (magnitude).
+
+    Consistent mass: (beta h)^4 / 720 per element (the error of a uniform
+    Hermite mesh, beta^4 = rho A omega^2 / (E I)), weighted by the element's
+    share of the strain energy. Lumped mass: add the first-order effect of the
+    lumping itself, x^T (M_consistent - M_lumped) x / x^T M x, which carries the
+    h^2 error (it vanishes to that order where w w' = 0 at the ends, as for a
+    pinned-pinned beam, and the error is then h^4).
+    """
+    mesh = model.mesh
+    u = _element_vectors(model, vectors)
+    h = mesh.length[:, None]
+    # Strain energy from the end curvatures (differences first: no N^4 cancellation).
+    dw = u[:, 2] - u[:, 0]
+    k0 = (6.0 * dw - 4.0 * u[:, 1] - 2.0 * u[:, 3]) / h**2
+    k1 = (-6.0 * dw + 2.0 * u[:, 1] + 4.0 * u[:, 3]) / h**2
+    strain = mesh.stiffness[:, None] * h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0
+    beta_h4 = (mesh.mass_per_length[:, None] / mesh.stiffness[:, None]) * omega2[None, :] * h**4
+    total = np.sum(strain, axis=0)
+    estimate = np.sum(strain * beta_h4, axis=0) / np.where(total > 0, total, 1.0) / 720.0
+    if model.mass_kind == "lumped":
+        lumped = np.zeros((4, 4))
+        lumped[0, 0] = lumped[2, 2] = 0.5
+        diff = ELEMENT_MASS_CONSISTENT / 420.0 - lumped
+        weight = (mesh.mass_per_length[:, None] * h)[:, None, :]
+        change = np.einsum("eik,ij,ejk->k", u, diff, u * weight)
+        modal = np.einsum("ik,ik->k", vectors, model.mass @ vectors)
+        estimate = estimate + np.abs(change) / modal
+    return np.asarray(estimate)
+
+
+def _pencil_max(model: Model) -> float:
+    """Upper estimate of the largest eigenvalue of (K, M) [1/s^2] (element bound)."""
+    mesh: Mesh = model.mesh
+    element = mesh.stiffness / (mesh.mass_per_length * mesh.length**4)
+    element = _ELEMENT_MAX[model.mass_kind] * element
+    return float(max(np.max(element), model.spring_ratio))
+
+
+def _balance(elements: int, disc: float, rounding: float, mass: str) -> int:
+    """Elements per segment where the two error estimates meet (disc ~ N^-p, rounding ~ N)."""
+    order = 4 if mass == "consistent" else 2
+    if disc <= 0:
+        return 1
+    return max(1, int(round(elements * (disc / rounding) ** (1.0 / (order + 1)))))

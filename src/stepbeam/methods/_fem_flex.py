@@ -1,0 +1,243 @@
+"""The flexibility operator G = K^-1 of the finite-element model, by a static sweep.
+
+Cubic Hermite elements reproduce the exact static deflection of a beam under
+nodal forces and moments (the exact solution is cubic between the nodes), so
+K^-1 f is the deflection of the continuous beam under the nodal loads f. That
+deflection is computed here by integrating the equilibrium equations from the
+left end with cumulative sums,
+
+    V' = 0 and [V] = F at a node,    M' = V and [M] = -C at a node,
+    theta' = M / (E I),              w' = theta,
+
+with the left end's deflection and slope and the reaction of every spring or
+rigid support as unknowns, fixed by the support conditions (w + R / k = 0 at a
+spring, w = 0 at a rigid support, M = V = 0 beyond the right end): a dense
+system of 2 + (number of ground springs) unknowns.
+
+Why not factorize K? The condition number of K grows as N^4 and the eigenvalues
+that a factorization delivers lose about eps * cond(K) relative accuracy (a 1e-2
+error in the first eigenvalue of the paper's beam at 3000 elements per segment).
+The sweep's rounding grows only with the number of additions, so it keeps
+~1e-13 at a million elements per segment (see docs/fem.md).
+
+Rigid-body modes (beam.rigid_body_modes()) make the support system singular;
+the operator is then the flexibility on the M-orthogonal complement of the
+rigid motions (loads made self-equilibrated, results made M-orthogonal to the
+rigid modes), which leaves every elastic eigenpair unchanged.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import SolverError
+from ..model import Beam
+from ._fem_mesh import Mesh, Model
+
+__all__ = ["Flexibility", "flexibility", "rigid_vectors"]
+
+
+def _sweep(
+    mesh: Mesh, force: np.ndarray, moment: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Deflection of the beam from w(0) = w'(0) = 0 under nodal loads.
+
+    Parameters
+    ----------
+    force, moment : ndarray, shape (n_nodes, m)
+        Nodal forces [N] (along w) and moments [N*m] (conjugate to the slope).
+
+    Returns
+    -------
+    w, theta : ndarray, shape (n_nodes, m)
+        Deflection [m] and slope [rad] at the nodes.
+    m_end, v_end : ndarray, shape (m,)
+        Bending moment [N*m] and shear force [N] beyond the right end.
+    """
+    h = mesh.length[:, None]
+    ei = mesh.stiffness[:, None]
+    shear = np.cumsum(force, axis=0)  # V just right of each node
+    bending = -np.cumsum(moment, axis=0)
+    bending[1:] += np.cumsum(shear[:-1] * h, axis=0)  # M just right of each node
+    m_e, v_e = bending[:-1], shear[:-1]
+    theta = np.zeros_like(force)
+    theta[1:] = np.cumsum((m_e * h + v_e * (h * h / 2.0)) / ei, axis=0)
+    w = np.zeros_like(force)
+    w[1:] = np.cumsum(theta[:-1] * h + (m_e * (h * h / 2.0) + v_e * (h**3 / 6.0)) / ei, axis=0)
+    return w, theta, bending[-1], shear[-1]
+
+
+def rigid_vectors(beam: Beam, model: Model) -> np.ndarray:
+    """The rigid-body modes on the free unknowns, M-orthonormal, shape (n_free, n_rigid)."""
+    basis = beam.rigid_body_modes()
+    x = model.mesh.nodes
+    vectors = []
+    for a, b in basis:
+        full = np.empty(2 * len(x))
+        full[0::2] = a + b * x
+        full[1::2] = b * model.mesh.slope_scale
+        vectors.append(full[model.free])
+    if not vectors:
+        return np.zeros((model.size, 0))
+    r = np.array(vectors).T
+    for k in range(r.shape[1]):  # Gram-Schmidt in the M inner product
+        for j in range(k):
+            r[:, k] -= (r[:, j] @ (model.mass @ r[:, k])) * r[:, j]
+        r[:, k] /= math.sqrt(float(r[:, k] @ (model.mass @ r[:, k])))
+    return r
+
+
+@dataclass(frozen=True, eq=False)
+class Flexibility:
+    """G = K^-1 (or its restriction to the elastic motions), applied by sweeps.
+
+    Attributes
+    ----------
+    model : Model
+        The finite-element model.
+    rigid : ndarray, shape (n_free, n_rigid)
+        M-orthonormal rigid-body modes, deflated from the operator.
+    smallest_singular_value : float
+        Of the equilibrated support system, relative to its largest (after the
+        rigid-body modes are set aside); near eps the supports almost allow
+        another rigid motion.
+    """
+
+    model: Model
+    rigid: np.ndarray
+    smallest_singular_value: float
+    _nodes: np.ndarray
+    _dofs: np.ndarray
+    _fields_w: np.ndarray
+    _fields_t: np.ndarray
+    _solve: np.ndarray
+    _mass_rigid: np.ndarray
+
+    def _conditions(
+        self, w: np.ndarray, theta: np.ndarray, m_end: np.ndarray, v_end: np.ndarray
+    ) -> np.ndarray:
+        at = np.where(self._dofs[:, None] == 0, w[self._nodes], theta[self._nodes])
+        return np.vstack([at, m_end[None, :], v_end[None, :]])
+
+    def apply(self, load: np.ndarray) -> np.ndarray:
+        """Displacements (w, phi) of the free unknowns under loads ``load``.
+
+        Parameters
+        ----------
+        load : ndarray, shape (n_free,) or (n_free, m)
+            Generalized forces conjugate to the free unknowns (w, phi).
+        """
+        model = self.model
+        mesh = model.mesh
+        single = load.ndim == 1
+        f = load[:, None] if single else load
+        if self.rigid.shape[1]:
+            f = f - self._mass_rigid @ (self.rigid.T @ f)  # self-equilibrated part
+        full = np.zeros((2 * len(mesh.nodes), f.shape[1]))
+        full[model.free] = f
+        scale = mesh.slope_scale[:, None]
+        w, theta, m_end, v_end = _sweep(mesh, full[0::2], full[1::2] * scale)
+        unknowns = -self._solve @ self._conditions(w, theta, m_end, v_end)
+        w += self._fields_w @ unknowns
+        theta += self._fields_t @ unknowns
+        full[0::2] = w
+        full[1::2] = theta * scale
+        y = full[model.free]
+        if self.rigid.shape[1]:
+            y = y - self.rigid @ (self._mass_rigid.T @ y)
+        return y[:, 0] if single else y
+
+
+def flexibility(beam: Beam, model: Model) -> Flexibility:
+    """Build the sweep operator for ``model`` (one sweep per ground spring).
+
+    Raises
+    ------
+    SolverError
+        If the supports leave a different number of rigid-body modes than
+        ``beam.rigid_body_modes()`` finds.
+    """
+    mesh = model.mesh
+    n_nodes = len(mesh.nodes)
+    # Ground springs, summed per node and unknown: (node, 0 = w | 1 = theta, k).
+    springs: dict[tuple[int, int], float] = {}
+    for x, k_t, k_r in beam.ground_springs():
+        node = mesh.node_at(x)
+        for dof, k in ((0, k_t), (1, k_r)):
+            if k > 0:
+                springs[(node, dof)] = springs.get((node, dof), 0.0) + k
+    keys = sorted(springs)
+    nodes = np.array([n for n, _ in keys], dtype=int)
+    dofs = np.array([d for _, d in keys], dtype=int)
+    compliance = np.array([0.0 if math.isinf(springs[k]) else 1.0 / springs[k] for k in keys])
+    n_s = len(keys)
+
+    # Unknowns: w(0), theta(0), then one reaction per spring. Their fields:
+    fields_w = np.zeros((n_nodes, 2 + n_s))
+    fields_t = np.zeros((n_nodes, 2 + n_s))
+    fields_w[:, 0] = 1.0
+    fields_w[:, 1] = mesh.nodes
+    fields_t[:, 1] = 1.0
+    force = np.zeros((n_nodes, n_s))
+    moment = np.zeros((n_nodes, n_s))
+    force[nodes[dofs == 0], np.flatnonzero(dofs == 0)] = 1.0
+    moment[nodes[dofs == 1], np.flatnonzero(dofs == 1)] = 1.0
+    w, theta, m_end, v_end = _sweep(mesh, force, moment)
+    fields_w[:, 2:] = w
+    fields_t[:, 2:] = theta
+    ends = np.zeros((2, 2 + n_s))
+    ends[0, 2:], ends[1, 2:] = m_end, v_end
+    at = np.where(dofs[:, None] == 0, fields_w[nodes], fields_t[nodes])
+    system = np.vstack([at, ends])
+    system[np.arange(n_s), 2 + np.arange(n_s)] += compliance
+
+    # Scale to metres: each unknown by its size, and each condition by its value, for a
+    # deflection of 1 m (flexibility ~ integral of dx / (E I)), then equilibrate the rows.
+    # The solution then has absolute errors ~ eps times the deflection, for every unknown.
+    length = mesh.nodes[-1]
+    flex_ref = float(np.sum(mesh.length / mesh.stiffness))  # [1/(N m)]
+    force_size, moment_size = 1.0 / (flex_ref * length**2), 1.0 / (flex_ref * length)
+    col = np.concatenate(
+        [[1.0, 1.0 / length], np.where(dofs == 0, force_size, moment_size)]
+    )
+    row = np.concatenate(
+        [np.where(dofs == 0, 1.0, 1.0 / length), [moment_size, force_size]]
+    )
+    scaled = system * col[None, :] / row[:, None]
+    peak = np.max(np.abs(scaled), axis=1)
+    peak[peak == 0] = 1.0
+    scaled /= peak[:, None]
+    row = row * peak
+    u, sing, vt = np.linalg.svd(scaled)
+    rigid = rigid_vectors(beam, model)
+    n_rigid = rigid.shape[1]
+    rank = len(sing) - n_rigid
+    top = sing[0] if len(sing) and sing[0] > 0 else 1.0
+    dropped = sing[rank:] / top
+    if np.any(dropped > 1e-8):
+        raise SolverError(
+            f"fem: the supports and springs leave fewer rigid-body modes than the beam's "
+            f"{n_rigid} (singular values {', '.join(f'{v:.2g}' for v in dropped)})"
+        )
+    kept = sing[:rank]
+    smallest = float(kept[-1] / top) if rank else 1.0
+    if smallest < 1e-13:
+        raise SolverError(
+            f"fem: the supports and springs leave more rigid-body modes than the beam's {n_rigid}"
+        )
+    inverse = (vt[:rank].T / kept) @ u[:, :rank].T
+    solve = inverse * col[:, None] / row[None, :]
+    return Flexibility(
+        model=model,
+        rigid=rigid,
+        smallest_singular_value=smallest,
+        _nodes=nodes,
+        _dofs=dofs,
+        _fields_w=fields_w,
+        _fields_t=fields_t,
+        _solve=solve,
+        _mass_rigid=np.asarray(model.mass @ rigid),
+    )

@@ -1,0 +1,100 @@
+"""Finite-element mode shapes: Hermite interpolation of the nodal values."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import BeamError
+from ..results import ModeShape
+
+__all__ = ["FEMModeShape"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class FEMModeShape(ModeShape):
+    """A finite-element mode: nodal deflections and slopes, cubic in each element.
+
+    ``deflection`` and ``slope`` interpolate the nodal values with the element's
+    Hermite cubic; ``bending_moment`` E I w'' and ``shear_force`` (E I w'')' come
+    from the same cubic (linear and constant in each element). At a node between
+    two elements the left element is used. ``points`` are the nodes.
+
+    Attributes
+    ----------
+    nodes : ndarray, shape (n_nodes,)
+        Node positions [m].
+    nodal_deflection, nodal_slope : ndarray, shape (n_nodes,)
+        Raw w [m] and w' [rad] at the nodes.
+    bending_stiffness : ndarray, shape (n_nodes - 1,)
+        E I of each element [N*m^2].
+    raw_modal_mass : float
+        x^T M x of the raw nodal vector with the model's mass matrix [kg].
+    """
+
+    nodes: np.ndarray = field(repr=False, compare=False)
+    nodal_deflection: np.ndarray = field(repr=False, compare=False)
+    nodal_slope: np.ndarray = field(repr=False, compare=False)
+    bending_stiffness: np.ndarray = field(repr=False, compare=False)
+    raw_modal_mass: float = 1.0
+
+    def _locate(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Element index, local coordinate xi in [0, 1] and element length h [m] of each x."""
+        nodes = self.nodes
+        length = nodes[-1] - nodes[0]
+        tol = 1e-9 * length
+        if np.any(x < nodes[0] - tol) or np.any(x > nodes[-1] + tol):
+            raise BeamError(
+                f"x must lie on the beam, 0 <= x <= {nodes[-1]:g} m, "
+                f"got values in [{float(np.min(x)):g}, {float(np.max(x)):g}]"
+            )
+        e = np.clip(np.searchsorted(nodes, x, side="left") - 1, 0, len(nodes) - 2)
+        h = nodes[e + 1] - nodes[e]
+        return e, (x - nodes[e]) / h, h
+
+    def _ends(self, e: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, ...]:
+        w, t = self.nodal_deflection, self.nodal_slope
+        return w[e], h * t[e], w[e + 1], h * t[e + 1]
+
+    def _deflection(self, x: np.ndarray) -> np.ndarray:
+        e, s, h = self._locate(x)
+        w1, p1, w2, p2 = self._ends(e, h)
+        s2, s3 = s * s, s * s * s
+        return (
+            (1 - 3 * s2 + 2 * s3) * w1
+            + (s - 2 * s2 + s3) * p1
+            + (3 * s2 - 2 * s3) * w2
+            + (s3 - s2) * p2
+        )
+
+    def _slope(self, x: np.ndarray) -> np.ndarray:
+        e, s, h = self._locate(x)
+        w1, p1, w2, p2 = self._ends(e, h)
+        s2 = s * s
+        return (
+            (6 * s2 - 6 * s) * (w1 - w2) + (1 - 4 * s + 3 * s2) * p1 + (3 * s2 - 2 * s) * p2
+        ) / h
+
+    def _bending_moment(self, x: np.ndarray) -> np.ndarray:
+        e, s, h = self._locate(x)
+        w1, p1, w2, p2 = self._ends(e, h)
+        curvature = ((12 * s - 6) * (w1 - w2) + (6 * s - 4) * p1 + (6 * s - 2) * p2) / h**2
+        return self.bending_stiffness[e] * curvature
+
+    def _shear_force(self, x: np.ndarray) -> np.ndarray:
+        e, _, h = self._locate(x)
+        w1, p1, w2, p2 = self._ends(e, h)
+        return self.bending_stiffness[e] * (12 * (w1 - w2) + 6 * (p1 + p2)) / h**3
+
+    def _modal_mass(self) -> float:
+        return self.raw_modal_mass
+
+    def _sample_points(self) -> np.ndarray:
+        mid = (self.nodes[:-1] + self.nodes[1:]) / 2.0
+        return np.concatenate([self.nodes, mid])
+
+    @property
+    def points(self) -> tuple[np.ndarray, np.ndarray]:
+        """The nodes: (x [m], w scaled as the shape)."""
+        return self.nodes, self.scale * self.nodal_deflection
