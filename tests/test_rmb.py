@@ -11,40 +11,20 @@ import math
 
 import numpy as np
 import pytest
-from closed_form import EQUATIONS, RIGID, roots
-from conftest import uniform_beam
 
 from stepbeam import BeamError, PointMass, Spring, modal_analysis
 from stepbeam.methods._rmb_chain import build_chain
+from stepbeam.methods._rmb_paper import extended_precision_omega2
 from stepbeam.methods.rmb import model
+
+from closed_form import EQUATIONS, RIGID, roots
+from conftest import uniform_beam
 
 PAIRS = sorted(EQUATIONS)
 
 
 def _elastic(result):
     return result.lam[~result.rigid]
-
-
-def discrete_reference(chain, n_modes):
-    """Lowest omega^2 of the clamped-left chain from its dense flexibility in long double.
-
-    Independent of both formulations: J from the kinematics of eq. (10), F = J C^-1 J^T,
-    eigenvectors from double precision, eigenvalues as long-double Rayleigh quotients.
-    """
-    ld = np.longdouble
-    moving = np.flatnonzero(chain.mass > 0)
-    moving = moving[moving > 0]
-    x = chain.x[moving].astype(ld)
-    s = (chain.x[:-1].astype(ld) + chain.half.astype(ld))
-    left = (s[None, :] < x[:, None]).astype(ld)
-    jt, jr = left, left * (x[:, None] - s[None, :])
-    flex = (jt / chain.c_t.astype(ld)) @ jt.T + (jr / chain.c_r.astype(ld)) @ jr.T
-    root_m = np.sqrt(chain.mass[moving].astype(ld))
-    a = root_m[:, None] * flex * root_m[None, :]
-    values, vectors = np.linalg.eigh(a.astype(float))
-    vectors = vectors[:, np.argsort(values)[::-1][:n_modes]].astype(ld)
-    mu = np.einsum("ik,ij,jk->k", vectors, a, vectors) / np.einsum("ik,ik->k", vectors, vectors)
-    return 1 / mu
 
 
 def test_chain_matches_the_paper(beam):
@@ -163,7 +143,7 @@ def test_fast_formulation_is_exact_for_the_discrete_model(beam, p):
     """The fast formulation equals an extended-precision evaluation to ~1e-14, at any size;
     the literal one drifts (measured, docs/rmb.md) but stays within its own error bound."""
     chain = model(beam, p)
-    reference = discrete_reference(chain, 3).astype(float)
+    reference = extended_precision_omega2(chain, 3).astype(float)
     fast = modal_analysis(beam, "rmb", 3, divisions=p, formulation="fast").omega ** 2
     paper = modal_analysis(beam, "rmb", 3, divisions=p, formulation="paper").omega ** 2
     assert fast == pytest.approx(reference, rel=1e-13)

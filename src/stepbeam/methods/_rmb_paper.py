@@ -40,7 +40,7 @@ import scipy.linalg
 from ..errors import BeamError, SolverError
 from ._rmb_chain import Chain
 
-__all__ = ["PaperSolution", "paper_applicable", "solve_paper"]
+__all__ = ["PaperSolution", "extended_precision_omega2", "paper_applicable", "solve_paper"]
 
 
 @dataclass(frozen=True)
@@ -184,3 +184,29 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
         m11_condition=cond,
         max_imaginary=max_imag,
     )
+
+
+def extended_precision_omega2(chain: Chain, n_modes: int) -> np.ndarray:
+    """Lowest omega^2 of a clamped-left chain with no attachments, in long double.
+
+    A third, independent evaluation of the same discrete model, for measuring the other
+    two: the dense flexibility F = J C^{-1} J^T at the particles (J from the kinematics
+    of eq. 10) is formed in extended precision; eigenvectors come from double precision
+    and the eigenvalues are their long-double Rayleigh quotients, whose error is the
+    square of the eigenvector's.
+    """
+    if not chain.clamped_left or len(chain.attachments) != 2:
+        raise BeamError("the extended-precision reference takes clamped-free chains only")
+    ld = np.longdouble
+    moving = np.flatnonzero((chain.mass > 0) & (np.arange(len(chain.x)) > 0))
+    x = chain.x[moving].astype(ld)
+    s = chain.x[:-1].astype(ld) + chain.half.astype(ld)
+    left = (s[None, :] < x[:, None]).astype(ld)
+    jt, jr = left, left * (x[:, None] - s[None, :])
+    flex = (jt / chain.c_t.astype(ld)) @ jt.T + (jr / chain.c_r.astype(ld)) @ jr.T
+    root_m = np.sqrt(chain.mass[moving].astype(ld))
+    a = root_m[:, None] * flex * root_m[None, :]
+    values, vectors = np.linalg.eigh(a.astype(float))
+    v = vectors[:, np.argsort(values)[::-1][:n_modes]].astype(ld)
+    mu = np.einsum("ik,ij,jk->k", v, a, v) / np.einsum("ik,ik->k", v, v)
+    return np.asarray(1 / mu)
