@@ -107,7 +107,7 @@ def solve(
     --------
     >>> from stepbeam import modal_analysis, paper_beam
     >>> result = modal_analysis(paper_beam(), "fem", n_modes=3, elements=10)
-    >>> [round(v, 5) for v in result.lam]
+    >>> [round(float(v), 5) for v in result.lam]
     [2.5101, 4.44542, 5.81961]
     """
     elements = check_count("elements", elements)
