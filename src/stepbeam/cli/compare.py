@@ -1,9 +1,107 @@
-"""Placeholder for the `stepbeam compare` command while it is being written."""
+"""``stepbeam compare``: the exact, RMB and FEM results side by side."""
 
 from __future__ import annotations
 
+import argparse
 from typing import Any
+
+from ..study.compare import Comparison, compare_methods
+from ._common import (
+    add_beam_argument,
+    add_format_argument,
+    add_method_arguments,
+    beam_from_argument,
+    describe_options,
+    positive_int,
+    to_csv,
+    to_json,
+    to_table,
+    write,
+)
+
+# Method options of add_method_arguments, passed on when given (defaults: the study's).
+_OPTIONS = ("divisions", "elements", "disposition", "formulation", "mass")
 
 
 def register(sub: Any) -> None:
-    sub.add_parser("compare", help="(not written yet)").set_defaults(run=None)
+    parser = sub.add_parser(
+        "compare",
+        help="exact, RMB and FEM side by side: lambda, f, error, size and time",
+        description="The exact solution, the rigid multibody method (RMB) and finite elements "
+        "(FEM) on the same beam: frequency coefficient lambda, frequency f [Hz], the error "
+        "(method / exact - 1) * 100 % of lambda, degrees of freedom and solution time.",
+    )
+    add_beam_argument(parser)
+    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_method_arguments(parser)
+    add_format_argument(parser)
+    parser.set_defaults(run=run)
+
+
+def _error(value: float) -> str:
+    return "" if value != value else f"{value:+.3g}"
+
+
+def format_comparison(comparison: Comparison, form: str) -> str:
+    """The comparison as a table, JSON or CSV (one row per mode and method)."""
+    if form == "json":
+        return to_json(comparison.to_dict())
+    methods = comparison.methods
+    errors = {m: comparison.error_percent(m) for m in methods}
+    results = comparison.results
+    if form == "csv":
+        columns = ("number", "method", "lambda", "omega", "frequency", "error_percent", "rigid",
+                   "degrees_of_freedom", "time")
+        rows = [
+            (k + 1, m, float(results[m].lam[k]), float(results[m].omega[k]),
+             float(results[m].frequency[k]),
+             "" if errors[m][k] != errors[m][k] else float(errors[m][k]),
+             bool(comparison.rigid[k]), int(results[m].info.degrees_of_freedom),
+             float(results[m].info.time))
+            for k in range(comparison.n_modes)
+            for m in methods
+        ]
+        return to_csv(columns, rows)
+
+    summary = to_table(
+        ("method", "options", "dofs", "time [s]"),
+        [
+            (m, describe_options(_shown_options(m, dict(results[m].info.options))),
+             str(results[m].info.degrees_of_freedom), f"{results[m].info.time:.3g}")
+            for m in methods
+        ],
+        align="<<",
+    )
+    header = ["mode"]
+    for m in methods:
+        header += [f"lambda {m}", f"f {m} [Hz]"] + ([] if m == "exact" else [f"error {m} [%]"])
+    body = []
+    for k in range(comparison.n_modes):
+        row = [str(k + 1) + (" (rigid)" if comparison.rigid[k] else "")]
+        for m in methods:
+            row += [f"{results[m].lam[k]:.8f}", f"{results[m].frequency[k]:.6g}"]
+            if m != "exact":
+                row.append(_error(float(errors[m][k])))
+        body.append(row)
+    lines = [
+        comparison.beam.title or "beam",
+        "lambda = (omega^2 rho1 A1 L^4 / (E1 I1))^(1/4); "
+        "error = (lambda / lambda_exact - 1) * 100 %",
+        "",
+        summary,
+        "",
+        to_table(header, body, align="<"),
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _shown_options(method: str, options: dict[str, Any]) -> dict[str, Any]:
+    """The options worth printing (the normalization does not change frequencies)."""
+    return {k: v for k, v in options.items() if k != "normalization"}
+
+
+def run(args: argparse.Namespace) -> int:
+    beam = beam_from_argument(args.beam)
+    options = {name: getattr(args, name) for name in _OPTIONS if getattr(args, name) is not None}
+    write(format_comparison(compare_methods(beam, args.modes, **options), args.format))
+    return 0

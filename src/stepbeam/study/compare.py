@@ -1,0 +1,164 @@
+"""The three methods side by side on one beam.
+
+The exact solution is the reference; the error of a method is that of eq. (16) of
+Salinic & Nikolic (2013) on the frequency coefficient,
+
+    error = (lambda_method / lambda_exact - 1) * 100 %
+
+(f and omega go as lambda^2, so their relative error is about twice this one).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..analysis import method_options, modal_analysis
+from ..errors import BeamError
+from ..model import Beam
+from ..results import ModalResult
+
+__all__ = ["METHOD_ORDER", "Comparison", "compare_methods"]
+
+#: The methods compared, the reference first.
+METHOD_ORDER = ("exact", "rmb", "fem")
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Results of the exact, RMB and FEM methods for the same modes of one beam.
+
+    Attributes
+    ----------
+    beam : Beam
+        The beam.
+    results : Mapping[str, ModalResult]
+        One result per method, keyed ``"exact"``, ``"rmb"``, ``"fem"``.
+
+    Examples
+    --------
+    >>> from stepbeam import paper_beam
+    >>> from stepbeam.study import compare_methods
+    >>> c = compare_methods(paper_beam(), 3, divisions=3, elements=10)
+    >>> [round(float(e), 3) for e in c.error_percent("rmb")]
+    [-0.002, -0.017, -0.029]
+    """
+
+    beam: Beam
+    results: Mapping[str, ModalResult]
+
+    @property
+    def n_modes(self) -> int:
+        return self.results["exact"].n_modes
+
+    @property
+    def methods(self) -> tuple[str, ...]:
+        return tuple(m for m in METHOD_ORDER if m in self.results)
+
+    @property
+    def rigid(self) -> np.ndarray:
+        """True for rigid-body modes (omega = 0, no error)."""
+        return self.results["exact"].rigid
+
+    def error_percent(self, method: str) -> np.ndarray:
+        """(lambda / lambda_exact - 1) * 100 per mode [%]; nan for rigid-body modes."""
+        exact = self.results["exact"].lam
+        lam = self.results[method].lam
+        with np.errstate(divide="ignore", invalid="ignore"):
+            error = (lam / exact - 1.0) * 100.0
+        return np.where(self.rigid, np.nan, error)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON: per method its facts, per mode every method's values."""
+        methods = {}
+        for name in self.methods:
+            info = self.results[name].info
+            methods[name] = {
+                "options": _plain(dict(info.options)),
+                "degrees_of_freedom": int(info.degrees_of_freedom),
+                "time": float(info.time),
+                "warnings": list(info.warnings),
+            }
+        errors = {name: self.error_percent(name) for name in self.methods}
+        modes = []
+        for k in range(self.n_modes):
+            row: dict[str, Any] = {"number": k + 1, "rigid": bool(self.rigid[k])}
+            for name in self.methods:
+                result = self.results[name]
+                error = float(errors[name][k])
+                row[name] = {
+                    "lambda": float(result.lam[k]),
+                    "omega": float(result.omega[k]),
+                    "frequency": float(result.frequency[k]),
+                    "error_percent": None if math.isnan(error) else error,
+                }
+            modes.append(row)
+        return {
+            "beam": self.beam.title,
+            "n_modes": self.n_modes,
+            "reference": "exact",
+            "methods": methods,
+            "modes": modes,
+        }
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def compare_methods(
+    beam: Beam, n_modes: int = 3, *, divisions: int = 3, elements: int = 10, **options: Any
+) -> Comparison:
+    """Run the exact, RMB and FEM methods on ``beam`` for the same ``n_modes`` modes.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam.
+    n_modes : int
+        Number of modes, rigid-body modes first.
+    divisions : int
+        RMB divisions p per segment (default 3, the paper's finest).
+    elements : int
+        FEM elements per segment (default 10).
+    **options
+        Further method options, each passed to the methods that take it
+        (e.g. ``disposition="simpson"`` to RMB, ``mass="lumped"`` to FEM,
+        ``normalization`` to all).
+
+    Returns
+    -------
+    Comparison
+
+    Raises
+    ------
+    BeamError
+        For an option no method takes, or an invalid value.
+    SolverError
+        If a method fails.
+    """
+    per_method: dict[str, dict[str, Any]] = {m: {} for m in METHOD_ORDER}
+    per_method["rmb"]["divisions"] = divisions
+    per_method["fem"]["elements"] = elements
+    accepted = {m: method_options(m) for m in METHOD_ORDER}
+    for name, value in options.items():
+        takers = [m for m in METHOD_ORDER if name in accepted[m]]
+        if not takers:
+            known = sorted({o for m in METHOD_ORDER for o in accepted[m]})
+            raise BeamError(f"unknown option {name!r} for compare (options: {', '.join(known)})")
+        for m in takers:
+            per_method[m][name] = value
+    # The approximate methods first: a bad option fails before the reference is computed.
+    results = {m: modal_analysis(beam, m, n_modes, **per_method[m]) for m in ("rmb", "fem")}
+    results["exact"] = modal_analysis(beam, "exact", n_modes, **per_method["exact"])
+    return Comparison(beam=beam, results={m: results[m] for m in METHOD_ORDER})
