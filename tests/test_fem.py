@@ -125,10 +125,9 @@ def test_paper_beam_against_transfer_matrix(beam):
     result = modal_analysis(beam, "fem", 4, elements=40)
     reference = exact_omega2(beam, result.omega**2)
     error = result.omega**2 / reference - 1
-    # Consistent mass: an upper bound, with the element's error estimate.
+    # Consistent mass: an upper bound, and the estimate is asymptotically exact.
     assert np.all(error > 0)
-    estimate = np.asarray(result.info.details["discretization_error"])
-    assert np.all(error < 2 * estimate) and np.all(error > estimate / 2)
+    assert error == pytest.approx(result.info.details["discretization_error"], rel=1e-2)
 
 
 def test_fine_mesh_keeps_its_digits(beam):
@@ -159,6 +158,7 @@ def test_classical_supports_consistent(left, right):
     assert np.all(error > 0)
     assert np.all(error < 2 * theory)
     assert np.all(error > theory / 2)
+    assert error == pytest.approx(result.info.details["discretization_error"], rel=2e-2)
 
 
 @pytest.mark.parametrize(("left", "right"), PAIRS)
@@ -286,8 +286,7 @@ def test_masses_and_springs_against_transfer_matrix(beam, mass):
     result = modal_analysis(attached, "fem", 4, elements=n, mass=mass)
     reference = exact_omega2(attached, result.omega**2)
     error = np.abs(result.omega**2 / reference - 1)
-    estimate = np.asarray(result.info.details["discretization_error"])
-    assert np.all(error < 2 * estimate)
+    assert error == pytest.approx(result.info.details["discretization_error"], rel=1e-2)
     assert np.all(error < (1e-6 if mass == "consistent" else 1e-4))
 
 

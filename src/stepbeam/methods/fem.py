@@ -226,31 +226,30 @@ def _element_vectors(model: Model, vectors: np.ndarray) -> np.ndarray:
 def _discretization_error(model: Model, vectors: np.ndarray, omega2: np.ndarray) -> np.ndarray:
     """Estimated relative error of omega^2 per mode (magnitude).
 
-    Consistent mass: (beta h)^4 / 720 per element (the error of a uniform
-    Hermite mesh, beta^4 = rho A omega^2 / (E I)), weighted by the element's
-    share of the strain energy. Lumped mass: add the first-order effect of the
-    lumping itself, x^T (M_consistent - M_lumped) x / x^T M x, which carries the
-    h^2 error (it vanishes to that order where w w' = 0 at the ends, as for a
-    pinned-pinned beam, and the error is then h^4).
+    Consistent mass: the Ritz projection of a Hermite mesh is the interpolant
+    (its nodal values are exact for a beam), whose energy error in an element is
+    E I h^4 / 720 times the integral of (w'''')^2 = (beta^4 w)^2, with
+    beta^4 = rho A omega^2 / (E I). Over the Rayleigh quotient that is
+    (beta h)^4 / 720 weighted by the elements' shares of the kinetic energy
+    (point masses count in the whole, not in the error).
+    Lumped mass: add the first-order effect of the lumping itself,
+    x^T (M_consistent - M_lumped) x / x^T M x, which carries the h^2 error (it
+    vanishes to that order where w w' = 0 at the ends, as for a pinned-pinned
+    beam, and the error is then h^4).
     """
     mesh = model.mesh
     u = _element_vectors(model, vectors)
     h = mesh.length[:, None]
-    # Strain energy from the end curvatures (differences first: no N^4 cancellation).
-    dw = u[:, 2] - u[:, 0]
-    k0 = (6.0 * dw - 4.0 * u[:, 1] - 2.0 * u[:, 3]) / h**2
-    k1 = (-6.0 * dw + 2.0 * u[:, 1] + 4.0 * u[:, 3]) / h**2
-    strain = mesh.stiffness[:, None] * h * (k0 * k0 + k0 * k1 + k1 * k1) / 3.0
+    weight = (mesh.mass_per_length[:, None] * h)[:, None, :]  # rho A h of each element
+    kinetic = np.einsum("eik,ij,ejk->ek", u, ELEMENT_MASS_CONSISTENT / 420.0, u * weight)
     beta_h4 = (mesh.mass_per_length[:, None] / mesh.stiffness[:, None]) * omega2[None, :] * h**4
-    total = np.sum(strain, axis=0)
-    estimate = np.sum(strain * beta_h4, axis=0) / np.where(total > 0, total, 1.0) / 720.0
+    modal = np.einsum("ik,ik->k", vectors, model.mass @ vectors)  # point masses included
+    estimate = np.sum(kinetic * beta_h4, axis=0) / modal / 720.0
     if model.mass_kind == "lumped":
         lumped = np.zeros((4, 4))
         lumped[0, 0] = lumped[2, 2] = 0.5
         diff = ELEMENT_MASS_CONSISTENT / 420.0 - lumped
-        weight = (mesh.mass_per_length[:, None] * h)[:, None, :]
         change = np.einsum("eik,ij,ejk->k", u, diff, u * weight)
-        modal = np.einsum("ik,ik->k", vectors, model.mass @ vectors)
         estimate = estimate + np.abs(change) / modal
     return np.asarray(estimate)
 
