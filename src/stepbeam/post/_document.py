@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+from urllib.parse import quote
 
 __all__ = [
     "Block",
@@ -188,7 +189,8 @@ def render_markdown(title: str, blocks: Sequence[Block],
         elif isinstance(block, Figure):
             path = image(block)
             if path is not None:
-                out += [f"![{md_escape(block.caption)}]({path.as_posix()})", "",
+                target = quote(path.as_posix())  # spaces and the like, percent-encoded
+                out += [f"![{md_escape(block.caption)}]({target})", "",
                         f"*{md_escape(block.caption)}*", ""]
     if footer:
         out += ["---", "", md_escape(footer), ""]

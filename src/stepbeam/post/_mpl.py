@@ -112,6 +112,7 @@ def svg_text(fig: Figure, *, prefix: str) -> str:
     with matplotlib.rc_context({"svg.hashsalt": prefix, "svg.fonttype": "none"}):
         fig.savefig(buffer, format="svg", metadata=_METADATA["svg"])
     text = _XML_PROLOGUE.sub("", buffer.getvalue(), count=1)
+    text = re.sub(r"\s*<metadata>.*?</metadata>", "", text, count=1, flags=re.DOTALL)
     text = re.sub(r'\bid="([^"]+)"', lambda m: f'id="{prefix}-{m.group(1)}"', text)
     text = re.sub(r"url\(#([^)]+)\)", lambda m: f"url(#{prefix}-{m.group(1)})", text)
     text = re.sub(r'href="#([^"]+)"', lambda m: f'href="#{prefix}-{m.group(1)}"', text)

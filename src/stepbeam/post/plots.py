@@ -154,15 +154,16 @@ def _reference(
         return result  # the exact method cannot do this beam: the result's own curves, so labelled
 
 
-def _fitted(curve: ModeShape, shape: ModeShape, x: np.ndarray, w: np.ndarray,
-            same_scale: bool) -> np.ndarray:
-    """``w`` (points of ``shape``) flipped, or also rescaled, to lie on ``curve``."""
+def _fitted(curve: ModeShape, x: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Points ``w`` at ``x`` scaled (least squares, sign included) onto ``curve``.
+
+    The figure compares shapes; the amplitude of a shape is a normalization
+    convention, and one taken over discrete points (the largest particle
+    deflection) differs from one over the continuous curve.
+    """
     ref = curve.deflection(x)
-    dot = float(np.dot(ref, w))
-    if not same_scale:
-        norm = float(np.dot(w, w))
-        return w * (dot / norm) if norm > 0 else w
-    return -w if dot < 0 else w
+    norm = float(np.dot(w, w))
+    return w * (float(np.dot(ref, w)) / norm) if norm > 0 else w
 
 
 def _describe(result: ModalResult) -> str:
@@ -211,9 +212,9 @@ def mode_shapes_plot(
 
     Notes
     -----
-    Points are matched to the curves by mode number; their sign is flipped to
-    agree with the curve, and if the two results were normalized differently
-    the points are rescaled (least squares) onto the curve. The legend gives
+    Points are matched to the curves by mode number and scaled onto them by
+    least squares (sign included): the figure compares shapes, whatever the
+    normalization of each result. The legend gives
     each mode's frequency coefficient lambda = (omega^2 rho1 A1 L^4/(E1 I1))^(1/4)
     from the curves' method, and the discrete points' own lambda.
 
@@ -239,7 +240,8 @@ def mode_shapes_plot(
         ax.axvline(xb, color="0.85", lw=0.8, zorder=0)
     ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
 
-    marked = [result, *others]
+    # Discrete points of the approximate methods (the exact method's nodes say nothing).
+    marked = [r for r in (result, *others) if r.method != "exact"]
     for k, number in enumerate(numbers):
         color = _color(k)
         lam = curves.lam[number - 1] if number <= curves.n_modes else math.nan
@@ -254,8 +256,7 @@ def mode_shapes_plot(
             if pts is None:
                 continue
             xp, wp = np.asarray(pts[0], dtype=float), np.asarray(pts[1], dtype=float)
-            same = _normalization(other) == _normalization(curves)
-            wp = _fitted(shape, own, xp, wp, same) if other is not curves else wp
+            wp = _fitted(shape, xp, wp) if other is not curves else wp
             ax.plot(xp, wp, ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5,
                     mfc="white", mec=color, mew=1.1, zorder=3)
 
@@ -280,9 +281,21 @@ def mode_shapes_plot(
                  loc="left")
     # Below the axes, modes in the first column and the methods' points in the second:
     # inside, it would hide the shapes.
-    n_rows = max(len(numbers), len(ax.get_legend_handles_labels()[0]) - len(numbers))
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.13), ncols=2,
-              frameon=False, handlelength=2.2, columnspacing=2.5)
+    handles, labels = ax.get_legend_handles_labels()
+    n_rows = max(len(numbers), len(handles) - len(numbers))
+    from matplotlib.lines import Line2D
+
+    def column(h: list, t: list[str]) -> tuple[list, list[str]]:
+        blank = n_rows - len(h)
+        return h + [Line2D([], [], alpha=0.0)] * blank, t + [""] * blank
+
+    if len(handles) > len(numbers):  # two columns: the modes, the methods' points
+        (h1, t1), (h2, t2) = (column(handles[: len(numbers)], labels[: len(numbers)]),
+                              column(handles[len(numbers):], labels[len(numbers):]))
+        handles, labels = h1 + h2, t1 + t2
+    ax.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.13),
+              ncols=2 if len(handles) > len(numbers) else 1, frameon=False,
+              handlelength=2.2, columnspacing=2.5)
     ax.grid(True, lw=0.4, color="0.92")
     if created:  # room for the legend rows
         fig.set_figheight(fig.get_figheight() + 0.18 * n_rows)

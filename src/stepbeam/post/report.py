@@ -1,7 +1,7 @@
 """The report: one beam, every method, in a self-contained HTML page or a Markdown file.
 
-`write_report` runs the three methods through the front door and the
-convergence studies of `stepbeam.study`, then writes what a reader needs
+`write_report` runs the three methods side by side (`stepbeam.study.compare`)
+and the convergence studies (`stepbeam.study.convergence`), then writes what a reader needs
 without the README: the beam's data, the frequencies from every method side
 by side with their errors, the paper's Table-1-style convergence study, and
 the figures (beam, mode shapes, convergence), with short explanations, units
@@ -35,6 +35,8 @@ from ..analysis import modal_analysis
 from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult
+from ..study.compare import Comparison, compare_methods
+from ..study.convergence import convergence_study
 from ._document import (
     Block,
     Figure,
@@ -131,6 +133,21 @@ def _run(beam: Beam, method: str, n_modes: int, **options: Any) -> _Run:
         return _Run(method, options, None, f"{type(err).__name__}: {err}")
 
 
+def _runs(beam: Beam, n_modes: int, divisions: int, elements: int
+          ) -> tuple[list[_Run], Comparison | None]:
+    """The three methods side by side; if one fails, each on its own to say which."""
+    try:
+        comparison = compare_methods(beam, n_modes, divisions=divisions, elements=elements)
+    except (SolverError, BeamError):
+        runs = [
+            _run(beam, "exact", n_modes),
+            _run(beam, "rmb", n_modes, divisions=divisions),
+            _run(beam, "fem", n_modes, elements=elements),
+        ]
+        return runs, None
+    return [_Run(m, {}, comparison.results[m]) for m in comparison.methods], comparison
+
+
 @dataclass(frozen=True)
 class _Study:
     method: str
@@ -140,8 +157,6 @@ class _Study:
 
 def _study(beam: Beam, method: str, steps: Sequence[int], n_modes: int, reference: bool
            ) -> _Study:
-    from ..study.convergence import convergence_study
-
     try:
         return _Study(method, convergence_study(beam, method, divisions=tuple(steps),
                                                 n_modes=n_modes, reference=reference))
@@ -226,6 +241,7 @@ def _methods_text(runs: Sequence[_Run]) -> list[Block]:
     opts = {r.method: r.result.info.options if r.result else r.options for r in runs}
     p = opts.get("rmb", {}).get("divisions", "p")
     n = opts.get("fem", {}).get("elements", "N")
+    mass = opts.get("fem", {}).get("mass", "consistent")
     return [Items([
         "exact: the transcendental solution of the Euler–Bernoulli equation on each uniform "
         "segment, assembled as an exact dynamic stiffness matrix; its roots are bracketed with "
@@ -236,11 +252,13 @@ def _methods_text(runs: Sequence[_Run]) -> list[Block]:
         "(Routh: 5m/9, m/3, m/9 at ℓ/4, 3ℓ/4, ℓ) on massless rigid bodies joined by prismatic and "
         "revolute joints with springs 12EI/a³ and EI/a; the eigenvalues of the reduced "
         "equations of motion are ω².",
-        f"FEM: cubic Hermite beam finite elements, {n} elements per segment.",
+        f"FEM: cubic Hermite beam finite elements with the {mass} mass matrix, {n} elements "
+        "per segment (cut at every attachment).",
     ])]
 
 
-def _frequency_section(beam: Beam, runs: Sequence[_Run], n_modes: int) -> list[Block]:
+def _frequency_section(runs: Sequence[_Run], n_modes: int, comparison: Comparison | None
+                       ) -> list[Block]:
     blocks: list[Block] = [
         Heading("2  Natural frequencies"),
         Paragraph(
@@ -260,19 +278,30 @@ def _frequency_section(beam: Beam, runs: Sequence[_Run], n_modes: int) -> list[B
     header = ["mode", "λ exact", "ω exact [rad/s]", "f exact [Hz]"]
     for r in approx:
         header += [f"λ {r.title}", "error [%]"]
+    errors: dict[str, np.ndarray] = {}
+    for r in approx:
+        assert r.result is not None
+        if comparison is not None:
+            errors[r.method] = comparison.error_percent(r.method)
+        else:  # the same eq. (16), where the exact values are there
+            errors[r.method] = np.array([
+                _error_percent(float(v), float(exact.lam[k]) if exact is not None else math.nan)
+                for k, v in enumerate(r.result.lam)
+            ])
     rows = []
     for k in range(n_modes):
         rigid = any(r.result.rigid[k] for r in runs if r.result and k < r.result.n_modes)
         row = [f"{k + 1}{' (rigid)' if rigid else ''}"]
-        ref = float(exact.lam[k]) if exact is not None and k < exact.n_modes else math.nan
         if exact is not None and k < exact.n_modes:
-            row += [_lam(ref), f"{exact.omega[k]:.6g}", f"{exact.frequency[k]:.6g}"]
+            row += [_lam(float(exact.lam[k])), f"{exact.omega[k]:.6g}",
+                    f"{exact.frequency[k]:.6g}"]
         else:
             row += [DASH, DASH, DASH]
         for r in approx:
             assert r.result is not None
             lam = float(r.result.lam[k]) if k < r.result.n_modes else math.nan
-            row += [_lam(lam), DASH if rigid else _err(_error_percent(lam, ref))]
+            err = float(errors[r.method][k]) if k < len(errors[r.method]) else math.nan
+            row += [_lam(lam), DASH if rigid else _err(err)]
         rows.append(row)
     if exact is None and approx:
         for r in approx:
@@ -398,16 +427,12 @@ def _document(
         except ImportError as err:
             figures = False
             blocks.append(Note(f"The figures are left out: {err}."))
-    runs = [
-        _run(beam, "exact", n_modes),
-        _run(beam, "rmb", n_modes, divisions=divisions),
-        _run(beam, "fem", n_modes, elements=elements),
-    ]
+    runs, comparison = _runs(beam, n_modes, divisions, elements)
     exact = runs[0].result is not None  # the studies' reference, when it can be had
     studies = [_study(beam, "rmb", study_divisions, n_modes, exact),
                _study(beam, "fem", study_elements, n_modes, exact)]
     blocks += _beam_section(beam, figures)
-    blocks += _frequency_section(beam, runs, n_modes)
+    blocks += _frequency_section(runs, n_modes, comparison)
     blocks += _modes_section(runs, figures)
     blocks += _convergence_section(studies, figures)
     blocks += [Heading("References"), Items([PAPER, NAGULESWARAN])]
@@ -477,7 +502,7 @@ def write_report(
         beam, n_modes=n_modes, divisions=divisions, elements=elements,
         study_divisions=study_divisions, study_elements=study_elements, figures=figures,
     )
-    footer = f"Written by stepbeam {__version__} (https://pypi.org/project/stepbeam)."
+    footer = f"Written by stepbeam {__version__}."
     written = [path]
     if form == "html":
         from ._mpl import svg_text
