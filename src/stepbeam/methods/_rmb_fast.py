@@ -236,7 +236,7 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
             )
 
         op = LinearOperator((n_dof, n_dof), matvec=matvec, matmat=matvec, dtype=float)
-        ncv = min(n_dof, max(2 * n_elastic + 1, 20))
+        ncv = min(n_dof, max(2 * n_elastic + 1, 10))  # measured: fewest products and least work
         try:
             mu, vec = eigsh(op, k=n_elastic, which="LA", ncv=ncv, tol=0.0, maxiter=20 * n_dof)
         except ArpackNoConvergence as err:  # pragma: no cover
