@@ -229,6 +229,12 @@ def test_convergence_plot_leaves_out_zero_errors_and_falls_back_to_richardson() 
     ax = fig.axes[0]
     assert len(ax.get_lines()[0].get_xdata()) == 3
     assert "Richardson" in ax.get_title(loc="left")
+    # A rigid-body mode (lambda = 0 = exact) has no error to draw: no line, no legend entry.
+    rigid = np.column_stack([np.zeros(4), study.lam[:, 1]])
+    fig = convergence_plot(FakeStudy("fem", study.degrees_of_freedom, rigid,
+                                     np.array([0.0, 4.4]), None, np.array([np.nan, 2.0])))
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels == ["fem, mode 2: order 2.00"]
     with pytest.raises(ValueError, match="neither exact values nor a Richardson"):
         convergence_plot(FakeStudy("fem", study.degrees_of_freedom, lam, None, None,
                                    study.observed_order))

@@ -363,7 +363,8 @@ def convergence_plot(
     The legend gives each line's observed order of convergence in the
     divisions (RMB) or elements (FEM) per segment; the degrees of freedom grow
     in proportion to them, so it is also the slope of the line. Errors that
-    are zero to round-off are left out (a log axis cannot show them).
+    are zero to round-off are left out (a log axis cannot show them), and so
+    are modes without any error to show (rigid-body modes, lambda = 0).
     """
     items: list[ConvergenceLike] = (
         [studies] if not isinstance(studies, Sequence) else list(studies)
@@ -383,6 +384,8 @@ def convergence_plot(
                 raise ValueError(f"modes must lie in 1..{errors.shape[1]}, got {number}")
             err = errors[:, number - 1]
             keep = np.isfinite(err) & (err > 0)
+            if not keep.any():  # a rigid-body mode, or exact to round-off: nothing to draw
+                continue
             order = float(np.asarray(study.observed_order)[number - 1])
             text = f"order {order:.2f}" if math.isfinite(order) else "order n/a"
             ax.loglog(dof[keep], err[keep], ls=styles[m % len(styles)],
