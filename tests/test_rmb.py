@@ -161,7 +161,7 @@ def test_intermediate_support_and_tip_mass_against_exact():
                        springs=[Spring(0.6, math.inf, 0.0), Spring(0.3, 50.0, 2.0)])
     exact = modal_analysis(b, "exact", 4).lam
     errs = [np.abs(modal_analysis(b, "rmb", 4, divisions=p).lam / exact - 1) for p in (8, 16)]
-    assert errs[1] < 1e-4
+    assert np.all(errs[1] < 1e-4)
     assert np.log2(errs[0] / errs[1]) == pytest.approx(3.0, abs=0.3)
 
 
