@@ -42,9 +42,10 @@ __all__ = ["PAPER_LIMIT", "Formulation", "solve"]
 Formulation = Literal["paper", "fast", "auto"]
 
 #: ``formulation="auto"`` uses the paper's dense formulation up to this many joint
-#: coordinates (6 n p for the paper's disposition); above it the fast one is faster
-#: (bench/bench_rmb.py measures the crossover).
-PAPER_LIMIT = 120
+#: coordinates (6 n p for the paper's disposition); above it the fast one is faster.
+#: Measured on the paper's beam (3 modes, medians of 7): 1.5 vs 1.6 ms at 72
+#: coordinates, 2.0 vs 1.9 ms at 96, 3.0 vs 2.3 ms at 120, 133 vs 9 ms at 240.
+PAPER_LIMIT = 96
 
 #: Relative rounding error of omega^2 above which a warning is given.
 _WARN_ROUNDING = 1e-9
