@@ -35,7 +35,7 @@ Eigensolver = Literal["auto", "dense", "sparse"]
 
 #: Largest number of mass-carrying unknowns solved densely by ``"auto"``
 #: (measured crossover of dense eigh and Lanczos, bench/bench_fem.py).
-DENSE_LIMIT = 400
+DENSE_LIMIT = 200
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,124 @@
+"""Benchmark of the FEM method on the paper's beam: time, error and the eigensolver crossover.
+
+Run from the repository root::
+
+    python bench/bench_fem.py            # elements per segment up to 10^6 (about a minute)
+    python bench/bench_fem.py --quick    # up to 10^4
+
+Table 1: for N elements per segment (consistent and lumped mass), the median wall-clock
+time of ``modal_analysis(paper_beam(), "fem", 3, elements=N)`` over ``--repeat`` runs (one
+run from 10^5 up), the relative error of f_1 and the largest over f_1..f_3 against the
+exact method (``tolerance=1e-15``; if the exact method is unavailable, a Richardson
+extrapolation of consistent-mass FEM at N = 20, 40, labelled as such), the method's own
+estimates of the discretization and rounding errors of f_1 (half those of omega^2), and,
+for comparison, the error of f_1 from the textbook solver on the same assembled K and M:
+``scipy.sparse.linalg.eigsh(K, M=M, sigma=0)``, which factorizes K (SuperLU).
+
+Table 2: the dense ``eigh`` and the Lanczos ``eigsh`` paths for growing models (median
+times), which sets ``DENSE_LIMIT`` in stepbeam/methods/_fem_eigen.py.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+
+import numpy as np
+import scipy.sparse.linalg as sla
+
+from stepbeam import AccuracyWarning, SolverError, modal_analysis, paper_beam
+from stepbeam.methods._fem_eigen import DENSE_LIMIT
+from stepbeam.methods._fem_mesh import assemble, build_mesh
+
+N_MODES = 3
+
+
+def reference(beam) -> tuple[np.ndarray, str]:
+    """omega_1..3 [rad/s] of the exact method, or a Richardson-extrapolated FEM value."""
+    try:
+        return modal_analysis(beam, "exact", N_MODES, tolerance=1e-15).omega, "exact method"
+    except SolverError:
+        coarse = modal_analysis(beam, "fem", N_MODES, elements=20).omega ** 2
+        fine = modal_analysis(beam, "fem", N_MODES, elements=40).omega ** 2
+        return np.sqrt((16 * fine - coarse) / 15), "Richardson FEM (N = 20, 40), NOT exact"
+
+
+def textbook_error(beam, elements: int, mass: str, exact: np.ndarray) -> float:
+    """Error of f_1 from eigsh(K, M, sigma=0) on the same matrices (LU of K)."""
+    model = assemble(beam, build_mesh(beam, elements), mass)  # type: ignore[arg-type]
+    try:
+        w = sla.eigsh(model.stiffness.tocsc(), 1, M=model.mass.tocsc(), sigma=0.0,
+                      which="LM", return_eigenvectors=False)
+    except Exception:  # noqa: BLE001 - a failure is a result here
+        return float("nan")
+    return float(abs(np.sqrt(w[0]) / exact[0] - 1))
+
+
+def accuracy_table(elements: list[int], repeat: int) -> list[str]:
+    beam = paper_beam()
+    exact, label = reference(beam)
+    lines = [
+        f"Paper's beam, f_1..f_3; reference: {label}",
+        f"{'mass':>10} {'N/seg':>8} {'dofs':>8} {'time [s]':>9} {'err f1':>9} {'max err':>9} "
+        f"{'est disc':>9} {'est round':>9} {'warned':>6} {'LU err f1':>9}",
+    ]
+    for mass in ("consistent", "lumped"):
+        for n in elements:
+            runs = repeat if n < 100_000 else 1
+            times = []
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", AccuracyWarning)
+                for _ in range(runs):
+                    start = time.perf_counter()
+                    result = modal_analysis(beam, "fem", N_MODES, elements=n, mass=mass)
+                    times.append(time.perf_counter() - start)
+            error = np.abs(result.omega / exact - 1)
+            details = result.info.details
+            lu = textbook_error(beam, n, mass, exact) if n <= 100_000 else float("nan")
+            lines.append(
+                f"{mass:>10} {n:>8} {result.info.degrees_of_freedom:>8} {np.median(times):>9.3g} "
+                f"{error[0]:>9.1e} {error.max():>9.1e} "
+                f"{details['discretization_error'][0] / 2:>9.1e} "
+                f"{details['rounding_error'][0] / 2:>9.1e} {'yes' if caught else 'no':>6} "
+                f"{lu:>9.1e}"
+            )
+    return lines
+
+
+def crossover_table(repeat: int) -> list[str]:
+    beam = paper_beam()
+    lines = [
+        "",
+        f"Dense eigh against Lanczos eigsh (median of {repeat}); DENSE_LIMIT = {DENSE_LIMIT} "
+        "mass-carrying unknowns",
+        f"{'N/seg':>6} {'unknowns':>8} {'k':>3} {'dense [ms]':>11} {'Lanczos [ms]':>13}",
+    ]
+    for k in (3, 10):
+        for n in (5, 10, 20, 40, 60, 100, 200):
+            row = []
+            for solver in ("dense", "sparse"):
+                times = []
+                for _ in range(repeat):
+                    start = time.perf_counter()
+                    result = modal_analysis(beam, "fem", k, elements=n, eigensolver=solver)
+                    times.append(time.perf_counter() - start)
+                row.append(1e3 * float(np.median(times)))
+            lines.append(
+                f"{n:>6} {result.info.degrees_of_freedom:>8} {k:>3} {row[0]:>11.2f} {row[1]:>13.2f}"
+            )
+    return lines
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="stop at 10^4 elements per segment")
+    parser.add_argument("--repeat", type=int, default=5, help="runs per case (median)")
+    args = parser.parse_args()
+    elements = [10, 100, 1000, 10_000] + ([] if args.quick else [100_000, 1_000_000])
+    for line in accuracy_table(elements, args.repeat) + crossover_table(args.repeat):
+        print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main()
