@@ -40,6 +40,14 @@ def _frozen(values: Any, dtype: Any = float) -> np.ndarray:
     return array
 
 
+def _ratio_error(values: np.ndarray, exact: np.ndarray) -> np.ndarray:
+    """values / exact - 1; 0 for rigid-body modes (both zero), NaN where only exact is 0."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = values / exact - 1.0
+    rigid = exact == 0
+    return np.where(rigid, np.where(values == 0, 0.0, np.nan), out)
+
+
 @dataclass(frozen=True)
 class ConvergenceStudy:
     """Frequency coefficients of one method for a sequence of refinements.
@@ -98,14 +106,14 @@ class ConvergenceStudy:
         """(lambda / exact - 1) * 100 [%] (eq. 16), shape (n_rows, n_modes); None without exact."""
         if self.exact is None:
             return None
-        return _frozen((self.lam / self.exact - 1.0) * 100.0)
+        return _frozen(_ratio_error(self.lam, self.exact) * 100.0)
 
     @property
     def relative_error(self) -> np.ndarray | None:
         """|lambda / exact - 1|, shape (n_rows, n_modes); None without exact."""
         if self.exact is None:
             return None
-        return _frozen(np.abs(self.lam / self.exact - 1.0))
+        return _frozen(np.abs(_ratio_error(self.lam, self.exact)))
 
     @property
     def local_order(self) -> np.ndarray:
@@ -169,7 +177,7 @@ class ConvergenceStudy:
         rich = self.richardson
         if rich is None or self.exact is None:
             return None
-        return _frozen((rich / self.exact - 1.0) * 100.0)
+        return _frozen(_ratio_error(rich, self.exact) * 100.0)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON (NaN orders become None)."""
