@@ -1,13 +1,210 @@
-"""Placeholder while the exact method is being written."""
+"""The exact method: dynamic stiffness, the Wittrick-Williams count, exact mode shapes.
+
+Every uniform segment (after splitting the beam at its point masses and springs) is one
+member whose exact dynamic stiffness is known in closed form (`._exact_member`). The
+Wittrick-Williams algorithm counts the natural frequencies below any trial frequency
+from the members' clamped-clamped counts and the negative pivots of the assembled,
+block-tridiagonal dynamic stiffness (`._exact_sweep`), which brackets every requested
+mode, repeated ones included, with certainty. Each bracket holding one root is then
+refined on the determinant of the beam's banded multiple-shooting system
+(`._exact_shoot`), which has no poles, overflow or cancellation at any frequency, and
+whose null vector gives the mode shape as exact member-local solutions
+(`._exact_shape`). docs/exact.md explains the formulas and their numerics.
+
+References
+----------
+W. H. Wittrick, F. W. Williams, A general algorithm for computing natural frequencies of
+elastic structures, Q. J. Mech. Appl. Math. 24 (1971) 263-284.
+F. W. Williams, D. Kennedy, Reliable use of determinants to solve non-linear structural
+eigenvalue problems efficiently, Int. J. Numer. Meth. Eng. 26 (1988) 1825-1841.
+S. Naguleswaran, Vibration of an Euler-Bernoulli beam on elastic end supports and with
+up to three step changes in cross-section, Int. J. Mech. Sci. 44 (2002) 2541-2555.
+"""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
-from ..errors import SolverError
+import numpy as np
+
+from ..errors import BeamError
 from ..model import Beam
-from ..results import ModalResult
+from ..results import ModalResult, ModeShape, Normalization, SolverInfo
+from ._common import check_choice, check_count, rigid_modes
+from ._exact_member import NU_SERIES, NU_TRANSFER
+from ._exact_roots import Roots, find_roots
+from ._exact_shape import ExactModeShape, mass_gram
+from ._exact_shoot import null_vectors, short_mask
+from ._exact_sweep import Chain, build_chain
+
+__all__ = ["solve"]
+
+#: roots closer than this (relative) share their shapes' computation and are made
+#: mass-orthogonal to each other
+_CLUSTER = 1e-9
 
 
-def solve(beam: Beam, n_modes: int, **options: Any) -> ModalResult:
-    raise SolverError("method 'exact' is not written yet")
+def solve(
+    beam: Beam,
+    n_modes: int,
+    *,
+    normalization: Normalization = "max",
+    tolerance: float = 1e-12,
+) -> ModalResult:
+    """Natural frequencies and mode shapes by the exact dynamic stiffness method.
+
+    Parameters
+    ----------
+    beam : Beam
+        Any number of segments, any end supports (springs 0, finite or inf), point masses
+        and intermediate springs or rigid supports.
+    n_modes : int
+        Number of modes, lowest first; rigid-body modes (omega = 0) come first.
+    normalization : {"max", "mass"}
+        Unit maximum deflection, or unit modal mass
+        (int rho A w^2 dx + sum m w^2 + sum J w'^2 = 1 kg).
+    tolerance : float
+        Relative accuracy of omega asked of the root refinement, 1e-15 .. 1e-3.
+
+    Returns
+    -------
+    ModalResult
+        Shapes are `ExactModeShape`: exact at every x; ``shape.points`` are the nodes.
+        ``info.degrees_of_freedom`` is the number of unknowns of the assembled dynamic
+        stiffness, ``info.iterations`` the number of Wittrick-Williams count evaluations.
+
+    Examples
+    --------
+    >>> from stepbeam import paper_beam
+    >>> result = solve(paper_beam(), 3)
+    >>> [round(v, 5) for v in result.lam]
+    [2.5101, 4.44542, 5.81961]
+    """
+    n_modes = check_count("n_modes", n_modes)
+    check_choice("normalization", normalization, ("max", "mass"))
+    if (
+        isinstance(tolerance, bool)
+        or not isinstance(tolerance, int | float)
+        or not 1e-15 <= tolerance <= 1e-3
+    ):
+        raise BeamError(f"tolerance must be a number from 1e-15 to 1e-3, got {tolerance!r}")
+    tolerance = float(tolerance)
+    if not isinstance(beam, Beam):
+        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+
+    chain = build_chain(beam)
+    rigid_shapes: list[ModeShape] = list(rigid_modes(beam, normalization))
+    n_rigid = len(rigid_shapes)
+    n_elastic = max(n_modes - n_rigid, 0)
+    details: dict[str, Any] = {
+        "members": chain.n_members,
+        "nodes": len(chain.x),
+        "rigid_body_modes": n_rigid,
+        "series_below_nu": NU_SERIES,
+        "transfer_form_below_nu": NU_TRANSFER,
+    }
+    warnings: list[str] = []
+    shapes: list[ModeShape] = list(rigid_shapes[:n_modes])
+    omega = np.zeros(min(n_rigid, n_modes))
+    evaluations = 0
+    if n_elastic:
+        roots = find_roots(chain, n_rigid, n_rigid + 1, n_modes, tolerance)
+        evaluations = roots.evaluations
+        omega = np.concatenate([omega, roots.omega])
+        shapes += _shapes(chain, roots, n_rigid, normalization)
+        warnings += _warnings(chain, roots, n_rigid, tolerance)
+        width = (roots.upper - roots.lower) / roots.omega
+        details.update(
+            count_sweeps=roots.sweeps,
+            determinant_evaluations=roots.determinants,
+            refined_on_determinant=int(roots.refined.sum()),
+            repeated_roots=int(np.count_nonzero(roots.multiplicity > 1)),
+            max_bracket_width=float(width.max()),
+        )
+    info = SolverInfo(
+        method="exact",
+        options={"normalization": normalization, "tolerance": tolerance},
+        degrees_of_freedom=chain.degrees_of_freedom,
+        iterations=evaluations,
+        warnings=tuple(warnings),
+        details=details,
+    )
+    return ModalResult(
+        beam=beam,
+        method="exact",
+        omega=omega,
+        rigid=np.array([s.rigid for s in shapes], dtype=bool),
+        shapes=tuple(shapes),
+        info=info,
+    )
+
+
+def _groups(roots: Roots) -> list[list[int]]:
+    """Consecutive modes with (numerically) equal frequencies."""
+    groups: list[list[int]] = []
+    for k, w in enumerate(roots.omega):
+        if groups:
+            prev = groups[-1][-1]
+            same = roots.multiplicity[k] > 1 and roots.lower[k] == roots.lower[prev]
+            if same or w <= roots.omega[prev] * (1.0 + _CLUSTER):
+                groups[-1].append(k)
+                continue
+        groups.append([k])
+    return groups
+
+
+def _shapes(
+    chain: Chain, roots: Roots, n_rigid: int, normalization: Normalization
+) -> list[ModeShape]:
+    out: list[ModeShape] = []
+    for group in _groups(roots):
+        w = float(np.mean(roots.omega[group]))
+        short_kinds = short_mask(chain, np.array([w]))[:, 0]
+        vectors = null_vectors(chain, w, short_kinds, len(group), seed=group[0])
+        short = short_kinds[chain.kinds]
+        raw = [
+            ExactModeShape(
+                number=n_rigid + k + 1,
+                omega=float(roots.omega[k]),
+                chain=chain,
+                coefficients=vectors[j],
+                short=short,
+            )
+            for j, k in enumerate(group)
+        ]
+        if len(raw) > 1:
+            # repeated roots: any basis of the null space, made mass-orthonormal
+            gram = mass_gram(raw)
+            chol = np.linalg.cholesky(gram)
+            combo = np.linalg.inv(chol).T  # columns: new shapes in terms of the old
+            raw = [
+                ExactModeShape(
+                    number=s.number,
+                    omega=s.omega,
+                    chain=chain,
+                    coefficients=np.einsum("j,jmq->mq", combo[:, i], vectors),
+                    short=short,
+                )
+                for i, s in enumerate(raw)
+            ]
+        out += [s.normalized(normalization) for s in raw]
+    return out
+
+
+def _warnings(chain: Chain, roots: Roots, n_rigid: int, tolerance: float) -> list[str]:
+    out = []
+    for mode in roots.unverified:
+        out.append(
+            f"exact: mode {mode}: the Wittrick-Williams count does not confirm the mode "
+            f"number of omega = {roots.omega[mode - n_rigid - 1]:.12g} rad/s (rounding)"
+        )
+    width = (roots.upper - roots.lower) / roots.omega
+    for index in np.flatnonzero(width > max(4 * tolerance, 1e-10)):
+        out.append(
+            f"exact: mode {n_rigid + index + 1}: bracketed only to {width[index]:.1e} "
+            f"relative ({roots.multiplicity[index]} roots in the bracket)"
+        )
+    if not math.isfinite(float(np.max(roots.omega))):  # pragma: no cover
+        out.append("exact: a frequency is not finite")
+    return out

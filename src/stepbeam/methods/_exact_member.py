@@ -1,0 +1,234 @@
+"""The uniform Euler-Bernoulli member at frequency omega: dynamic stiffness and transfer.
+
+A member of length l, bending stiffness E I and mass per length rho A vibrating at omega
+has ``beta^4 = omega^2 rho A / (E I)`` and the non-dimensional frequency ``nu = beta l``.
+Every quantity here is a function of nu (or of ``u = nu^4``) evaluated for arrays of
+members and trial frequencies at once.
+
+Dynamic stiffness
+-----------------
+End displacements ``d = (w1, theta1, w2, theta2)``, end forces ``p = K d`` (forces and
+moments applied to the member, positive with w and theta)::
+
+    K = E I / l^3 * [[ k1,     k2 l,    -k4,     k5 l  ],
+                     [ k2 l,   k3 l^2,  -k5 l,   k6 l^2],
+                     [-k4,    -k5 l,     k1,    -k2 l  ],
+                     [ k5 l,   k6 l^2,  -k2 l,   k3 l^2]]
+
+with ``D = 1 - cos nu cosh nu`` and (Williams & Kennedy; Banerjee)::
+
+    k1 = nu^3 (cos sinh + sin cosh) / D     k4 = nu^3 (sinh + sin) / D
+    k2 = nu^2  sin sinh             / D     k5 = nu^2 (cosh - cos) / D
+    k3 = nu   (sin cosh - cos sinh) / D     k6 = nu   (sinh - sin) / D
+
+For ``nu > NU_SERIES`` they are written with every term divided by cosh nu (no overflow at
+any nu); below it each k_j is a power series in u = nu^4 whose coefficients are derived
+once, exactly, with `fractions.Fraction` (the closed forms cancel there: D ~ nu^4 / 6).
+
+Transfer matrix
+---------------
+The state ``z = (w, theta, M, V)`` with M = E I w'', V = E I w''' is carried over a length
+x by the Krylov-Duncan functions, written here as ``phi_k(u) = k! sum_j u^j / (4 j + k)!``
+(`transfer`). For short members (nu <= `NU_TRANSFER`) the sweep condenses the beam with
+them instead of K, which avoids the loss of digits of stiffness methods with many short
+members.
+
+References
+----------
+W. H. Wittrick, F. W. Williams, A general algorithm for computing natural frequencies of
+elastic structures, Q. J. Mech. Appl. Math. 24 (1971) 263-284.
+F. W. Williams, D. Kennedy, Reliable use of determinants to solve non-linear structural
+eigenvalue problems efficiently, Int. J. Numer. Meth. Eng. 26 (1988) 1825-1841.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+__all__ = [
+    "NU_SERIES",
+    "NU_TRANSFER",
+    "Member",
+    "clamped_count",
+    "stiffness_coefficients",
+    "transfer_phi",
+]
+
+#: Below this nu the k_j, D and det T12 come from their series in u = nu^4 (the closed
+#: forms lose about 3 eps / nu^4 relative there; docs/exact.md has the measurement).
+NU_SERIES = 1.5
+#: Members with nu at or below this are condensed with their transfer matrix.
+NU_TRANSFER = 1.0
+_TERMS = 12  # series terms in u; converged to < 1e-17 for u <= 1 (radius 4.73^4 ~ 500)
+
+
+# --------------------------------------------------------------------------- exact series
+def _taylor(kind: str, order: int) -> list[Fraction]:
+    """Taylor coefficients of cos, sin, cosh, sinh up to nu^order."""
+    out = [Fraction(0)] * (order + 1)
+    for n in range(order + 1):
+        fact = Fraction(1, math.factorial(n))
+        if kind == "cosh" and n % 2 == 0:
+            out[n] = fact
+        elif kind == "sinh" and n % 2 == 1:
+            out[n] = fact
+        elif kind == "cos" and n % 2 == 0:
+            out[n] = fact * (-1) ** (n // 2)
+        elif kind == "sin" and n % 2 == 1:
+            out[n] = fact * (-1) ** (n // 2)
+    return out
+
+
+def _mul(a: list[Fraction], b: list[Fraction]) -> list[Fraction]:
+    order = len(a) - 1
+    out = [Fraction(0)] * (order + 1)
+    for i, ai in enumerate(a):
+        if ai:
+            for j in range(order + 1 - i):
+                out[i + j] += ai * b[j]
+    return out
+
+
+def _in_u(poly: list[Fraction], shift: int, terms: int) -> list[Fraction]:
+    """Coefficients a_j of poly(nu) = nu^shift * sum_j a_j u^j (checks the other powers)."""
+    for n, c in enumerate(poly[: 4 * terms + shift]):
+        if c and (n < shift or (n - shift) % 4):
+            raise AssertionError(f"unexpected power nu^{n} in a series")
+    return [poly[shift + 4 * j] for j in range(terms)]
+
+
+def _divide(p: list[Fraction], q: list[Fraction]) -> list[Fraction]:
+    """Series coefficients of p(u) / q(u)."""
+    out: list[Fraction] = []
+    for n in range(len(p)):
+        acc = p[n] - sum((out[k] * q[n - k] for k in range(n)), Fraction(0))
+        out.append(acc / q[0])
+    return out
+
+
+def _derive_series(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Exact series (as floats) of k1..k6, of D / u, of det T12 and of phi_0..phi_3."""
+    order = 4 * terms + 8
+    c, s = _taylor("cos", order), _taylor("sin", order)
+    ch, sh = _taylor("cosh", order), _taylor("sinh", order)
+    one = [Fraction(1)] + [Fraction(0)] * order
+    minus_cch = [-x for x in _mul(c, ch)]
+    d = [a + b for a, b in zip(one, minus_cch, strict=True)]
+    q = _in_u(d, 4, terms)  # D = u Q(u)
+    numerators = [
+        (_in_u([a + b for a, b in zip(_mul(c, sh), _mul(s, ch), strict=True)], 1, terms)),
+        (_in_u(_mul(s, sh), 2, terms)),
+        (_in_u([a - b for a, b in zip(_mul(s, ch), _mul(c, sh), strict=True)], 3, terms)),
+        (_in_u([a + b for a, b in zip(sh, s, strict=True)], 1, terms)),
+        (_in_u([a - b for a, b in zip(ch, c, strict=True)], 2, terms)),
+        (_in_u([a - b for a, b in zip(sh, s, strict=True)], 3, terms)),
+    ]
+    # k1 = nu^3 nu P / (u Q) etc.: every k_j is P_j(u) / Q(u)
+    k_series = np.array([[float(x) for x in _divide(p, q)] for p in numerators])
+    phi = [
+        [Fraction(math.factorial(k), math.factorial(4 * j + k)) for j in range(terms)]
+        for k in range(4)
+    ]
+    # det T12 = l^4 / (E I)^2 * (phi2^2 / 4 - phi1 phi3 / 6)
+    g = [a / 4 - b / 6 for a, b in zip(_mul(phi[2], phi[2]), _mul(phi[1], phi[3]), strict=True)]
+    return (
+        k_series,
+        np.array([float(x) for x in q]),
+        np.array([float(x) for x in g]),
+        np.array([[float(x) for x in row] for row in phi]),
+    )
+
+
+_K_SERIES, _Q_SERIES, _G_SERIES, _PHI_SERIES = _derive_series(_TERMS)
+
+
+def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
+    out = np.full_like(u, coefficients[-1])
+    for c in coefficients[-2::-1]:
+        out = out * u + c
+    return out
+
+
+# --------------------------------------------------------------------------- member values
+def transfer_phi(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Krylov-Duncan series phi_k(u) = k! sum_j u^j / (4j + k)!, k = 0..3 (for small u)."""
+    return (
+        _horner(_PHI_SERIES[0], u),
+        _horner(_PHI_SERIES[1], u),
+        _horner(_PHI_SERIES[2], u),
+        _horner(_PHI_SERIES[3], u),
+    )
+
+
+def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
+    """k1..k6 (see the module docstring) and the scaled determinant D / cosh(nu).
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(k1, k2, k3, k4, k5, k6, d_scaled)``; ``d_scaled`` has the sign of D, which
+        together with ``floor(nu / pi)`` gives the clamped-clamped count (`clamped_count`).
+    """
+    nu = np.asarray(nu, dtype=float)
+    small = nu <= NU_SERIES
+    out = []
+    if np.all(small):
+        u = nu**4
+        out = [_horner(_K_SERIES[j], u) for j in range(6)]
+        d_scaled = u * _horner(_Q_SERIES, u) / np.cosh(nu)
+        return (*out, d_scaled)
+    e = np.exp(-nu)
+    e2 = e * e
+    sech = 2.0 * e / (1.0 + e2)
+    tanh = (1.0 - e2) / (1.0 + e2)
+    c, s = np.cos(nu), np.sin(nu)
+    d_scaled = sech - c
+    nu2 = nu * nu
+    k = [
+        nu2 * nu * (c * tanh + s) / d_scaled,
+        nu2 * s * tanh / d_scaled,
+        nu * (s - c * tanh) / d_scaled,
+        nu2 * nu * (tanh + s * sech) / d_scaled,
+        nu2 * (1.0 - c * sech) / d_scaled,
+        nu * (tanh - s * sech) / d_scaled,
+    ]
+    if np.any(small):
+        u = np.where(small, nu, 0.0) ** 4
+        k = [np.where(small, _horner(_K_SERIES[j], u), k[j]) for j in range(6)]
+        series = u * _horner(_Q_SERIES, u) / np.cosh(np.minimum(nu, 1e3))
+        d_scaled = np.where(small, series, d_scaled)
+    return (*k, d_scaled)
+
+
+def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
+    """J0: clamped-clamped natural frequencies of the member below nu (Wittrick-Williams).
+
+    ``J0 = j - (1 - (-1)^j sgn D) / 2`` with ``j = floor(nu / pi)``; the roots of
+    ``cos nu cosh nu = 1`` are 4.730, 7.853, 10.996, ...
+    """
+    j = np.floor(nu / np.pi)
+    parity = 1.0 - 2.0 * (j % 2)
+    sign = np.where(d_scaled >= 0, 1.0, -1.0)
+    return (j - (1.0 - parity * sign) / 2.0).astype(np.int64)
+
+
+class Member:
+    """Geometry of the members of a chain: arrays of l [m], E I [N m^2], rho A [kg/m]."""
+
+    def __init__(self, length: np.ndarray, stiffness: np.ndarray, mass: np.ndarray) -> None:
+        self.length = np.asarray(length, dtype=float)
+        self.stiffness = np.asarray(stiffness, dtype=float)
+        self.mass = np.asarray(mass, dtype=float)
+        self.n = len(self.length)
+
+    def beta4(self, omega: np.ndarray) -> np.ndarray:
+        """beta^4 = omega^2 rho A / (E I), shape (n_members, n_omega) [1/m^4]."""
+        omega = np.asarray(omega, dtype=float)
+        return (self.mass / self.stiffness)[:, None] * (omega * omega)[None, :]
+
+    def nu(self, omega: np.ndarray) -> np.ndarray:
+        """nu = beta l, shape (n_members, n_omega)."""
+        return self.length[:, None] * np.sqrt(np.sqrt(self.beta4(omega)))

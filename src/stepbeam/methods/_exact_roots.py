@@ -1,0 +1,274 @@
+"""Guaranteed roots: bisection on the Wittrick-Williams count, then Brent's refinement.
+
+Every requested mode k gets a bracket [lo, hi] with J(lo) < k <= J(hi) (J the count of
+natural frequencies below omega, with multiplicity). All brackets are bisected together,
+one vectorised sweep per round, every evaluated omega tightening every bracket it falls
+into. A bracket holding exactly one root (J(lo) = k - 1, J(hi) = k) goes to Brent's
+method (inverse quadratic interpolation safeguarded by bisection) on the determinant of
+the multiple-shooting system
+(`._exact_shoot`), which is continuous, pole-free and changes sign there; all such modes
+are refined at once. A bracket that shrinks to the tolerance still holding several roots
+is a repeated root (or roots closer than the tolerance): every mode in it gets its
+midpoint. Finally the count is checked on both sides of every root.
+
+References
+----------
+W. H. Wittrick, F. W. Williams, A general algorithm for computing natural frequencies of
+elastic structures, Q. J. Mech. Appl. Math. 24 (1971) 263-284.
+R. P. Brent, Algorithms for Minimization without Derivatives, Prentice-Hall, 1973, ch. 4.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SolverError
+from ._exact_shoot import log_det, short_mask
+from ._exact_sweep import Chain, sweep
+
+__all__ = ["Roots", "find_roots"]
+
+_MAX_ROUNDS = 400
+_MAX_ITERATIONS = 100
+_EPS = float(np.finfo(float).eps)
+_JITTER = 0.3819660112501051  # keeps grid points off "round" frequencies of uniform beams
+#: the count is checked at omega (1 -+ this) for every root (1e-10 on lambda)
+VERIFY = 2e-10
+
+
+@dataclass
+class Roots:
+    """Roots k = first..last of the count, and how they were found."""
+
+    omega: np.ndarray  # rad/s
+    lower: np.ndarray  # final brackets [rad/s]
+    upper: np.ndarray
+    multiplicity: np.ndarray  # roots in the final bracket of each mode (1 unless repeated)
+    refined: np.ndarray  # bool: finished on the determinant (else by bisection alone)
+    evaluations: int = 0  # count evaluations (trial frequencies)
+    determinants: int = 0  # determinant evaluations of the refinement
+    sweeps: int = 0
+    unverified: list[int] = field(default_factory=list)  # modes failing the final check
+
+
+class _Samples:
+    """Evaluated trial frequencies, kept sorted, with their counts."""
+
+    def __init__(self, chain: Chain, n_zero: int) -> None:
+        self.chain = chain
+        self.x = np.zeros(1)
+        self.count = np.array([n_zero], dtype=np.int64)
+        self.evaluations = 0
+        self.sweeps = 0
+
+    def add(self, x: np.ndarray) -> np.ndarray:
+        counts = sweep(self.chain, x).count
+        self.evaluations += len(x)
+        self.sweeps += 1
+        xs = np.concatenate([self.x, x])
+        order = np.argsort(xs, kind="stable")
+        self.x = xs[order]
+        self.count = np.concatenate([self.count, counts])[order]
+        return counts
+
+    def brackets(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The tightest bracket [x_lo, x_hi] of each k and the counts at its ends."""
+        mono = np.maximum.accumulate(self.count)
+        hi = np.searchsorted(mono, k, side="left")
+        lo = hi - 1
+        return self.x[lo], self.x[hi], mono[lo], mono[hi]
+
+    def bisect(self, k: np.ndarray, tolerance: float, isolate: bool) -> np.ndarray:
+        """Bisect until every bracket is narrow (or, with ``isolate``, holds one root).
+
+        A bracket that stops shrinking (rounding) also ends.
+        Returns a bool array: True where the bracket isolates its root.
+        """
+        stuck = np.zeros(len(k), dtype=bool)
+        width = np.full(len(k), np.inf)
+        for _ in range(_MAX_ROUNDS):
+            x_lo, x_hi, c_lo, c_hi = self.brackets(k)
+            isolated = (c_lo == k - 1) & (c_hi == k) & (x_lo > 0)
+            narrow = (x_hi - x_lo) <= tolerance * x_hi
+            stuck |= (x_hi - x_lo) >= width
+            width = x_hi - x_lo
+            todo = ~narrow & ~stuck & ~(isolated if isolate else np.zeros_like(narrow))
+            if not todo.any():
+                return isolated
+            mid = (0.5 * (np.sqrt(x_lo[todo]) + np.sqrt(x_hi[todo]))) ** 2
+            self.add(np.unique(mid))
+        raise SolverError("exact: bisection on the Wittrick-Williams count did not converge")
+
+
+def _groups(
+    omega: np.ndarray, k: np.ndarray, multiplicity: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each root: first and last k of its group of equal roots, and the relative gap
+    to the nearest root outside the group (inf if none)."""
+    n = len(omega)
+    same = np.zeros(max(n - 1, 0), dtype=bool)
+    if n > 1:
+        close = omega[1:] <= omega[:-1] * (1.0 + 1e-9)
+        same = close | ((multiplicity[1:] > 1) & (multiplicity[:-1] > 1) & close)
+    group = np.concatenate([[0], np.cumsum(~same)])
+    first = np.zeros(n, dtype=np.int64)
+    last = np.zeros(n, dtype=np.int64)
+    gap = np.full(n, np.inf)
+    for g in np.unique(group):
+        members = np.flatnonzero(group == g)
+        first[members], last[members] = k[members[0]], k[members[-1]]
+        lo, hi = members[0], members[-1]
+        w = omega[lo]
+        if lo > 0:
+            gap[members] = np.minimum(gap[members], 1.0 - omega[lo - 1] / w)
+        if hi < n - 1:
+            gap[members] = np.minimum(gap[members], omega[hi + 1] / w - 1.0)
+    return first, last, gap
+
+
+def _weyl_upper(chain: Chain, n: int) -> float:
+    """omega with about n + a few natural frequencies below it (Weyl: sum nu / pi ~ n)."""
+    m = chain.members
+    per_sqrt_omega = float(np.sum(m.length * (m.mass / m.stiffness) ** 0.25))
+    target = np.pi * (n + 2 + int((~chain.free).sum()))
+    return float((target / per_sqrt_omega) ** 2)
+
+
+def find_roots(chain: Chain, n_zero: int, first: int, last: int, tolerance: float) -> Roots:
+    """Natural frequencies number ``first..last`` of the count (1-based, rigid modes count).
+
+    ``n_zero`` is the number of zero-frequency (rigid-body) modes, the count just above 0;
+    ``tolerance`` is relative on omega.
+    """
+    k = np.arange(first, last + 1)
+    n = len(k)
+    samples = _Samples(chain, n_zero)
+    upper = _weyl_upper(chain, last) * (1.0 + 0.1 * _JITTER)
+    for _ in range(200):
+        found = int(samples.add(np.array([upper]))[0])
+        if found >= last:
+            break
+        upper *= (1.2 * (last + 2) / found) ** 2 if found > 0 else 4.0
+    else:  # pragma: no cover - a count that never grows means a broken model
+        raise SolverError(f"exact: could not find an omega above mode {last} (reached {upper:g})")
+    # a first grid, uniform in sqrt(omega) (where frequencies are about evenly spaced)
+    points = 2 * last + 8
+    samples.add((np.sqrt(upper) * (np.arange(points - 1) + _JITTER) / points) ** 2)
+
+    isolated = samples.bisect(k, tolerance, isolate=True)
+    x_lo, x_hi, c_lo, c_hi = samples.brackets(k)
+    omega = 0.5 * (x_lo + x_hi)
+    lower, upper_b = x_lo.copy(), x_hi.copy()
+    multiplicity = np.where(isolated, 1, c_hi - c_lo)
+    refined = np.zeros(n, dtype=bool)
+    determinants = 0
+
+    idx = np.flatnonzero(isolated)
+    if len(idx):
+        a, b = x_lo[idx].copy(), x_hi[idx].copy()
+        # one basis per mode for the whole refinement, so the determinant is continuous
+        short = short_mask(chain, 0.5 * (a + b))
+        la, sa = log_det(chain, a, short)
+        lb, sb = log_det(chain, b, short)
+        determinants += 2 * len(idx)
+        ref = np.maximum(la, lb)
+        fa = sa * np.exp(la - ref)
+        fb = sb * np.exp(lb - ref)
+        changes = (fa * fb < 0) & np.isfinite(fa) & np.isfinite(fb)
+        # rounding can shift the count's step by a hair: widen such brackets a little
+        for widen in (1e-9, 1e-8, 1e-7, 1e-6):
+            miss = np.flatnonzero(~changes)
+            if not len(miss):
+                break
+            wa, wb = a[miss] * (1.0 - widen), b[miss] * (1.0 + widen)
+            counts = samples.add(np.concatenate([wa, wb]))
+            ok = (counts[: len(miss)] == k[idx[miss]] - 1) & (counts[len(miss) :] == k[idx[miss]])
+            lwa, swa = log_det(chain, wa, short[:, miss])
+            lwb, swb = log_det(chain, wb, short[:, miss])
+            determinants += 2 * len(miss)
+            good = ok & (swa * swb < 0) & np.isfinite(lwa) & np.isfinite(lwb)
+            sel = miss[good]
+            a[sel], b[sel] = wa[good], wb[good]
+            ref[sel] = np.maximum(lwa, lwb)[good]
+            fa[sel] = swa[good] * np.exp(lwa[good] - ref[sel])
+            fb[sel] = swb[good] * np.exp(lwb[good] - ref[sel])
+            changes[sel] = True
+        # Brent's method (Numerical Recipes' zbrent), all modes at once: b is the best
+        # estimate, [b, c] brackets the root, a is the previous b
+        c, fc = a.copy(), fa.copy()
+        d = b - a
+        e = d.copy()
+        active = changes.copy()
+        for _ in range(_MAX_ITERATIONS):
+            flip = fb * fc > 0
+            c, fc = np.where(flip, a, c), np.where(flip, fa, fc)
+            d, e = np.where(flip, b - a, d), np.where(flip, b - a, e)
+            swap = np.abs(fc) < np.abs(fb)
+            a, fa = np.where(swap, b, a), np.where(swap, fb, fa)
+            b, fb, c, fc = (
+                np.where(swap, c, b),
+                np.where(swap, fc, fb),
+                np.where(swap, b, c),
+                np.where(swap, fb, fc),
+            )
+            tol1 = 2.0 * _EPS * np.abs(b) + 0.25 * tolerance * np.abs(b)
+            xm = 0.5 * (c - b)
+            active &= (np.abs(xm) > tol1) & (fb != 0.0)
+            if not active.any():
+                break
+            with np.errstate(invalid="ignore", divide="ignore"):
+                s_ = fb / fa
+                q_ = fa / fc
+                r_ = fb / fc
+                secant = a == c
+                p = s_ * (2.0 * xm * q_ * (q_ - r_) - (b - a) * (r_ - 1.0))
+                p = np.where(secant, 2.0 * xm * s_, p)
+                q = np.where(secant, 1.0 - s_, (q_ - 1.0) * (r_ - 1.0) * (s_ - 1.0))
+                q = np.where(p > 0, -q, q)
+                p = np.abs(p)
+                interpolate = (np.abs(e) >= tol1) & (np.abs(fa) > np.abs(fb))
+                accept = interpolate & (
+                    2.0 * p < np.minimum(3.0 * xm * q - np.abs(tol1 * q), np.abs(e * q))
+                )
+                step = np.where(accept, p / q, xm)
+            e = np.where(accept, d, xm)
+            d = np.where(np.isfinite(step), step, xm)
+            a, fa = b.copy(), fb.copy()
+            b = np.where(active, np.where(np.abs(d) > tol1, b + d, b + np.sign(xm) * tol1), b)
+            act = np.flatnonzero(active)
+            lx, sx = log_det(chain, b[act], short[:, act])
+            determinants += len(act)
+            fb[act] = sx * np.exp(np.clip(lx - ref[act], -700.0, 700.0))
+        a, b = b, c  # the final bracket
+        done = idx[changes]
+        omega[done] = 0.5 * (a + b)[changes]
+        lower[done] = np.minimum(a, b)[changes]
+        upper_b[done] = np.maximum(a, b)[changes]
+        refined[done] = True
+        # no sign change of the determinant (should not happen): bisect on the count
+        rest = idx[~changes]
+        if len(rest):
+            samples.bisect(k[rest], tolerance, isolate=False)
+            x_lo, x_hi, c_lo, c_hi = samples.brackets(k[rest])
+            omega[rest] = 0.5 * (x_lo + x_hi)
+            lower[rest], upper_b[rest] = x_lo, x_hi
+
+    # the numbering: J(omega (1 - d)) < first and J(omega (1 + d)) >= last of each group
+    # of equal roots, d a quarter of the gap to the next distinct root (at most 1e-6)
+    k_first, k_last, gap = _groups(omega, k, multiplicity)
+    delta = np.clip(0.25 * gap, max(VERIFY, 2.0 * tolerance), 1e-6)
+    check = sweep(chain, np.concatenate([omega * (1 - delta), omega * (1 + delta)])).count
+    ok = (check[:n] <= k_first - 1) & (check[n:] >= k_last)
+    return Roots(
+        omega=omega,
+        lower=lower,
+        upper=upper_b,
+        multiplicity=multiplicity,
+        refined=refined,
+        evaluations=samples.evaluations + 2 * n,
+        determinants=determinants,
+        sweeps=samples.sweeps + 1,
+        unverified=[int(m) for m in k[~ok]],
+    )

@@ -1,0 +1,185 @@
+"""Mode shapes of the exact method: member-local exact solutions, evaluable at any x.
+
+Each member keeps the four coefficients of its solution in the basis of
+`._exact_shoot`: for nu <= `NU_TRANSFER` its scaled left-end state (w0, theta0 l,
+M0 l^2/EI, V0 l^3/EI), carried to any x by the Krylov-Duncan series; above it the
+coefficients of cos(beta x), sin(beta x), exp(-beta x), exp(-beta (l - x)). Both are
+free of overflow and cancellation at any nu. The modal mass is integrated by composite
+Gauss-Legendre quadrature (10 points per panel of at most beta h = 2, exact to rounding)
+plus the point masses and rotary inertias.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from ..results import ModeShape
+from ._exact_member import transfer_phi
+from ._exact_sweep import Chain
+
+__all__ = ["ExactModeShape", "mass_gram"]
+
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(10)
+_SAMPLES_PER_RADIAN = 4.0 / np.pi  # 8 samples per half wave when looking for the peak
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExactModeShape(ModeShape):
+    """A mode of the exact method.
+
+    Held as four coefficients per member of the exact solution of E I w'''' =
+    omega^2 rho A w (see the module docstring); deflection, slope, bending moment and
+    shear force are exact at every x. ``points`` are the nodes (segment ends and
+    attachment points) and their deflections.
+    """
+
+    chain: Chain = field(repr=False, compare=False)
+    coefficients: np.ndarray = field(repr=False, compare=False)  # (N, 4)
+    short: np.ndarray = field(repr=False, compare=False)  # (N,) bool: transfer basis
+
+    # ------------------------------------------------------------------ evaluation
+    @cached_property
+    def _beta4(self) -> np.ndarray:
+        m = self.chain.members
+        return m.mass / m.stiffness * self.omega**2
+
+    def _states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(w, theta, M, V) of the raw shape at x [m]."""
+        x = np.asarray(x, dtype=float)
+        chain = self.chain
+        members = chain.members
+        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
+        xi = np.clip(x - chain.x[m], 0.0, members.length[m])
+        ei = members.stiffness[m]
+        b4 = self._beta4[m]
+        coef = self.coefficients[m]
+        short = self.short[m]
+        w = np.zeros_like(xi)
+        th = np.zeros_like(xi)
+        mo = np.zeros_like(xi)
+        v = np.zeros_like(xi)
+        if short.any():
+            s = short
+            ln = members.length[m][s]
+            e_s, b_s, xs = ei[s], b4[s], xi[s]
+            w0 = coef[s, 0]
+            t0 = coef[s, 1] / ln
+            m0 = coef[s, 2] * e_s / ln**2
+            v0 = coef[s, 3] * e_s / ln**3
+            p0, p1, p2, p3 = transfer_phi(b_s * xs**4)
+            x2, x3 = xs * xs, xs**3
+            w[s] = p0 * w0 + xs * p1 * t0 + x2 * p2 / (2 * e_s) * m0 + x3 * p3 / (6 * e_s) * v0
+            th[s] = b_s * x3 * p3 / 6 * w0 + p0 * t0 + xs * p1 / e_s * m0 + x2 * p2 / (2 * e_s) * v0
+            mo[s] = e_s * b_s * (x2 * p2 / 2 * w0 + x3 * p3 / 6 * t0) + p0 * m0 + xs * p1 * v0
+            v[s] = e_s * b_s * (xs * p1 * w0 + x2 * p2 / 2 * t0) + b_s * x3 * p3 / 6 * m0 + p0 * v0
+        long_ = ~short
+        if long_.any():
+            s = long_
+            beta = np.sqrt(np.sqrt(b4[s]))
+            bx = beta * xi[s]
+            rest = beta * (members.length[m][s] - xi[s])
+            c, sn = np.cos(bx), np.sin(bx)
+            em, ep = np.exp(-bx), np.exp(-rest)
+            a_, b_, c_, e_ = coef[s, 0], coef[s, 1], coef[s, 2], coef[s, 3]
+            e_s = ei[s]
+            w[s] = a_ * c + b_ * sn + c_ * em + e_ * ep
+            th[s] = beta * (-a_ * sn + b_ * c - c_ * em + e_ * ep)
+            mo[s] = e_s * beta**2 * (-a_ * c - b_ * sn + c_ * em + e_ * ep)
+            v[s] = e_s * beta**3 * (a_ * sn - b_ * c - c_ * em + e_ * ep)
+        return w, th, mo, v
+
+    def _deflection(self, x: np.ndarray) -> np.ndarray:
+        return self._states(x)[0]
+
+    def _slope(self, x: np.ndarray) -> np.ndarray:
+        return self._states(x)[1]
+
+    def _bending_moment(self, x: np.ndarray) -> np.ndarray:
+        return self._states(x)[2]
+
+    def _shear_force(self, x: np.ndarray) -> np.ndarray:
+        return self._states(x)[3]
+
+    # ------------------------------------------------------------------ mass, peak
+    def _modal_mass(self) -> float:
+        return float(mass_gram([self])[0, 0])
+
+    @cached_property
+    def _peaks(self) -> np.ndarray:
+        """Sample points plus the extrema of w found from them (Newton on w' = 0)."""
+        chain = self.chain
+        members = chain.members
+        nu = members.length * np.sqrt(np.sqrt(self._beta4))
+        counts = np.maximum(3, np.ceil(nu * _SAMPLES_PER_RADIAN).astype(int) + 2)
+        xs = _spread(chain.x[:-1], members.length, counts, np.linspace(0.0, 1.0, 1))
+        w = self._deflection(xs)
+        size = np.abs(w)
+        interior = np.flatnonzero((size[1:-1] >= size[:-2]) & (size[1:-1] >= size[2:])) + 1
+        if len(interior) == 0:
+            return xs
+        top = interior[np.argsort(size[interior])[-4:]]
+        x = xs[top]
+        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
+        lo, hi = chain.x[m], chain.x[m + 1]
+        for _ in range(6):
+            _, th, mo, _ = self._states(x)
+            curvature = mo / members.stiffness[m]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                step = np.where(curvature != 0.0, th / curvature, 0.0)
+            x = np.clip(x - step, lo, hi)
+        return np.concatenate([xs, x])
+
+    def _sample_points(self) -> np.ndarray:
+        return self._peaks
+
+    @property
+    def points(self) -> tuple[np.ndarray, np.ndarray]:
+        """Node positions [m] (segment ends and attachments) and their deflections."""
+        x = self.chain.x
+        return x, self.scale * self._deflection(x)
+
+
+def _spread(
+    start: np.ndarray, length: np.ndarray, counts: np.ndarray, unit: np.ndarray
+) -> np.ndarray:
+    """``counts[m]`` equal pieces of member m, each holding the points ``unit`` (in [0, 1])
+    scaled to it; with one point at 0 and ``counts - 1`` pieces: evenly spaced points."""
+    if len(unit) == 1:  # evenly spaced points, both ends included
+        pieces = counts - 1
+        member = np.repeat(np.arange(len(start)), counts)
+        index = np.arange(member.size) - np.repeat(np.cumsum(counts) - counts, counts)
+        return start[member] + length[member] * index / pieces[member]
+    member = np.repeat(np.arange(len(start)), counts)
+    piece = np.arange(member.size) - np.repeat(np.cumsum(counts) - counts, counts)
+    left = start[member] + length[member] * piece / counts[member]
+    h = (length / counts)[member]
+    return (left[:, None] + h[:, None] * unit[None, :]).ravel()
+
+
+def _quadrature(chain: Chain, omega: float) -> tuple[np.ndarray, np.ndarray]:
+    """Composite Gauss-Legendre points [m] and weights [kg] for int rho A f dx."""
+    members = chain.members
+    nu = members.length * (members.mass / members.stiffness * omega**2) ** 0.25
+    panels = np.maximum(1, np.ceil(nu / 2.0).astype(int))
+    x = _spread(chain.x[:-1], members.length, panels, 0.5 * (_GAUSS_X + 1.0))
+    h = np.repeat(members.length / panels * members.mass, panels)
+    w = (0.5 * h[:, None] * _GAUSS_W[None, :]).ravel()
+    return x, w
+
+
+def mass_gram(shapes: list[ExactModeShape]) -> np.ndarray:
+    """Kinetic-energy inner products of raw shapes (same chain, close omegas) [kg]."""
+    chain = shapes[0].chain
+    omega = max(s.omega for s in shapes)
+    x, weight = _quadrature(chain, omega)
+    nodes = chain.x
+    w = np.array([s._deflection(x) for s in shapes])
+    states = [s._states(nodes) for s in shapes]
+    wn = np.array([st[0] for st in states])
+    tn = np.array([st[1] for st in states])
+    gram = (w * weight) @ w.T
+    gram += (wn * chain.mass) @ wn.T + (tn * chain.inertia) @ tn.T
+    return gram

@@ -1,0 +1,253 @@
+"""The beam as one banded system of member-local solutions (multiple shooting).
+
+Every member carries four unknown coefficients of the exact solution of
+``E I w'''' = omega^2 rho A w`` in a basis that is well conditioned at its nu:
+
+- ``nu <= NU_TRANSFER``: its left-end state, scaled, ``(w0, theta0 l, M0 l^2/EI,
+  V0 l^3/EI)``, carried along by the Krylov-Duncan transfer matrix (series);
+- ``nu > NU_TRANSFER``: ``a cos(beta x) + b sin(beta x) + c exp(-beta x) +
+  e exp(-beta (l - x))``, whose four functions stay of size one at any nu.
+
+Continuity of w and theta, balance of moment and shear (with the node's springs and
+masses) and the end conditions make a square system A(omega) c = 0 of size 4 N with
+five sub- and super-diagonals. It has no poles and no growing terms; its determinant
+(LU with partial pivoting) is the refinement function of the roots, and its null vectors
+are the mode shapes, coefficients included (inverse iteration).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import lapack
+
+from ._exact_member import NU_TRANSFER, transfer_phi
+from ._exact_sweep import Chain
+
+__all__ = ["KL", "KU", "Basis", "log_det", "null_vectors", "short_mask"]
+
+KL = KU = 5
+_ROWS = 2 * KL + KU + 1
+_CHUNK = 2_000_000  # banded entries built at once
+
+
+def short_mask(chain: Chain, omega: np.ndarray) -> np.ndarray:
+    """Which member kinds use the transfer (short) basis at ``omega``, shape (kinds, n)."""
+    return chain.kind_members.nu(np.asarray(omega, dtype=float)) <= NU_TRANSFER
+
+
+class Basis:
+    """End states of every member's basis functions at a set of omegas.
+
+    ``e0[t, m]`` and ``el[t, m]`` are 4 x 4: rows (w, theta, M, V) in SI units at x = 0
+    and x = l of member m, columns its four basis coefficients, for trial t. ``short``
+    (kinds, n) says which basis each member kind uses.
+    """
+
+    def __init__(self, chain: Chain, omega: np.ndarray, short: np.ndarray) -> None:
+        kinds = chain.kind_members
+        omega = np.asarray(omega, dtype=float)
+        length = kinds.length[None, :]
+        ei = kinds.stiffness[None, :]
+        b4 = kinds.beta4(omega).T  # (n, kinds)
+        beta = np.sqrt(np.sqrt(b4))
+        short = short.T
+        parts = []
+        if short.any():
+            parts.append(_short_states(np.where(short, b4, 0.0), length, ei))
+        if not short.all():
+            beta_l = np.where(short, 1.0 / length, beta)
+            parts.append(_long_states(beta_l * length, beta_l, ei))
+        if len(parts) == 1:
+            e0, el = parts[0]
+        else:
+            mask = short[..., None, None]
+            e0 = np.where(mask, parts[0][0], parts[1][0])
+            el = np.where(mask, parts[0][1], parts[1][1])
+        if len(kinds.length) == chain.members.n and np.array_equal(
+            chain.kinds, np.arange(chain.members.n)
+        ):
+            self.e0, self.el = e0, el
+        else:
+            self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
+
+
+def _short_states(
+    b4: np.ndarray, length: np.ndarray, ei: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Transfer basis: coefficients (w0, theta0 l, M0 l^2/EI, V0 l^3/EI)."""
+    nu4 = b4 * length**4
+    t = _transfer(*transfer_phi(nu4), b4, length, ei)
+    d = [np.ones_like(nu4), 1.0 / length + 0 * nu4, ei / length**2 + 0 * nu4]
+    d.append(ei / length**3 + 0 * nu4)
+    e0 = np.zeros((*nu4.shape, 4, 4))
+    el = np.empty((*nu4.shape, 4, 4))
+    for j in range(4):
+        e0[..., j, j] = d[j]
+        for i in range(4):
+            el[..., i, j] = t[i][j] * d[j]
+    return e0, el
+
+
+def _long_states(
+    nu: np.ndarray, beta: np.ndarray, ei: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Exponential basis: cos, sin, exp(-beta x), exp(-beta (l - x))."""
+    e = np.exp(-nu)
+    c, s = np.cos(nu), np.sin(nu)
+    factor = [np.ones_like(nu), beta, ei * beta**2, ei * beta**3]
+    # rows (w, theta, M, V) / factor at x = 0 and x = l
+    signs0 = np.array([[1, 0, 1], [0, 1, -1], [-1, 0, 1], [0, -1, -1]], dtype=float)
+    e0 = np.empty((*nu.shape, 4, 4))
+    el = np.empty((*nu.shape, 4, 4))
+    trig = [(c, s), (-s, c), (-c, -s), (s, -c)]
+    for i in range(4):
+        f = factor[i]
+        for j in range(3):
+            e0[..., i, j] = signs0[i, j] * f
+        e0[..., i, 3] = e * f
+        el[..., i, 0] = trig[i][0] * f
+        el[..., i, 1] = trig[i][1] * f
+        el[..., i, 2] = (e if i % 2 == 0 else -e) * f
+        el[..., i, 3] = f
+    return e0, el
+
+
+def _transfer(
+    p0: np.ndarray,
+    p1: np.ndarray,
+    p2: np.ndarray,
+    p3: np.ndarray,
+    b4: np.ndarray,
+    x: np.ndarray,
+    ei: np.ndarray,
+) -> list[list[np.ndarray]]:
+    """Transfer matrix of (w, theta, M, V) over a length x (Krylov-Duncan series)."""
+    t11 = [[p0, x * p1], [b4 * x**3 * p3 / 6.0, p0]]
+    t12 = [[x**2 * p2 / (2.0 * ei), x**3 * p3 / (6.0 * ei)], [x * p1 / ei, x**2 * p2 / (2.0 * ei)]]
+    h = ei * ei * b4
+    t21 = [[h * v for v in row] for row in t12]
+    return [
+        t11[0] + t12[0],
+        t11[1] + t12[1],
+        t21[0] + t11[0],
+        t21[1] + t11[1],
+    ]
+
+
+def _node_scales(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
+    """Reference length [m] and bending stiffness [N m^2] of each node's equations."""
+    length = chain.members.length
+    ei = chain.members.stiffness
+    ls = np.concatenate([length[:1], np.sqrt(length[:-1] * length[1:]), length[-1:]])
+    es = np.concatenate([ei[:1], np.sqrt(ei[:-1] * ei[1:]), ei[-1:]])
+    return ls, es
+
+
+def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
+    """A(omega) in LAPACK band storage, shape (n, 2 KL + KU + 1, 4 N)."""
+    omega = np.asarray(omega, dtype=float)
+    n = len(omega)
+    n_members = chain.members.n
+    basis = Basis(chain, omega, short)
+    e0, el = basis.e0, basis.el  # (n, N, 4, 4)
+    om2 = omega * omega
+    ls, es = _node_scales(chain)
+    nt = chain.k_t[None, :] - chain.mass[None, :] * om2[:, None]  # (n, N + 1)
+    nr = chain.k_r[None, :] - chain.inertia[None, :] * om2[:, None]
+    st, sm, sv = ls, ls**2 / es, ls**3 / es
+    free = chain.free
+    W, TH, M, V = 0, 1, 2, 3
+    ab = np.zeros((n, _ROWS, n_members, 4))  # band storage, columns as (member, q)
+    # interior nodes j = 1..N-1: rows 4j-2..4j+1, columns of members j-1 and j
+    if n_members > 1:
+        zl, zr = el[:, :-1], e0[:, 1:]  # (n, N-1, 4, 4)
+        j = slice(1, n_members)
+        stj, smj, svj = st[j, None], sm[j, None], sv[j, None]
+        block = np.empty((n, n_members - 1, 4, 8))
+        block[..., 0, :4] = zl[..., W, :]
+        block[..., 0, 4:] = -zr[..., W, :]
+        block[..., 1, :4] = -zl[..., V, :] * svj
+        block[..., 1, 4:] = (zr[..., V, :] + nt[:, j, None] * zr[..., W, :]) * svj
+        block[..., 2, :4] = zl[..., TH, :] * stj
+        block[..., 2, 4:] = -zr[..., TH, :] * stj
+        block[..., 3, :4] = zl[..., M, :] * smj
+        block[..., 3, 4:] = (-zr[..., M, :] + nr[:, j, None] * zr[..., TH, :]) * smj
+        held_w = np.flatnonzero(~free[j, 0])
+        if len(held_w):  # w = 0 on both sides instead of continuity and shear balance
+            block[:, held_w, 0, 4:] = 0.0
+            block[:, held_w, 1, :4] = 0.0
+            block[:, held_w, 1, 4:] = zr[:, held_w, W, :]
+        held_t = np.flatnonzero(~free[j, 1])
+        if len(held_t):
+            block[:, held_t, 2, 4:] = 0.0
+            block[:, held_t, 3, :4] = 0.0
+            block[:, held_t, 3, 4:] = zr[:, held_t, TH, :] * st[j][held_t, None]
+        for r in range(4):
+            for q in range(8):
+                ab[:, KL + KU + 2 + r - q, q // 4 : q // 4 + n_members - 1, q % 4] = block[
+                    :, :, r, q
+                ]
+    # the left end: rows 0, 1 on member 0 at x = 0
+    z = e0[:, 0]
+    left = [
+        (z[:, V] + nt[:, :1] * z[:, W]) * sv[0] if free[0, 0] else z[:, W],
+        (-z[:, M] + nr[:, :1] * z[:, TH]) * sm[0] if free[0, 1] else z[:, TH] * st[0],
+    ]
+    # the right end: rows 4N-2, 4N-1 on member N-1 at x = l
+    z = el[:, -1]
+    right = [
+        (-z[:, V] + nt[:, -1:] * z[:, W]) * sv[-1] if free[-1, 0] else z[:, W],
+        (z[:, M] + nr[:, -1:] * z[:, TH]) * sm[-1] if free[-1, 1] else z[:, TH] * st[-1],
+    ]
+    for r in range(2):
+        for q in range(4):
+            ab[:, KL + KU + r - q, 0, q] = left[r][:, q]
+            ab[:, KL + KU + 2 + r - q, -1, q] = right[r][:, q]
+    return ab.reshape(n, _ROWS, 4 * n_members)
+
+
+def log_det(chain: Chain, omega: np.ndarray, short: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """log |det A(omega)| and its sign for every trial (``short``: the basis, (N, n))."""
+    omega = np.asarray(omega, dtype=float)
+    n = len(omega)
+    chunk = max(1, _CHUNK // (_ROWS * 4 * chain.members.n))
+    logs = np.zeros(n)
+    signs = np.ones(n)
+    for start in range(0, n, chunk):
+        stop = min(n, start + chunk)
+        ab = _assemble(chain, omega[start:stop], short[:, start:stop])
+        for t in range(stop - start):
+            lu, ipiv, info = lapack.dgbtrf(ab[t], KL, KU)
+            diag = lu[KL + KU]
+            swaps = int(np.count_nonzero(ipiv != np.arange(len(ipiv))))
+            with np.errstate(divide="ignore"):
+                logs[start + t] = float(np.sum(np.log(np.abs(diag))))
+            sign = float(np.prod(np.sign(diag))) * (-1.0) ** swaps
+            signs[start + t] = sign
+    return logs, signs
+
+
+def null_vectors(
+    chain: Chain, omega: float, short: np.ndarray, count: int, seed: int = 0
+) -> np.ndarray:
+    """``count`` orthonormal (near-)null vectors of A(omega), shape (count, N, 4)."""
+    size = 4 * chain.members.n
+    ab = _assemble(chain, np.array([omega]), short[:, None])[0]
+    lu, ipiv, info = lapack.dgbtrf(ab, KL, KU)
+    if info > 0:  # an exactly zero pivot: move off the root by a rounding error
+        lu, ipiv, info = lapack.dgbtrf(
+            _assemble(chain, np.array([omega * (1 + 4e-16)]), short[:, None])[0], KL, KU
+        )
+        if info > 0:
+            diag = lu[KL + KU]
+            diag[diag == 0.0] = 1e-300 * max(1.0, float(np.abs(diag).max()))
+    # inverse subspace iteration on A^T A: its smallest eigenvectors are the right
+    # singular vectors of the smallest singular values (a well-conditioned basis of
+    # the null space even when it has several dimensions)
+    rng = np.random.default_rng(seed)
+    x = rng.standard_normal((size, count))
+    for _ in range(3):
+        x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv, trans=1)
+        x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv)
+        x, _ = np.linalg.qr(x)
+    return x.T.reshape(count, chain.members.n, 4)

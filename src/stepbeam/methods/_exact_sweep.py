@@ -1,0 +1,511 @@
+"""The chain of members and the Wittrick-Williams sweep, for many trial frequencies at once.
+
+The assembled dynamic stiffness K of a beam is block tridiagonal with 2 x 2 blocks (w,
+theta at every node; rigidly held DOFs removed). Gaussian elimination from the left end
+gives the block pivots ``D_i = S_i + K11^(i+1)``, where ``S_i`` is the dynamic stiffness
+of everything left of node i (its attachments included) condensed on node i::
+
+    S_{i+1} = N_{i+1} + K22 - K21 D_i^{-1} K12                      (stiffness form)
+            = N_{i+1} + H (T21 + T22 G S_i) (T11 + T12 G S_i)^{-1}   (transfer form)
+
+with ``N = diag(k_t - omega^2 m, k_r - omega^2 J)``, T the member's transfer matrix of
+(w, theta, M, V), ``G = [[0, 1], [-1, 0]]`` and ``H = G^-1``. Both forms are exact. The
+stiffness form subtracts numbers of size E I / l^3 to get S, which for members much
+shorter than a wavelength (S of size E I / x^3 with x >> l) loses about 3 log10(x / l)
+digits; the transfer form does not, so members with nu <= `NU_TRANSFER` whose left node
+is free in both DOFs use it.
+
+The same elimination from the right end (the mirrored chain) gives ``S^R_i``; the
+*twisted* factorisation at node k uses the left pivots of nodes < k, the right pivots of
+nodes > k and ``gamma_k = S^L_k + S^R_k - N_k``. By Sylvester's law of inertia every k
+gives the same number of negative eigenvalues, but a pivot that passes near zero (a
+sub-structure frequency close to the trial frequency) spoils the rounding of everything
+after it; each trial uses the k whose path avoids the worst pivots.
+
+The Wittrick-Williams count of natural frequencies below omega is the members'
+clamped-clamped counts J0 plus the negative eigenvalues of the pivots (Sylvester's law
+of inertia). Roots are refined on the determinant of `._exact_shoot` instead, which has
+no poles and no cancellation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model import Beam
+from ._exact_member import NU_TRANSFER, Member, clamped_count, stiffness_coefficients, transfer_phi
+
+__all__ = ["Chain", "SweepResult", "build_chain", "halved", "pole_distance", "sweep"]
+
+#: a 2 x 2 matrix as its entries (00, 01, 10, 11), each an array over trials or a number
+Entries = tuple[np.ndarray | float, np.ndarray | float, np.ndarray | float, np.ndarray | float]
+
+_TINY = 1e-300
+#: trial frequencies are processed in chunks of about this many (node, trial) pairs
+_CHUNK = 300_000
+
+
+@dataclass(frozen=True)
+class Chain:
+    """Members between nodes 0..N, with what every node holds.
+
+    Attributes
+    ----------
+    x : ndarray, shape (N + 1,)
+        Node positions [m].
+    members : Member
+        Lengths, E I, rho A of the N members (member m joins nodes m and m + 1).
+    free : ndarray of bool, shape (N + 1, 2)
+        Whether w and theta of each node are unknowns (not rigidly held).
+    k_t, k_r : ndarray, shape (N + 1,)
+        Finite spring stiffness at each node [N/m], [N m/rad] (supports included).
+    mass, inertia : ndarray, shape (N + 1,)
+        Point mass [kg] and rotary inertia [kg m^2] at each node.
+    kinds : ndarray of int, shape (N,)
+        Index of each member's (l, E I, rho A) in ``kind_members`` (repeated members
+        are evaluated once).
+    """
+
+    x: np.ndarray
+    members: Member
+    free: np.ndarray
+    k_t: np.ndarray
+    k_r: np.ndarray
+    mass: np.ndarray
+    inertia: np.ndarray
+    kinds: np.ndarray = field(repr=False)
+    kind_members: Member = field(repr=False)
+
+    @property
+    def n_members(self) -> int:
+        return self.members.n
+
+    @property
+    def degrees_of_freedom(self) -> int:
+        """Unknowns of the assembled dynamic stiffness."""
+        return int(self.free.sum())
+
+    def mirrored(self) -> Chain:
+        """The chain seen from its right end (x -> L - x; theta changes sign)."""
+        return Chain(
+            x=self.x[-1] - self.x[::-1],
+            members=Member(
+                self.members.length[::-1], self.members.stiffness[::-1], self.members.mass[::-1]
+            ),
+            free=self.free[::-1],
+            k_t=self.k_t[::-1],
+            k_r=self.k_r[::-1],
+            mass=self.mass[::-1],
+            inertia=self.inertia[::-1],
+            kinds=self.kinds[::-1],
+            kind_members=self.kind_members,
+        )
+
+
+def build_chain(beam: Beam) -> Chain:
+    """The chain of ``beam`` split at its attachments (every attachment on a node)."""
+    split = beam.split_at_attachments()
+    x = np.array(split.boundaries, dtype=float)
+    n_nodes = len(x)
+    k_t = np.zeros(n_nodes)
+    k_r = np.zeros(n_nodes)
+    mass = np.zeros(n_nodes)
+    inertia = np.zeros(n_nodes)
+    free = np.ones((n_nodes, 2), dtype=bool)
+
+    def node_of(position: float) -> int:
+        return int(np.argmin(np.abs(x - position)))
+
+    for position, trans, rot in split.ground_springs():
+        node = node_of(position)
+        for dof, value, store in ((0, trans, k_t), (1, rot, k_r)):
+            if math.isinf(value):
+                free[node, dof] = False
+            else:
+                store[node] += value
+    for point in split.masses:
+        node = node_of(point.position)
+        mass[node] += point.mass
+        inertia[node] += point.rotary_inertia
+    # a held DOF's springs and inertia do no work
+    k_t[~free[:, 0]] = 0.0
+    mass[~free[:, 0]] = 0.0
+    k_r[~free[:, 1]] = 0.0
+    inertia[~free[:, 1]] = 0.0
+    props = np.array(
+        [[s.length, s.bending_stiffness, s.mass_per_length] for s in split.segments], dtype=float
+    )
+    return _chain(x, props, free, k_t, k_r, mass, inertia)
+
+
+def _chain(
+    x: np.ndarray,
+    props: np.ndarray,
+    free: np.ndarray,
+    k_t: np.ndarray,
+    k_r: np.ndarray,
+    mass: np.ndarray,
+    inertia: np.ndarray,
+) -> Chain:
+    unique, kinds = np.unique(props, axis=0, return_inverse=True)
+    return Chain(
+        x=x,
+        members=Member(props[:, 0], props[:, 1], props[:, 2]),
+        free=free,
+        k_t=k_t,
+        k_r=k_r,
+        mass=mass,
+        inertia=inertia,
+        kinds=np.asarray(kinds).reshape(-1),
+        kind_members=Member(unique[:, 0], unique[:, 1], unique[:, 2]),
+    )
+
+
+def halved(chain: Chain, kinds: frozenset[int]) -> Chain:
+    """The same beam with every member of the given kinds cut in two equal halves.
+
+    The halves' clamped-clamped frequencies (nu = 9.46, 15.7, ... of the whole member)
+    lie at least pi / 4 in nu from the member's own (4.73, 7.85, ...), so a trial
+    frequency close to a pole of K for ``chain`` is far from every pole for the result.
+    """
+    split = np.isin(chain.kinds, list(kinds))
+    m = chain.members
+    props, xs, free, k_t, k_r, mass, inertia = [], [chain.x[0]], [chain.free[0]], [], [], [], []
+    k_t.append(chain.k_t[0])
+    k_r.append(chain.k_r[0])
+    mass.append(chain.mass[0])
+    inertia.append(chain.inertia[0])
+    for i in range(m.n):
+        row = [m.length[i], m.stiffness[i], m.mass[i]]
+        if split[i]:
+            half = [0.5 * row[0], row[1], row[2]]
+            props += [half, half]
+            xs.append(chain.x[i] + half[0])
+            free.append(np.array([True, True]))
+            k_t.append(0.0)
+            k_r.append(0.0)
+            mass.append(0.0)
+            inertia.append(0.0)
+        else:
+            props.append(row)
+        xs.append(chain.x[i + 1])
+        free.append(chain.free[i + 1])
+        k_t.append(chain.k_t[i + 1])
+        k_r.append(chain.k_r[i + 1])
+        mass.append(chain.mass[i + 1])
+        inertia.append(chain.inertia[i + 1])
+    return _chain(
+        np.array(xs),
+        np.array(props),
+        np.array(free),
+        np.array(k_t),
+        np.array(k_r),
+        np.array(mass),
+        np.array(inertia),
+    )
+
+
+@dataclass
+class SweepResult:
+    """The count at every trial frequency."""
+
+    count: np.ndarray  # int: natural frequencies below omega, with multiplicity
+    j0: np.ndarray  # int: the members' clamped-clamped counts (part of ``count``)
+    twist: np.ndarray  # int: the node k of the twisted factorisation used
+
+
+# --------------------------------------------------------------------------- member values
+class _Values:
+    """Per member kind and trial: stiffness blocks, transfer entries and J0."""
+
+    def __init__(self, chain: Chain, omega: np.ndarray) -> None:
+        kinds = chain.kind_members
+        b4 = kinds.beta4(omega)
+        nu = kinds.length[:, None] * np.sqrt(np.sqrt(b4))
+        k1, k2, k3, k4, k5, k6, d_scaled = stiffness_coefficients(nu)
+        length = kinds.length[:, None]
+        ei = kinds.stiffness[:, None]
+        scale = ei / length**3
+        self.j0 = clamped_count(nu, d_scaled)
+        # K11 = [[a, b], [b, c]], K22 = [[a, -b], [-b, c]], K12 = [[pww, pwt], [ptw, ptt]]
+        self.a = scale * k1
+        self.b = scale * k2 * length
+        self.c = scale * k3 * length**2
+        self.pww = -scale * k4
+        self.pwt = scale * k5 * length
+        self.ptw = -self.pwt
+        self.ptt = scale * k6 * length**2
+        self.short = nu <= NU_TRANSFER
+        self.any_short = self.short.any(axis=1)
+        self.all_short = self.short.all(axis=1)
+        if self.any_short.any():
+            u = np.where(self.short, nu, 0.0) ** 4
+            p0, p1, p2, p3 = transfer_phi(u)
+            # T11 = T22 = [[tp, tq], [tr, tp]], T12 = [[te, tf], [tg, te]], T21 = th T12
+            self.tp = p0
+            self.tq = length * p1
+            self.tr = b4 * length**3 * p3 / 6.0
+            self.te = length**2 * p2 / (2.0 * ei)
+            self.tf = length**3 * p3 / (6.0 * ei)
+            self.tg = length * p1 / ei
+            self.th = ei * ei * b4
+
+
+@dataclass
+class _Side:
+    """One elimination (left to right): S at every node and every pivot's facts."""
+
+    s: np.ndarray  # (3, n_nodes, n): S_i (ww, wt, tt), attachments of node i included
+    neg: np.ndarray  # (n_nodes, n) negative eigenvalues of the pivot at node i (i < N)
+    bad: np.ndarray  # (n_nodes, n) 1 / (how far the pivot is from singular), >= 1
+
+
+def _eliminate(chain: Chain, values: _Values, om2: np.ndarray) -> _Side:
+    n = len(om2)
+    n_nodes = len(chain.x)
+    side = _Side(
+        s=np.zeros((3, n_nodes, n)),
+        neg=np.zeros((n_nodes, n), dtype=np.int64),
+        bad=np.ones((n_nodes, n)),
+    )
+    lengths = chain.members.length
+    free = chain.free
+    sa = chain.k_t[0] - om2 * chain.mass[0]
+    sb = np.zeros(n)
+    sc = chain.k_r[0] - om2 * chain.inertia[0]
+    state: tuple[Entries, Entries]
+    for i in range(n_nodes - 1):
+        side.s[0, i], side.s[1, i], side.s[2, i] = sa, sb, sc
+        fw, ft = bool(free[i, 0]), bool(free[i, 1])
+        kd = chain.kinds[i]
+        a, b, c = values.a[kd], values.b[kd], values.c[kd]
+        pww, pwt, ptw, ptt = values.pww[kd], values.pwt[kd], values.ptw[kd], values.ptt[kd]
+        length = lengths[i]
+        if fw and ft:
+            da, db, dc = sa + a, sb + b, sc + c
+            det = da * dc - db * db
+            det = np.where(det == 0.0, _TINY, det)
+            side.neg[i] = np.where(det < 0.0, 1, np.where(da < 0.0, 2, 0))
+            # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
+            # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
+            inv_l, inv_l2 = 1.0 / length, 1.0 / length**2
+            summands = np.abs(sa) + np.abs(a) + (np.abs(sc) + np.abs(c)) * inv_l2
+            summands = summands + 2.0 * (np.abs(sb) + np.abs(b)) * inv_l
+            coupling = np.abs(pww) + (np.abs(pwt) + np.abs(ptw)) * inv_l + np.abs(ptt) * inv_l2
+            coupling = coupling * coupling
+            coupling = coupling / (np.abs(a) + 2.0 * np.abs(b) * inv_l + np.abs(c) * inv_l2)
+            pivot = np.abs(da) + 2.0 * np.abs(db) * inv_l + np.abs(dc) * inv_l2
+            side.bad[i] = np.maximum(summands, coupling) * pivot / (np.abs(det) * inv_l2)
+            if not values.all_short[kd]:
+                ia, ib, ic = dc / det, -db / det, da / det
+                xww = ia * pww + ib * ptw
+                xwt = ia * pwt + ib * ptt
+                xtw = ib * pww + ic * ptw
+                xtt = ib * pwt + ic * ptt
+                na = a - (pww * xww + ptw * xtw)
+                nb = -b - 0.5 * (pww * xwt + ptw * xtt + pwt * xww + ptt * xtw)
+                nc = c - (pwt * xwt + ptt * xtt)
+            # G S = [[sb, sc], [-sa, -sb]]
+            state = ((1.0, 0.0, 0.0, 1.0), (sb, sc, -sa, -sb))
+        elif fw or ft:
+            d = sa + a if fw else sc + c
+            d = np.where(d == 0.0, _TINY, d)
+            side.neg[i] = d < 0.0
+            rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
+            if fw:
+                summands = np.abs(sa) + np.abs(a)
+                coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
+                    np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
+                )
+            else:
+                summands = np.abs(sc) + np.abs(c)
+                coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
+                    np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
+                )
+            side.bad[i] = np.maximum(summands, coupling) / np.abs(d)
+            if not values.all_short[kd]:
+                na = a - rw * rw / d
+                nb = -b - rw * rt / d
+                nc = c - rt * rt / d
+            one, zero = 1.0, 0.0
+            if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
+                state = ((zero, zero, one, zero), (sc, zero, zero, one))
+            else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
+                state = ((one, zero, zero, zero), (zero, one, -sa, zero))
+        else:
+            na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
+        if (fw or ft) and values.any_short[kd]:
+            ta, tb, tc = _transfer(values, kd, *state)
+            if values.all_short[kd]:
+                na, nb, nc = ta, tb, tc
+            else:
+                short = values.short[kd]
+                na, nb, nc = (np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc)))
+        j = i + 1
+        sa = na + (chain.k_t[j] - om2 * chain.mass[j])
+        sb = nb
+        sc = nc + (chain.k_r[j] - om2 * chain.inertia[j])
+    side.s[0, -1], side.s[1, -1], side.s[2, -1] = sa, sb, sc
+    return side
+
+
+def _transfer(
+    v: _Values, kd: int, u: Entries, vf: Entries
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """S' = H W Z^-1 with Z = T11 U + T12 Vf, W = T21 U + T22 Vf (a short member).
+
+    The states at the member's left end allowed by everything left of it are
+    (w, theta) = U q, (M, V) = Vf q for two parameters q; 2 x 2 matrices are given as
+    their entries (00, 01, 10, 11).
+    """
+    p, q, r = v.tp[kd], v.tq[kd], v.tr[kd]
+    e, f, g, h = v.te[kd], v.tf[kd], v.tg[kd], v.th[kd]
+    u00, u01, u10, u11 = u
+    v00, v01, v10, v11 = vf
+    z00 = p * u00 + q * u10 + e * v00 + f * v10
+    z01 = p * u01 + q * u11 + e * v01 + f * v11
+    z10 = r * u00 + p * u10 + g * v00 + e * v10
+    z11 = r * u01 + p * u11 + g * v01 + e * v11
+    w00 = h * (e * u00 + f * u10) + p * v00 + q * v10
+    w01 = h * (e * u01 + f * u11) + p * v01 + q * v11
+    w10 = h * (g * u00 + e * u10) + r * v00 + p * v10
+    w11 = h * (g * u01 + e * u11) + r * v01 + p * v11
+    det = z00 * z11 - z01 * z10
+    det = np.where(det == 0.0, _TINY, det)
+    # S' = [[-w10, -w11], [w00, w01]] Z^-1
+    s00 = (-w10 * z11 + w11 * z10) / det
+    s01 = (w10 * z01 - w11 * z00) / det
+    s10 = (w00 * z11 - w01 * z10) / det
+    s11 = (-w00 * z01 + w01 * z00) / det
+    return s00, 0.5 * (s01 + s10), s11
+
+
+def _pivot_count(
+    fw: bool, ft: bool, a: np.ndarray, b: np.ndarray, c: np.ndarray
+) -> np.ndarray:
+    """Negative eigenvalues of [[a, b], [b, c]] restricted to the free DOFs."""
+    if fw and ft:
+        det = a * c - b * b
+        return np.where(det < 0.0, 1, np.where((det > 0.0) & (a < 0.0), 2, 0))
+    if fw or ft:
+        return ((a if fw else c) < 0.0).astype(np.int64)
+    return np.zeros(a.shape, dtype=np.int64)
+
+
+@dataclass
+class Twisted:
+    """Both eliminations at a set of trial frequencies, and gamma_k at every node."""
+
+    left: _Side
+    right: _Side  # indexed by the original nodes; S in the original theta sign
+    gamma_neg: np.ndarray  # (n_nodes, n) negative eigenvalues of gamma_k
+    path_bad: np.ndarray  # (n_nodes, n) worst pivot on the path of each twist k
+
+
+def twisted(chain: Chain, omega: np.ndarray, values: _Values | None = None) -> Twisted:
+    """Left and right eliminations and the twisted pivots gamma_k at ``omega``."""
+    om2 = omega * omega
+    if values is None:
+        values = _Values(chain, omega)
+    left = _eliminate(chain, values, om2)
+    mirror = _eliminate(chain.mirrored(), values, om2)
+    right = _Side(
+        s=mirror.s[:, ::-1] * np.array([1.0, -1.0, 1.0])[:, None, None],
+        neg=mirror.neg[::-1],
+        bad=mirror.bad[::-1],
+    )
+    nt = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
+    nr = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
+    gamma = left.s + right.s - np.stack([nt, np.zeros_like(nt), nr])
+    n_nodes = len(chain.x)
+    gamma_neg = np.zeros((n_nodes, len(omega)), dtype=np.int64)
+    for k in range(n_nodes):
+        fw, ft = bool(chain.free[k, 0]), bool(chain.free[k, 1])
+        gamma_neg[k] = _pivot_count(fw, ft, gamma[0, k], gamma[1, k], gamma[2, k])
+    # the worst pivot on the path of twist k: left pivots < k, right pivots > k
+    worst_left = np.maximum.accumulate(left.bad, axis=0)
+    worst_right = np.maximum.accumulate(right.bad[::-1], axis=0)[::-1]
+    path_bad = np.ones_like(left.bad)
+    path_bad[1:] = worst_left[:-1]
+    path_bad[:-1] = np.maximum(path_bad[:-1], worst_right[1:])
+    return Twisted(left, right, gamma_neg, path_bad)
+
+
+#: trials with nu within this relative distance of a member's clamped-clamped frequency
+#: are counted on a chain with that member halved (`halved`)
+POLE_ZONE = 1e-5
+
+
+def pole_distance(chain: Chain, omega: np.ndarray) -> np.ndarray:
+    """|nu / nu_p - 1| to the nearest clamped-clamped frequency, per member kind and omega.
+
+    nu_p are the roots of cos(nu) cosh(nu) = 1 (4.730, 7.853, ...), by Newton's method
+    from (j + 1/2) pi.
+    """
+    nu = chain.kind_members.nu(omega)
+    j = np.maximum(np.round(nu / np.pi - 0.5), 1.0)
+    pole = (j + 0.5) * np.pi
+    for _ in range(4):
+        e = np.exp(-pole)
+        sech = 2.0 * e / (1.0 + e * e)
+        tanh = (1.0 - e * e) / (1.0 + e * e)
+        pole = pole - (np.cos(pole) - sech) / (-np.sin(pole) + sech * tanh)
+    return np.abs(nu / pole - 1.0)
+
+
+def sweep(chain: Chain, omega: np.ndarray) -> SweepResult:
+    """The Wittrick-Williams count at every trial ``omega`` [rad/s] (with multiplicity).
+
+    Near a member's pole the stiffness entries are huge and rounding spoils the count;
+    there the count is taken on a chain with the offending members halved (exact too).
+    """
+    omega = np.asarray(omega, dtype=float)
+    near = pole_distance(chain, omega) < POLE_ZONE  # (kinds, n)
+    if not near.any():
+        return _count(chain, omega)
+    result = _count(chain, omega)
+    trials = np.flatnonzero(near.any(axis=0))
+    # one chain for all of them, with every kind that is near a pole somewhere halved ...
+    union = frozenset(np.flatnonzero(near.any(axis=1)).tolist())
+    cut = halved(chain, union)
+    clear = ~(pole_distance(cut, omega[trials]) < POLE_ZONE).any(axis=0)
+    groups: dict[frozenset[int], list[int]] = {union: trials[clear].tolist()}
+    # ... except where that puts a half member near its own pole: halve less there
+    for t in trials[~clear]:
+        groups.setdefault(frozenset(np.flatnonzero(near[:, t]).tolist()), []).append(int(t))
+    for kinds, members in groups.items():
+        if not members:
+            continue
+        idx = np.array(members)
+        part = _count(cut if kinds == union else halved(chain, kinds), omega[idx])
+        result.count[idx] = part.count
+        result.j0[idx] = part.j0
+        result.twist[idx] = -1
+    return result
+
+
+def _count(chain: Chain, omega: np.ndarray) -> SweepResult:
+    n = len(omega)
+    chunk = max(1, _CHUNK // len(chain.x))
+    if n > chunk:
+        parts = [_count(chain, omega[i : i + chunk]) for i in range(0, n, chunk)]
+        return SweepResult(
+            count=np.concatenate([p.count for p in parts]),
+            j0=np.concatenate([p.j0 for p in parts]),
+            twist=np.concatenate([p.twist for p in parts]),
+        )
+    values = _Values(chain, omega)
+    tw = twisted(chain, omega, values)
+    j0 = values.j0[chain.kinds].sum(axis=0)
+    # left pivots of nodes < k, right pivots of nodes > k, and gamma_k
+    before = np.zeros_like(tw.left.neg)
+    before[1:] = np.cumsum(tw.left.neg[:-1], axis=0)
+    after = np.zeros_like(tw.right.neg)
+    after[:-1] = np.cumsum(tw.right.neg[::-1], axis=0)[::-1][1:]
+    k = np.argmin(tw.path_bad, axis=0)
+    cols = np.arange(n)
+    neg = before[k, cols] + after[k, cols] + tw.gamma_neg[k, cols]
+    return SweepResult(count=j0 + neg, j0=j0, twist=k)
