@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    python bench/bench_fem.py            # elements per segment up to 10^6 (about a minute)
+    python bench/bench_fem.py            # elements per segment up to 10^6 (a few minutes)
     python bench/bench_fem.py --quick    # up to 10^4
 
 Table 1: for N elements per segment (consistent and lumped mass), the median wall-clock
@@ -12,9 +12,13 @@ exact method (``tolerance=1e-15``; if the exact method is unavailable, a Richard
 extrapolation of consistent-mass FEM at N = 20, 40, labelled as such), the method's own
 estimates of the discretization and rounding errors of f_1 (half those of omega^2), and,
 for comparison, the error of f_1 from the textbook solver on the same assembled K and M:
-``scipy.sparse.linalg.eigsh(K, M=M, sigma=0)``, which factorizes K (SuperLU).
+``scipy.sparse.linalg.eigsh(K, M=M, sigma=0)``, which factorizes K (SuperLU); nan where
+it fails or returns a negative omega^2 (not run above 10^5).
 
-Table 2: the dense ``eigh`` and the Lanczos ``eigsh`` paths for growing models (median
+Table 2: the error of f_1 of this FEM and of the textbook solver at 256, 4096, 10^4 and
+10^5 elements in all, the counts at which other codes have been measured.
+
+Table 3: the dense ``eigh`` and the Lanczos ``eigsh`` paths for growing models (median
 times), which sets ``DENSE_LIMIT`` in stepbeam/methods/_fem_eigen.py.
 """
 
@@ -52,6 +56,8 @@ def textbook_error(beam, elements: int, mass: str, exact: np.ndarray) -> float:
                       which="LM", return_eigenvectors=False)
     except Exception:  # noqa: BLE001 - a failure is a result here
         return float("nan")
+    if w[0] <= 0:  # a negative "omega^2": the factorization lost every digit
+        return float("nan")
     return float(abs(np.sqrt(w[0]) / exact[0] - 1))
 
 
@@ -86,6 +92,24 @@ def accuracy_table(elements: list[int], repeat: int) -> list[str]:
     return lines
 
 
+def textbook_table() -> list[str]:
+    """f_1 error at the element counts quoted for other codes (OpenSeesPy, SciPy FEM)."""
+    beam = paper_beam()
+    exact, label = reference(beam)
+    lines = [
+        "",
+        f"Error of f_1 against the total number of elements (4 segments); reference: {label}",
+        f"{'elements':>9} {'this FEM':>9} {'textbook LU':>12}",
+    ]
+    for total in (256, 4096, 10_000, 100_000):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", AccuracyWarning)
+            omega = modal_analysis(beam, "fem", 1, elements=total // 4).omega
+        lu = textbook_error(beam, total // 4, "consistent", exact)
+        lines.append(f"{total:>9} {abs(omega[0] / exact[0] - 1):>9.1e} {lu:>12.1e}")
+    return lines
+
+
 def crossover_table(repeat: int) -> list[str]:
     beam = paper_beam()
     lines = [
@@ -116,7 +140,8 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=5, help="runs per case (median)")
     args = parser.parse_args()
     elements = [10, 100, 1000, 10_000] + ([] if args.quick else [100_000, 1_000_000])
-    for line in accuracy_table(elements, args.repeat) + crossover_table(args.repeat):
+    tables = accuracy_table(elements, args.repeat) + textbook_table() + crossover_table(args.repeat)
+    for line in tables:
         print(line, flush=True)
 
 

@@ -12,7 +12,9 @@ same scale.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -121,10 +123,12 @@ class Model:
     ----------
     mesh : Mesh
         The mesh it was built on.
-    stiffness, mass : scipy.sparse.csr_array, shape (n_free, n_free)
-        K [N/m] and M [kg] in the unknowns (w, phi) of the free degrees of freedom.
+    mass : scipy.sparse.csr_array, shape (n_free, n_free)
+        M [kg] in the unknowns (w, phi) of the free degrees of freedom.
     free : ndarray of int, shape (n_free,)
         Index of each free unknown among the 2 n_nodes ones (2 i: w_i, 2 i + 1: phi_i).
+    springs : ndarray, shape (2 n_nodes,)
+        Finite ground-spring stiffness added to the diagonal of K, per unknown.
     spring_ratio : float
         Largest finite ground spring over its node's mass [1/s^2], 0 if none.
     mass_kind : {"consistent", "lumped"}
@@ -132,15 +136,26 @@ class Model:
     """
 
     mesh: Mesh
-    stiffness: sp.csr_array
     mass: sp.csr_array
     free: np.ndarray
+    springs: np.ndarray
     spring_ratio: float
     mass_kind: MassKind
 
     @property
     def size(self) -> int:
         return len(self.free)
+
+    @cached_property
+    def stiffness(self) -> sp.csr_array:
+        """K [N/m], shape (n_free, n_free), assembled on first use.
+
+        The eigen-solution does not need it (it applies K^-1 by sweeps); it is
+        here for checks and for solvers that factorize K.
+        """
+        mesh = self.mesh
+        values = _element_values(mesh, ELEMENT_STIFFNESS, mesh.stiffness / mesh.length**3)
+        return _band_matrix(values, self.springs, self.free)
 
     def full_vector(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Nodal (w [m], theta [rad]) from a vector (or columns) on the free unknowns."""
@@ -153,41 +168,54 @@ class Model:
         return w, theta
 
 
-def _element_matrices(mesh: Mesh, mass: MassKind) -> tuple[np.ndarray, np.ndarray]:
-    """Element K and M, shape (n_elements, 4, 4), in the nodes' unknowns (w, phi)."""
-    h = mesh.length
-    # phi = s theta, so h theta = (h / s) phi: a factor on the slope rows and columns.
-    t = np.ones((mesh.n_elements, 4))
-    t[:, 1] = h / mesh.slope_scale[:-1]
-    t[:, 3] = h / mesh.slope_scale[1:]
-    factor = mesh.stiffness / h**3
-    k_e = factor[:, None, None] * ELEMENT_STIFFNESS[None, :, :]
-    uniform = np.all(t == 1.0, axis=1)
-    k_e[~uniform] *= t[~uniform, :, None] * t[~uniform, None, :]
-    mu_h = mesh.mass_per_length * h
-    if mass == "consistent":
-        m_e = (mu_h / 420.0)[:, None, None] * ELEMENT_MASS_CONSISTENT[None, :, :]
-        m_e[~uniform] *= t[~uniform, :, None] * t[~uniform, None, :]
-    else:
-        m_e = np.zeros_like(k_e)
-        m_e[:, 0, 0] = m_e[:, 2, 2] = mu_h / 2.0
-    return k_e, m_e
+def _element_values(
+    mesh: Mesh, matrix: np.ndarray, factor: np.ndarray
+) -> Iterator[tuple[int, int, np.ndarray]]:
+    """(a, b, entry (a, b) of every element) in the nodes' unknowns (w, phi).
+
+    ``matrix`` is in (w1, h theta1, w2, h theta2) and scaled by ``factor`` per
+    element; phi = s theta, so h theta = (h / s) phi puts h / s on the slope rows
+    and columns (1 inside a uniform run of elements, where no rounding enters).
+    """
+    t = np.ones((4, mesh.n_elements))
+    t[1] = mesh.length / mesh.slope_scale[:-1]
+    t[3] = mesh.length / mesh.slope_scale[1:]
+    for a in range(4):
+        for b in range(4):
+            if matrix[a, b] == 0.0:
+                continue
+            values = factor * matrix[a, b]
+            if a in (1, 3) or b in (1, 3):
+                values = values * (t[a] * t[b])
+            yield a, b, values
+
+
+def _band_matrix(
+    entries: Iterator[tuple[int, int, np.ndarray]], diagonal: np.ndarray, free: np.ndarray
+) -> sp.csr_array:
+    """Sum element entries on the interleaved unknowns as 7 diagonals, keep ``free``."""
+    n = len(diagonal)
+    band = np.zeros((7, n))  # band[3 + d, r] = A[r, r + d]
+    band[3] += diagonal
+    for a, b, values in entries:
+        band[3 + b - a, a : a + 2 * len(values) : 2] += values
+    diagonals = [band[3 + d, : n - d] if d >= 0 else band[3 + d, -d:] for d in range(-3, 4)]
+    matrix = sp.csr_array(sp.diags_array(diagonals, offsets=list(range(-3, 4))))
+    matrix = matrix[free][:, free]
+    matrix.eliminate_zeros()
+    return matrix
 
 
 def assemble(beam: Beam, mesh: Mesh, mass: MassKind) -> Model:
-    """Assemble K and M, add the supports, springs and point masses, drop rigid DOFs."""
+    """Assemble M (and K on demand), add the supports, springs and point masses."""
     n_dof = 2 * len(mesh.nodes)
-    k_e, m_e = _element_matrices(mesh, mass)
-    first = 2 * np.arange(mesh.n_elements)
-    dofs = first[:, None] + np.arange(4)[None, :]
-    rows = np.broadcast_to(dofs[:, :, None], k_e.shape).ravel()
-    cols = np.broadcast_to(dofs[:, None, :], k_e.shape).ravel()
     extra_k = np.zeros(n_dof)
     extra_m = np.zeros(n_dof)
     fixed = np.zeros(n_dof, dtype=bool)
+    half = mesh.mass_per_length * mesh.length / 2
     node_mass = np.zeros(len(mesh.nodes))  # translational mass per node, for spring_ratio
-    np.add.at(node_mass, np.arange(mesh.n_elements), mesh.mass_per_length * mesh.length / 2)
-    np.add.at(node_mass, np.arange(1, mesh.n_elements + 1), mesh.mass_per_length * mesh.length / 2)
+    node_mass[:-1] += half
+    node_mass[1:] += half
     for pm in beam.masses:
         i = mesh.node_at(pm.position)
         s = mesh.slope_scale[i]
@@ -207,14 +235,13 @@ def assemble(beam: Beam, mesh: Mesh, mass: MassKind) -> Model:
             ratio = max(ratio, k_t / node_mass[i])
         if math.isfinite(k_r) and k_r > 0:
             ratio = max(ratio, k_r / (node_mass[i] * s**2))
-    diag = np.arange(n_dof)
-    at = (np.concatenate([rows, diag]), np.concatenate([cols, diag]))
-    stiff = sp.coo_array((np.concatenate([k_e.ravel(), extra_k]), at), shape=(n_dof, n_dof)).tocsr()
-    shape = (n_dof, n_dof)
-    mass_m = sp.coo_array((np.concatenate([m_e.ravel(), extra_m]), at), shape=shape).tocsr()
     free = np.flatnonzero(~fixed)
-    stiff = stiff[free][:, free]
-    mass_m = mass_m[free][:, free]
-    stiff.eliminate_zeros()
-    mass_m.eliminate_zeros()
-    return Model(mesh, stiff, mass_m, free, ratio, mass)
+    if mass == "consistent":
+        per_element = mesh.mass_per_length * mesh.length / 420.0
+        entries = _element_values(mesh, ELEMENT_MASS_CONSISTENT, per_element)
+    else:
+        lumped = np.zeros((4, 4))
+        lumped[0, 0] = lumped[2, 2] = 0.5
+        entries = _element_values(mesh, lumped, mesh.mass_per_length * mesh.length)
+    mass_matrix = _band_matrix(entries, extra_m, free)
+    return Model(mesh, mass_matrix, free, extra_k, ratio, mass)
