@@ -20,6 +20,10 @@ Table 2: the error of f_1 of this FEM and of the textbook solver at 256, 4096, 1
 
 Table 3: the dense ``eigh`` and the Lanczos ``eigsh`` paths for growing models (median
 times), which sets ``DENSE_LIMIT`` in stepbeam/methods/_fem_eigen.py.
+
+``--rounding``: the rounding part of the error of omega_1..5^2 (error minus the
+discretization estimate) on seven beams, over the envelope of ``info.details
+["rounding_error"]``, which calibrates that envelope.
 """
 
 from __future__ import annotations
@@ -110,6 +114,43 @@ def textbook_table() -> list[str]:
     return lines
 
 
+def rounding_table() -> list[str]:
+    """Rounding part of the error of omega_1..5^2 against the solver's envelope."""
+    from stepbeam import Beam, GenericSection, Material, Segment, Support
+
+    eps = float(np.finfo(float).eps)
+    uniform = Beam([Segment(1.0, GenericSection(1e-3, 1e-7), Material(2.0e11, 7800.0))])
+    cases = [(f"paper {a}-{b}", paper_beam().with_supports(a, b))
+             for a, b in (("clamped", "free"), ("free", "free"), ("pinned", "pinned"))]
+    for a, b in (("pinned", "pinned"), ("free", "free"), ("clamped", "clamped"),
+                 ("sliding", "pinned")):
+        ends = (Support.from_name(a), Support.from_name(b))
+        cases.append((f"uniform {a}-{b}", uniform.with_supports(*ends)))
+    lines = [
+        "",
+        "Rounding of omega_1..5^2 (|error| - discretization estimate) over the envelope "
+        "eps (N_el sqrt(r) + r), and over eps N_el; max over modes; reference: exact method",
+        f"{'beam':>24} {'mass':>10} {'N/seg':>7} {'/envelope':>10} {'/(eps N_el)':>12}",
+    ]
+    for name, beam in cases:
+        exact = modal_analysis(beam, "exact", 5, tolerance=1e-15)
+        elastic = ~exact.rigid
+        for mass in ("consistent", "lumped"):
+            for n in (1000, 10_000, 100_000):
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore", AccuracyWarning)
+                    result = modal_analysis(beam, "fem", 5, elements=n, mass=mass)
+                details = result.info.details
+                error = np.abs((result.omega[elastic] / exact.omega[elastic]) ** 2 - 1)
+                rounding = np.maximum(error - details["discretization_error"], 0.0)
+                lines.append(
+                    f"{name:>24} {mass:>10} {n:>7} "
+                    f"{np.max(rounding / details['rounding_error']):>10.2f} "
+                    f"{np.max(rounding / (eps * details['elements'])):>12.2f}"
+                )
+    return lines
+
+
 def crossover_table(repeat: int) -> list[str]:
     beam = paper_beam()
     lines = [
@@ -138,7 +179,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="stop at 10^4 elements per segment")
     parser.add_argument("--repeat", type=int, default=5, help="runs per case (median)")
+    parser.add_argument("--rounding", action="store_true",
+                        help="only the rounding study (7 beams, 10^3..10^5 elements; ~2 min)")
     args = parser.parse_args()
+    if args.rounding:
+        for line in rounding_table():
+            print(line, flush=True)
+        return
     elements = [10, 100, 1000, 10_000] + ([] if args.quick else [100_000, 1_000_000])
     tables = accuracy_table(elements, args.repeat) + textbook_table() + crossover_table(args.repeat)
     for line in tables:
