@@ -30,7 +30,7 @@ from ..errors import BeamError
 from ..model import Beam
 from ..results import ModalResult, ModeShape, Normalization, SolverInfo
 from ._common import check_choice, check_count, rigid_modes
-from ._fem_eigen import Eigensolver, mass_factor, solve_eigen
+from ._fem_eigen import Eigensolver, solve_eigen
 from ._fem_flex import flexibility
 from ._fem_mesh import (
     ELEMENT_MASS_CONSISTENT,
@@ -124,7 +124,7 @@ def solve(
     n_rigid = len(rigid)
     if n_rigid != flex.rigid.shape[1]:  # pragma: no cover - both come from the beam
         raise AssertionError("rigid-body mode count differs")
-    n_massive = mass_factor(model).shape[1]
+    n_massive = model.size if mass == "consistent" else int(np.count_nonzero(model.mass.diagonal()))
     available = n_massive - n_rigid
     wanted = max(n_modes - n_rigid, 0)
     if wanted > available:
@@ -172,16 +172,18 @@ def solve(
                 f"error (~{disc[i]:.0e}); about elements={best} is as accurate and faster"
             )
         w_nodes, theta_nodes = model.full_vector(eig.vectors)
+        modal_mass = np.einsum("ik,ik->k", eig.vectors, model.mass @ eig.vectors)
+        nodes, stiffness = _frozen(mesh.nodes), _frozen(mesh.stiffness)
         for k in range(wanted):
             omega.append(math.sqrt(float(eig.omega2[k])))
             shape = FEMModeShape(
                 number=n_rigid + k + 1,
                 omega=omega[-1],
-                nodes=_frozen(mesh.nodes),
+                nodes=nodes,
                 nodal_deflection=_frozen(w_nodes[:, k]),
                 nodal_slope=_frozen(theta_nodes[:, k]),
-                bending_stiffness=_frozen(mesh.stiffness),
-                raw_modal_mass=1.0,
+                bending_stiffness=stiffness,
+                raw_modal_mass=float(modal_mass[k]),
             )
             shapes.append(shape.normalized(normalization))
     else:
