@@ -172,7 +172,7 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         ``(k1, k2, k3, k4, k5, k6, d_scaled)``; ``d_scaled`` has the sign of D, which
         together with ``floor(nu / pi)`` gives the clamped-clamped count (`clamped_count`).
     """
-    nu = np.asarray(nu, dtype=float)
+    nu_in = nu = np.asarray(nu, dtype=float)
     small = nu <= NU_SERIES
     out = []
     if np.all(small):
@@ -180,6 +180,7 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         out = [_horner(_K_SERIES[j], u) for j in range(6)]
         d_scaled = u * _horner(_Q_SERIES, u) / np.cosh(nu)
         return (*out, d_scaled)
+    nu = np.where(small, 2.0, nu)  # the series serve there; keep the closed forms finite
     e = np.exp(-nu)
     e2 = e * e
     sech = 2.0 * e / (1.0 + e2)
@@ -196,6 +197,7 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         nu * (tanh - s * sech) / d_scaled,
     ]
     if np.any(small):
+        nu = np.asarray(nu_in, dtype=float)
         u = np.where(small, nu, 0.0) ** 4
         k = [np.where(small, _horner(_K_SERIES[j], u), k[j]) for j in range(6)]
         series = u * _horner(_Q_SERIES, u) / np.cosh(np.minimum(nu, 1e3))

@@ -241,11 +241,12 @@ def find_roots(chain: Chain, n_zero: int, first: int, last: int, tolerance: floa
             lx, sx = log_det(chain, b[act], short[:, act])
             determinants += len(act)
             fb[act] = sx * np.exp(np.clip(lx - ref[act], -700.0, 700.0))
-        a, b = b, c  # the final bracket
+        # the root is b; [b, c] brackets it (a zero determinant brackets it by itself)
+        c = np.where(fb == 0.0, b, c)
         done = idx[changes]
-        omega[done] = 0.5 * (a + b)[changes]
-        lower[done] = np.minimum(a, b)[changes]
-        upper_b[done] = np.maximum(a, b)[changes]
+        omega[done] = b[changes]
+        lower[done] = np.minimum(b, c)[changes]
+        upper_b[done] = np.maximum(b, c)[changes]
         refined[done] = True
         # no sign change of the determinant (should not happen): bisect on the count
         rest = idx[~changes]

@@ -1,12 +1,12 @@
 """Mode shapes of the exact method: member-local exact solutions, evaluable at any x.
 
 Each member keeps the four coefficients of its solution in the basis of
-`._exact_shoot`: for nu <= `NU_TRANSFER` its scaled left-end state (w0, theta0 l,
-M0 l^2/EI, V0 l^3/EI), carried to any x by the Krylov-Duncan series; above it the
-coefficients of cos(beta x), sin(beta x), exp(-beta x), exp(-beta (l - x)). Both are
-free of overflow and cancellation at any nu. The modal mass is integrated by composite
-Gauss-Legendre quadrature (10 points per panel of at most beta h = 2, exact to rounding)
-plus the point masses and rotary inertias.
+`._exact_shoot`: for nu <= `NU_TRANSFER` its scaled left-end state (w0, theta0 s,
+M0 s^2/EI, V0 s^3/EI) with s = min(1 / beta, L), carried to any x by the Krylov-Duncan
+series; above it the coefficients of cos(beta x), sin(beta x), exp(-beta x),
+exp(-beta (l - x)). Both are free of overflow and cancellation at any nu. The modal
+mass is integrated by composite Gauss-Legendre quadrature (10 points per panel of at most
+beta h = 2, exact to rounding) plus the point masses and rotary inertias.
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ class ExactModeShape(ModeShape):
     chain: Chain = field(repr=False, compare=False)
     coefficients: np.ndarray = field(repr=False, compare=False)  # (N, 4)
     short: np.ndarray = field(repr=False, compare=False)  # (N,) bool: transfer basis
+    reference: np.ndarray = field(repr=False, compare=False)  # (N,) its scale s [m]
 
     # ------------------------------------------------------------------ evaluation
     @cached_property
@@ -63,12 +64,12 @@ class ExactModeShape(ModeShape):
         v = np.zeros_like(xi)
         if short.any():
             s = short
-            ln = members.length[m][s]
+            ref = self.reference[m][s]
             e_s, b_s, xs = ei[s], b4[s], xi[s]
             w0 = coef[s, 0]
-            t0 = coef[s, 1] / ln
-            m0 = coef[s, 2] * e_s / ln**2
-            v0 = coef[s, 3] * e_s / ln**3
+            t0 = coef[s, 1] / ref
+            m0 = coef[s, 2] * e_s / ref**2
+            v0 = coef[s, 3] * e_s / ref**3
             p0, p1, p2, p3 = transfer_phi(b_s * xs**4)
             x2, x3 = xs * xs, xs**3
             w[s] = p0 * w0 + xs * p1 * t0 + x2 * p2 / (2 * e_s) * m0 + x3 * p3 / (6 * e_s) * v0

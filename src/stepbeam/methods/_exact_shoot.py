@@ -3,8 +3,9 @@
 Every member carries four unknown coefficients of the exact solution of
 ``E I w'''' = omega^2 rho A w`` in a basis that is well conditioned at its nu:
 
-- ``nu <= NU_TRANSFER``: its left-end state, scaled, ``(w0, theta0 l, M0 l^2/EI,
-  V0 l^3/EI)``, carried along by the Krylov-Duncan transfer matrix (series);
+- ``nu <= NU_TRANSFER``: its left-end state, scaled, ``(w0, theta0 s, M0 s^2/EI,
+  V0 s^3/EI)`` with s = min(1 / beta, L) (`reference_length`), carried along by the
+  Krylov-Duncan transfer matrix (series);
 - ``nu > NU_TRANSFER``: ``a cos(beta x) + b sin(beta x) + c exp(-beta x) +
   e exp(-beta (l - x))``, whose four functions stay of size one at any nu.
 
@@ -23,7 +24,7 @@ from scipy.linalg import lapack
 from ._exact_member import NU_TRANSFER, transfer_phi
 from ._exact_sweep import Chain
 
-__all__ = ["KL", "KU", "Basis", "log_det", "null_vectors", "short_mask"]
+__all__ = ["KL", "KU", "Basis", "log_det", "null_vectors", "reference_length", "short_mask"]
 
 KL = KU = 5
 _ROWS = 2 * KL + KU + 1
@@ -53,7 +54,8 @@ class Basis:
         short = short.T
         parts = []
         if short.any():
-            parts.append(_short_states(np.where(short, b4, 0.0), length, ei))
+            ref = reference_length(chain, omega).T
+            parts.append(_short_states(np.where(short, b4, 0.0), length, ei, ref))
         if not short.all():
             beta_l = np.where(short, 1.0 / length, beta)
             parts.append(_long_states(beta_l * length, beta_l, ei))
@@ -71,14 +73,25 @@ class Basis:
             self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
 
 
+def reference_length(chain: Chain, omega: np.ndarray) -> np.ndarray:
+    """s = min(1 / beta, L) per member kind and omega, (kinds, n) [m].
+
+    The scale of the short basis ``(w0, theta0 s, M0 s^2/EI, V0 s^3/EI)`` and of the
+    equations: a mode's w, theta s, M s^2/EI and V s^3/EI are then all of one size, even
+    for members far shorter than a wavelength.
+    """
+    with np.errstate(divide="ignore"):
+        inverse_beta = 1.0 / np.sqrt(np.sqrt(chain.kind_members.beta4(omega)))
+    return np.minimum(inverse_beta, chain.x[-1] - chain.x[0])
+
+
 def _short_states(
-    b4: np.ndarray, length: np.ndarray, ei: np.ndarray
+    b4: np.ndarray, length: np.ndarray, ei: np.ndarray, ref: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Transfer basis: coefficients (w0, theta0 l, M0 l^2/EI, V0 l^3/EI)."""
+    """Transfer basis: coefficients (w0, theta0 s, M0 s^2/EI, V0 s^3/EI), s = ``ref``."""
     nu4 = b4 * length**4
     t = _transfer(*transfer_phi(nu4), b4, length, ei)
-    d = [np.ones_like(nu4), 1.0 / length + 0 * nu4, ei / length**2 + 0 * nu4]
-    d.append(ei / length**3 + 0 * nu4)
+    d = [np.ones_like(nu4), 1.0 / ref, ei / ref**2, ei / ref**3]
     e0 = np.zeros((*nu4.shape, 4, 4))
     el = np.empty((*nu4.shape, 4, 4))
     for j in range(4):
@@ -134,11 +147,12 @@ def _transfer(
     ]
 
 
-def _node_scales(chain: Chain) -> tuple[np.ndarray, np.ndarray]:
-    """Reference length [m] and bending stiffness [N m^2] of each node's equations."""
-    length = chain.members.length
+def _node_scales(chain: Chain, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Reference length [m], (n, N + 1), and bending stiffness [N m^2], (N + 1,), of each
+    node's equations (geometric means of the two members' `reference_length` and E I)."""
+    s = reference_length(chain, omega)[chain.kinds].T  # (n, N)
+    ls = np.concatenate([s[:, :1], np.sqrt(s[:, :-1] * s[:, 1:]), s[:, -1:]], axis=1)
     ei = chain.members.stiffness
-    ls = np.concatenate([length[:1], np.sqrt(length[:-1] * length[1:]), length[-1:]])
     es = np.concatenate([ei[:1], np.sqrt(ei[:-1] * ei[1:]), ei[-1:]])
     return ls, es
 
@@ -151,10 +165,10 @@ def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
     basis = Basis(chain, omega, short)
     e0, el = basis.e0, basis.el  # (n, N, 4, 4)
     om2 = omega * omega
-    ls, es = _node_scales(chain)
+    ls, es = _node_scales(chain, omega)
     nt = chain.k_t[None, :] - chain.mass[None, :] * om2[:, None]  # (n, N + 1)
     nr = chain.k_r[None, :] - chain.inertia[None, :] * om2[:, None]
-    st, sm, sv = ls, ls**2 / es, ls**3 / es
+    st, sm, sv = ls, ls**2 / es, ls**3 / es  # (n, N + 1)
     free = chain.free
     W, TH, M, V = 0, 1, 2, 3
     ab = np.zeros((n, _ROWS, n_members, 4))  # band storage, columns as (member, q)
@@ -162,7 +176,7 @@ def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
     if n_members > 1:
         zl, zr = el[:, :-1], e0[:, 1:]  # (n, N-1, 4, 4)
         j = slice(1, n_members)
-        stj, smj, svj = st[j, None], sm[j, None], sv[j, None]
+        stj, smj, svj = st[:, j, None], sm[:, j, None], sv[:, j, None]
         block = np.empty((n, n_members - 1, 4, 8))
         block[..., 0, :4] = zl[..., W, :]
         block[..., 0, 4:] = -zr[..., W, :]
@@ -181,7 +195,7 @@ def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
         if len(held_t):
             block[:, held_t, 2, 4:] = 0.0
             block[:, held_t, 3, :4] = 0.0
-            block[:, held_t, 3, 4:] = zr[:, held_t, TH, :] * st[j][held_t, None]
+            block[:, held_t, 3, 4:] = zr[:, held_t, TH, :] * st[:, j][:, held_t, None]
         for r in range(4):
             for q in range(8):
                 ab[:, KL + KU + 2 + r - q, q // 4 : q // 4 + n_members - 1, q % 4] = block[
@@ -190,14 +204,14 @@ def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
     # the left end: rows 0, 1 on member 0 at x = 0
     z = e0[:, 0]
     left = [
-        (z[:, V] + nt[:, :1] * z[:, W]) * sv[0] if free[0, 0] else z[:, W],
-        (-z[:, M] + nr[:, :1] * z[:, TH]) * sm[0] if free[0, 1] else z[:, TH] * st[0],
+        (z[:, V] + nt[:, :1] * z[:, W]) * sv[:, :1] if free[0, 0] else z[:, W],
+        (-z[:, M] + nr[:, :1] * z[:, TH]) * sm[:, :1] if free[0, 1] else z[:, TH] * st[:, :1],
     ]
     # the right end: rows 4N-2, 4N-1 on member N-1 at x = l
     z = el[:, -1]
     right = [
-        (-z[:, V] + nt[:, -1:] * z[:, W]) * sv[-1] if free[-1, 0] else z[:, W],
-        (z[:, M] + nr[:, -1:] * z[:, TH]) * sm[-1] if free[-1, 1] else z[:, TH] * st[-1],
+        (-z[:, V] + nt[:, -1:] * z[:, W]) * sv[:, -1:] if free[-1, 0] else z[:, W],
+        (z[:, M] + nr[:, -1:] * z[:, TH]) * sm[:, -1:] if free[-1, 1] else z[:, TH] * st[:, -1:],
     ]
     for r in range(2):
         for q in range(4):

@@ -497,8 +497,11 @@ def _count(chain: Chain, omega: np.ndarray) -> SweepResult:
             j0=np.concatenate([p.j0 for p in parts]),
             twist=np.concatenate([p.twist for p in parts]),
         )
-    values = _Values(chain, omega)
-    tw = twisted(chain, omega, values)
+    # near-singular pivots give huge (even infinite) intermediate values by design; the
+    # inertia they carry is still right, and the path choice avoids relying on them
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        values = _Values(chain, omega)
+        tw = twisted(chain, omega, values)
     j0 = values.j0[chain.kinds].sum(axis=0)
     # left pivots of nodes < k, right pivots of nodes > k, and gamma_k
     before = np.zeros_like(tw.left.neg)

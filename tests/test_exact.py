@@ -1,0 +1,422 @@
+"""Validation of ``method="exact"`` (dynamic stiffness + Wittrick-Williams).
+
+Sources of the reference values:
+
+- The paper's three-stepped cantilever: lambda = 2.51010, 4.44542, 5.81961, the exact
+  row of Table 1 of Salinic & Nikolic (2013), quoted from Naguleswaran, Int. J. Mech.
+  Sci. 44 (2002) 2541-2555 (5 decimals).
+- Uniform beams: the classical frequency equations (Blevins, Formulas for Natural
+  Frequency and Mode Shape, 1979, table 8-1), each derived in `FREQUENCY_EQUATIONS`
+  from w = A cos + B sin + C cosh + D sinh and solved here with mpmath to 30 digits;
+  and Blevins's printed cantilever values 1.875104, 4.694091, 7.854757, 10.995541.
+- Cantilever with a tip mass M and rotary inertia J: the 2 x 2 determinant of its tip
+  conditions E I w'' = omega^2 J w', E I w''' = -omega^2 M w (derived below; for J = 0
+  it is 1 + cos cosh + mu lambda (cos sinh - sin cosh) = 0 with mu = M / (rho A L),
+  Laura, Pombo & Susemihl, J. Sound Vib. 37 (1974) 161-168), solved with mpmath.
+- Stepped beams with springs and masses, and the high modes of a strongly stepped beam:
+  an independent transfer-matrix determinant of (w, w', E I w'', E I w''') in mpmath at
+  up to hundreds of digits (`transfer_determinant`).
+- Two spans on a middle support: each span is a pinned-pinned (sin = 0) or
+  pinned-clamped (tan = tanh) beam of half the length (symmetry).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+
+from stepbeam import (
+    CLAMPED,
+    FREE,
+    PINNED,
+    STEEL,
+    AccuracyWarning,
+    Beam,
+    BeamError,
+    Circle,
+    GenericSection,
+    Material,
+    PointMass,
+    Segment,
+    Spring,
+    Support,
+    modal_analysis,
+    paper_beam,
+)
+
+from conftest import uniform_beam
+
+SUPPORTS = ("clamped", "pinned", "free", "sliding")
+
+#: f(lambda) whose positive roots are the frequency coefficients, written without
+#: overflow (divided by cosh). Derivation: clamped w = w' = 0, pinned w = w'' = 0,
+#: free w'' = w''' = 0, sliding w' = w''' = 0; e.g. sliding-free: w = A cos + C cosh
+#: (w' = w''' = 0 at 0), then w''(L) = w'''(L) = 0 give cos sinh + sin cosh = 0.
+FREQUENCY_EQUATIONS = {
+    frozenset({"clamped", "free"}): lambda x: mp.cos(x) + 1 / mp.cosh(x),  # 1 + cos cosh
+    frozenset({"clamped"}): lambda x: mp.cos(x) - 1 / mp.cosh(x),  # 1 - cos cosh
+    frozenset({"free"}): lambda x: mp.cos(x) - 1 / mp.cosh(x),
+    frozenset({"clamped", "pinned"}): lambda x: mp.sin(x) - mp.cos(x) * mp.tanh(x),  # tan = tanh
+    frozenset({"pinned", "free"}): lambda x: mp.sin(x) - mp.cos(x) * mp.tanh(x),
+    frozenset({"pinned"}): lambda x: mp.sin(x),
+    frozenset({"clamped", "sliding"}): lambda x: mp.sin(x) + mp.cos(x) * mp.tanh(x),
+    frozenset({"sliding", "free"}): lambda x: mp.sin(x) + mp.cos(x) * mp.tanh(x),
+    frozenset({"sliding"}): lambda x: mp.sin(x),
+    frozenset({"pinned", "sliding"}): lambda x: mp.cos(x),
+}
+RIGID = {frozenset({"free"}): 2, frozenset({"pinned", "free"}): 1, frozenset({"sliding", "free"}): 1,
+         frozenset({"sliding"}): 1}
+
+
+def mp_roots(f, n: int, start: float = 0.05, step: float = 0.05) -> list[float]:
+    """First n sign changes of f on a grid, refined to 30 digits."""
+    mp.mp.dps = 30
+    out: list[float] = []
+    x = mp.mpf(start)
+    fx = f(x)
+    while len(out) < n:
+        y = x + step
+        fy = f(y)
+        if fx * fy < 0:
+            out.append(float(mp.findroot(f, (x, y), solver="anderson")))
+        x, fx = y, fy
+    return out
+
+
+# --------------------------------------------------------------------------- the paper
+def test_paper_beam_table_1():
+    result = modal_analysis(paper_beam(), "exact", 3)
+    assert result.lam == pytest.approx([2.51010, 4.44542, 5.81961], abs=5e-6)
+    assert result.info.method == "exact"
+    assert result.info.degrees_of_freedom == 8  # 4 free nodes x (w, theta)
+
+
+# --------------------------------------------------------------------------- uniform beams
+@pytest.mark.parametrize("left", SUPPORTS)
+@pytest.mark.parametrize("right", SUPPORTS)
+def test_uniform_beam_every_support_pair(left, right):
+    key = frozenset({left, right})
+    n_rigid = RIGID.get(key, 0)
+    expected = mp_roots(FREQUENCY_EQUATIONS[key], 5)
+    result = modal_analysis(uniform_beam(left, right), "exact", n_rigid + 5)
+    assert np.all(result.omega[:n_rigid] == 0.0) and result.rigid[:n_rigid].all()
+    assert not result.rigid[n_rigid:].any()
+    assert result.lam[n_rigid:] == pytest.approx(expected, rel=1e-9)
+
+
+def test_uniform_cantilever_blevins():
+    result = modal_analysis(uniform_beam("clamped", "free"), "exact", 4)
+    assert result.lam == pytest.approx([1.875104, 4.694091, 7.854757, 10.995541], abs=5e-7)
+
+
+def test_physical_units_of_a_steel_cantilever():
+    # lambda^2 sqrt(E I / (rho A L^4)) for a 1 m steel rod of 20 mm
+    beam = Beam([Segment(1.0, Circle(0.02), STEEL)])
+    result = modal_analysis(beam, "exact", 2)
+    section = Circle(0.02)
+    scale = math.sqrt(STEEL.youngs_modulus * section.second_moment / (STEEL.density * section.area))
+    assert result.omega == pytest.approx(np.array([1.8751040687119611, 4.6940911329741745]) ** 2 * scale,
+                                         rel=1e-12)
+    assert result.frequency == pytest.approx(result.omega / (2 * math.pi))
+
+
+# --------------------------------------------------------------------------- attachments
+@pytest.mark.parametrize("mu, inertia", [(0.7, 0.0), (0.7, 0.05), (3.0, 0.4)])
+def test_cantilever_with_tip_mass_and_rotary_inertia(mu, inertia):
+    # E I = rho A = L = 1: w = a (cosh - cos) + b (sinh - sin) is clamped at 0; at x = 1
+    # E I w'' - omega^2 J w' = 0 and E I w''' + omega^2 M w = 0 with omega^2 = lambda^4
+    def f(x):
+        c, s, ch, sh = mp.cos(x), mp.sin(x), mp.cosh(x), mp.sinh(x)
+        om2 = x**4
+        m = mp.matrix([[(ch + c) * x**2 - om2 * inertia * (sh + s) * x,
+                        (sh + s) * x**2 - om2 * inertia * (ch - c) * x],
+                       [(sh - s) * x**3 + om2 * mu * (ch - c),
+                        (ch + c) * x**3 + om2 * mu * (sh - s)]])
+        return mp.det(m) / mp.cosh(x) ** 2
+
+    expected = mp_roots(f, 5, step=0.01)
+    if inertia == 0.0:  # the classical equation has the same roots
+        g = lambda x: 1 + mp.cos(x) * mp.cosh(x) + mu * x * (  # noqa: E731
+            mp.cos(x) * mp.sinh(x) - mp.sin(x) * mp.cosh(x))
+        assert expected == pytest.approx([float(mp.findroot(g, r)) for r in expected], rel=1e-14)
+    beam = uniform_beam().__class__(
+        uniform_beam().segments, masses=[PointMass(1.0, mu, inertia)]
+    )
+    result = modal_analysis(beam, "exact", 5)
+    assert result.lam == pytest.approx(expected, rel=1e-10)
+
+
+def transfer_determinant(beam: Beam, lam, dps: int):
+    """Frequency determinant of a stepped beam by transfer matrices in mpmath.
+
+    Supports and intermediate springs must be finite or inf at the ends only (no rigid
+    intermediate support); point masses and springs jump V and M at their positions.
+    """
+    mp.mp.dps = dps
+    omega = (mp.mpf(lam) / mp.mpf(beam.coefficient_scale)) ** 2
+    om2 = omega**2
+
+    def end_columns(support, mass, inertia):
+        # admissible states (w, theta, M, V) at the left end, two parameters
+        kt, kr = support.translational, support.rotational
+        nt = None if math.isinf(kt) else kt - om2 * mass
+        nr = None if math.isinf(kr) else kr - om2 * inertia
+        col1 = [0, 0, 0, 1] if nt is None else [1, 0, 0, -nt]  # V + n_t w = 0
+        col2 = [0, 0, 1, 0] if nr is None else [0, 1, nr, 0]  # -M + n_r theta = 0
+        return mp.matrix([[col1[i], col2[i]] for i in range(4)])
+
+    def attached(x):
+        kt = sum(s.translational for s in beam.springs if abs(s.position - x) < 1e-12)
+        kr = sum(s.rotational for s in beam.springs if abs(s.position - x) < 1e-12)
+        m = sum(p.mass for p in beam.masses if abs(p.position - x) < 1e-12)
+        j = sum(p.rotary_inertia for p in beam.masses if abs(p.position - x) < 1e-12)
+        return kt, kr, m, j
+
+    split = beam.split_at_attachments()
+    kt0, kr0, m0, j0 = attached(0.0)
+    state = end_columns(Support(beam.left.translational + kt0, beam.left.rotational + kr0), m0, j0)
+    for seg, x1 in zip(split.segments, split.boundaries[1:], strict=True):
+        ei = mp.mpf(seg.bending_stiffness)
+        beta = (om2 * mp.mpf(seg.mass_per_length) / ei) ** mp.mpf(0.25)
+        u = beta * mp.mpf(seg.length)
+        s1, s2 = (mp.cosh(u) + mp.cos(u)) / 2, (mp.sinh(u) + mp.sin(u)) / 2
+        s3, s4 = (mp.cosh(u) - mp.cos(u)) / 2, (mp.sinh(u) - mp.sin(u)) / 2
+        t = mp.matrix([
+            [s1, s2 / beta, s3 / (ei * beta**2), s4 / (ei * beta**3)],
+            [beta * s4, s1, s2 / (ei * beta), s3 / (ei * beta**2)],
+            [ei * beta**2 * s3, ei * beta * s4, s1, s2 / beta],
+            [ei * beta**3 * s2, ei * beta**2 * s3, beta * s4, s1],
+        ])
+        state = t * state
+        if x1 < split.length * (1 - 1e-12):
+            kt, kr, m, j = attached(float(x1))
+            for c in range(2):  # V+ = V- - n_t w, M+ = M- + n_r theta
+                state[3, c] -= (kt - om2 * m) * state[0, c]
+                state[2, c] += (kr - om2 * j) * state[1, c]
+    kt, kr, m, j = attached(split.length)
+    right = Support(beam.right.translational + kt, beam.right.rotational + kr)
+    rows = []
+    if math.isinf(right.translational):
+        rows.append([state[0, c] for c in range(2)])
+    else:
+        nt = right.translational - om2 * m
+        rows.append([-state[3, c] + nt * state[0, c] for c in range(2)])
+    if math.isinf(right.rotational):
+        rows.append([state[1, c] for c in range(2)])
+    else:
+        nr = right.rotational - om2 * j
+        rows.append([state[2, c] + nr * state[1, c] for c in range(2)])
+    return rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0]
+
+
+def assert_roots_of_transfer_determinant(beam: Beam, lam: np.ndarray, rel: float, dps: int = 40):
+    for value in lam:
+        below = transfer_determinant(beam, value * (1 - rel), dps)
+        above = transfer_determinant(beam, value * (1 + rel), dps)
+        assert below * above < 0, f"no root of the transfer determinant within {rel} of {value}"
+
+
+def test_stepped_beam_on_elastic_supports_with_masses_and_springs():
+    beam = Beam(
+        [Segment(0.4, Circle(0.03), STEEL), Segment(0.5, Circle(0.02), STEEL),
+         Segment(0.3, Circle(0.012), STEEL)],
+        left=Support(2e6, 5e3),
+        right=Support(3e4, 0.0),
+        masses=[PointMass(0.55, 0.8, 1e-3), PointMass(1.2, 0.1)],
+        springs=[Spring(0.7, 1e5, 20.0)],
+    )
+    result = modal_analysis(beam, "exact", 8)
+    assert result.info.details["members"] == 5  # split at 0.55 and 0.7
+    assert_roots_of_transfer_determinant(beam, result.lam, 1e-11)
+
+
+def test_free_free_stepped_beam_with_masses_has_two_rigid_modes():
+    beam = Beam([Segment(0.5, Circle(0.02), STEEL), Segment(0.5, Circle(0.01), STEEL)],
+                left=FREE, right=FREE, masses=[PointMass(0.3, 0.2, 1e-4)])
+    result = modal_analysis(beam, "exact", 6, normalization="mass")
+    assert result.rigid.tolist() == [True, True, False, False, False, False]
+    assert np.all(result.omega[:2] == 0)
+    assert_roots_of_transfer_determinant(beam, result.lam[2:], 1e-11)
+
+
+# --------------------------------------------------------------------------- repeated roots
+def test_two_spans_on_a_middle_support_give_interlaced_pairs():
+    one = Segment(1.0, GenericSection(1.0, 1.0), Material(1.0, 1.0))
+    beam = Beam([one], left=PINNED, right=PINNED, springs=[Spring(0.5, math.inf, 0.0)])
+    result = modal_analysis(beam, "exact", 6)
+    antisymmetric = [math.pi * n for n in (1, 2, 3)]  # each span pinned-pinned
+    symmetric = mp_roots(FREQUENCY_EQUATIONS[frozenset({"clamped", "pinned"})], 3)
+    expected = sorted(antisymmetric + symmetric)
+    assert result.lam / 2 == pytest.approx(expected, rel=1e-10)
+    assert result.info.degrees_of_freedom == 3  # theta at 0, 0.5, 1
+
+
+def test_two_spans_with_a_clamped_middle_give_exact_doubles():
+    one = Segment(1.0, GenericSection(1.0, 1.0), Material(1.0, 1.0))
+    beam = Beam([one], left=PINNED, right=PINNED, springs=[Spring(0.5, math.inf, math.inf)])
+    result = modal_analysis(beam, "exact", 6, normalization="mass")
+    single = mp_roots(FREQUENCY_EQUATIONS[frozenset({"clamped", "pinned"})], 3)
+    assert result.lam / 2 == pytest.approx(np.repeat(single, 2), rel=1e-10)
+    assert result.info.details["repeated_roots"] == 6
+    # the shapes of each pair are mass-orthonormal
+    gram = mass_matrix(result, range(6))
+    assert gram == pytest.approx(np.eye(6), abs=1e-9)
+
+
+def test_three_clamped_supports_have_no_unknowns():
+    one = Segment(1.0, GenericSection(1.0, 1.0), Material(1.0, 1.0))
+    beam = Beam([one], left=CLAMPED, right=CLAMPED, springs=[Spring(0.5, math.inf, math.inf)])
+    result = modal_analysis(beam, "exact", 4, normalization="mass")
+    assert result.info.degrees_of_freedom == 0
+    single = mp_roots(FREQUENCY_EQUATIONS[frozenset({"clamped"})], 2)
+    assert result.lam / 2 == pytest.approx(np.repeat(single, 2), rel=1e-10)
+    assert mass_matrix(result, range(4)) == pytest.approx(np.eye(4), abs=1e-9)
+
+
+# --------------------------------------------------------------------------- extremes
+def test_mode_1000_of_ten_identical_segments():
+    result = modal_analysis(uniform_beam("clamped", "free", pieces=10), "exact", 1000)
+    mp.mp.dps = 30
+    lam = float(mp.findroot(lambda x: mp.cos(x) + 1 / mp.cosh(x), mp.pi * 999.5))
+    assert result.lam[-1] == pytest.approx(lam, rel=1e-11)
+    assert result.lam[:5] == pytest.approx([1.8751040687119611, 4.6940911329741745,
+                                            7.854757438237613, 10.995540734875467,
+                                            14.13716839104647], rel=1e-11)
+    assert not result.info.warnings
+    shape = result.shapes[-1]
+    x = np.linspace(0, 1, 20001)
+    w = shape.deflection(x)
+    assert np.all(np.isfinite(w)) and np.max(np.abs(w)) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_mode_100_of_a_strongly_stepped_beam():
+    diameters = [0.03, 0.003, 0.0003, 0.01]  # d_min / d_max = 1e-2
+    beam = Beam([Segment(0.5, Circle(d), STEEL) for d in diameters])
+    result = modal_analysis(beam, "exact", 100)
+    assert np.all(np.isfinite(result.omega)) and np.all(np.diff(result.omega) > 0)
+    # the same beam cut at other places has the same frequencies, with the same numbers
+    cut = modal_analysis(beam.split_at([0.21, 0.6, 1.13, 1.5, 1.93]), "exact", 100)
+    assert cut.omega == pytest.approx(result.omega, rel=1e-10)
+    # and the 100th is a root of the transfer-matrix determinant (hundreds of digits)
+    nu = sum(s.length * (s.mass_per_length * result.omega[-1] ** 2 / s.bending_stiffness) ** 0.25
+             for s in beam.segments)
+    assert_roots_of_transfer_determinant(beam, result.lam[-1:], 1e-11, dps=40 + int(nu / 2))
+
+
+def test_first_mode_of_100_short_segments_to_full_accuracy():
+    result = modal_analysis(uniform_beam("clamped", "free", pieces=100), "exact", 2)
+    assert result.lam == pytest.approx([1.8751040687119611, 4.6940911329741745], rel=1e-12)
+    result = modal_analysis(uniform_beam("pinned", "sliding", pieces=100), "exact", 1)
+    assert result.lam[0] == pytest.approx(math.pi / 2, rel=1e-12)
+
+
+# --------------------------------------------------------------------------- mode shapes
+def mass_matrix(result, modes) -> np.ndarray:
+    """int rho A w_i w_j dx + sum m w_i w_j + J w_i' w_j' by 40-point Gauss per 1/50 segment."""
+    beam = result.beam
+    g, gw = np.polynomial.legendre.leggauss(40)
+    xs, ws = [], []
+    for seg, x0 in zip(beam.segments, beam.boundaries[:-1], strict=True):
+        edges = x0 + seg.length * np.arange(51) / 50
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
+            xs.append((a + b) / 2 + (b - a) / 2 * g)
+            ws.append(seg.mass_per_length * (b - a) / 2 * gw)
+    x, weight = np.concatenate(xs), np.concatenate(ws)
+    w = np.array([result.shapes[i].deflection(x) for i in modes])
+    gram = (w * weight) @ w.T
+    for p in beam.masses:
+        wp = np.array([result.shapes[i].deflection(p.position) for i in modes])
+        tp = np.array([result.shapes[i].slope(p.position) for i in modes])
+        gram += p.mass * np.outer(wp, wp) + p.rotary_inertia * np.outer(tp, tp)
+    return gram
+
+
+def test_shapes_satisfy_the_supports_and_the_beam_equation():
+    beam = paper_beam()
+    result = modal_analysis(beam, "exact", 4)
+    for shape in result.shapes:
+        scale = float(np.max(np.abs(shape.bending_moment(np.linspace(0, 2, 401)))))
+        assert abs(shape.deflection(0.0)) < 1e-12 and abs(shape.slope(0.0)) < 1e-12
+        assert abs(shape.bending_moment(2.0)) < 1e-10 * scale
+        assert abs(shape.shear_force(2.0)) < 1e-9 * scale
+        # M = E I w'' and V = dM/dx by central differences inside each segment
+        for seg, x0 in zip(beam.segments, beam.boundaries[:-1], strict=True):
+            x = x0 + seg.length * np.array([0.3, 0.7])
+            h = 1e-4
+            curvature = (shape.slope(x + h) - shape.slope(x - h)) / (2 * h)
+            assert shape.bending_moment(x) == pytest.approx(seg.bending_stiffness * curvature,
+                                                            rel=1e-6, abs=1e-6 * scale)
+            dm = (shape.bending_moment(x + h) - shape.bending_moment(x - h)) / (2 * h)
+            assert shape.shear_force(x) == pytest.approx(dm, rel=1e-6, abs=1e-5 * scale)
+        # w, w' and M are continuous across the steps; V too (no attachment there)
+        for xb in beam.boundaries[1:-1]:
+            for f in (shape.deflection, shape.slope, shape.bending_moment, shape.shear_force):
+                assert f(xb - 1e-9) == pytest.approx(f(xb + 1e-9), rel=1e-6, abs=1e-6 * scale)
+
+
+def test_normalisations():
+    beam = paper_beam().with_supports("free", "free")
+    by_max = modal_analysis(beam, "exact", 6)
+    by_mass = modal_analysis(beam, "exact", 6, normalization="mass")
+    x = np.linspace(0, beam.length, 200001)
+    for shape in by_max.shapes:
+        w = shape.deflection(x)
+        assert np.max(np.abs(w)) == pytest.approx(1.0, abs=1e-9)
+        assert np.max(w) == pytest.approx(1.0, abs=1e-9)  # the largest excursion positive
+    gram = mass_matrix(by_mass, range(6))
+    assert gram == pytest.approx(np.eye(6), abs=1e-10)
+    assert [s.modal_mass for s in by_mass.shapes] == pytest.approx([1.0] * 6, rel=1e-12)
+    x_nodes, w_nodes = by_max.shapes[3].points
+    assert x_nodes == pytest.approx(beam.boundaries)
+    assert w_nodes == pytest.approx(by_max.shapes[3].deflection(beam.boundaries))
+
+
+def test_jump_of_shear_at_a_point_mass():
+    beam = Beam([Segment(1.0, Circle(0.02), STEEL)], masses=[PointMass(0.6, 0.5)])
+    result = modal_analysis(beam, "exact", 2)
+    for shape in result.shapes:
+        jump = shape.shear_force(0.6 + 1e-10) - shape.shear_force(0.6 - 1e-10)
+        # -V(left) + V(right) - omega^2 m w = 0 at the node
+        assert jump == pytest.approx(shape.omega**2 * 0.5 * shape.deflection(0.6), rel=1e-6)
+
+
+# --------------------------------------------------------------------------- options
+def test_options_and_solver_facts():
+    result = modal_analysis(paper_beam(), "exact", 5, tolerance=1e-8)
+    assert result.lam == pytest.approx(modal_analysis(paper_beam(), "exact", 5).lam, rel=1e-8)
+    assert dict(result.info.options) == {"normalization": "max", "tolerance": 1e-8}
+    assert result.info.iterations > 0 and result.info.details["members"] == 4
+    for bad in (0.0, 1e-17, 0.5, "1e-9", True):
+        with pytest.raises(BeamError, match="tolerance"):
+            modal_analysis(paper_beam(), "exact", 2, tolerance=bad)
+    with pytest.raises(BeamError, match="normalization"):
+        modal_analysis(paper_beam(), "exact", 2, normalization="unit")
+    with pytest.raises(BeamError, match="unknown option"):
+        modal_analysis(paper_beam(), "exact", 2, elements=3)
+
+
+def test_only_rigid_modes_asked_for():
+    result = modal_analysis(uniform_beam("free", "free"), "exact", 1)
+    assert result.rigid.tolist() == [True] and result.omega.tolist() == [0.0]
+
+
+def test_no_accuracy_warning_on_ordinary_beams(recwarn):
+    modal_analysis(paper_beam().with_supports("pinned", "free"), "exact", 20)
+    assert not [w for w in recwarn if issubclass(w.category, AccuracyWarning)]
+
+
+def test_a_spring_too_soft_to_count_gives_a_near_rigid_mode():
+    # free-free, E I = rho A = L = 1, a spring of 1e-20 N/m at the middle: rotation about
+    # the middle stays rigid; translation becomes a mode with omega^2 = k / m = 1e-20
+    one = Segment(1.0, GenericSection(1.0, 1.0), Material(1.0, 1.0))
+    beam = Beam([one], left=FREE, right=FREE, springs=[Spring(0.5, 1e-20, 0.0)])
+    result = modal_analysis(beam, "exact", 5, normalization="mass")
+    assert result.rigid.tolist() == [True, False, False, False, False]
+    assert result.omega[0] == 0.0 and result.omega[1] == pytest.approx(1e-10, rel=1e-9)
+    free_free = mp_roots(FREQUENCY_EQUATIONS[frozenset({"free"})], 3)
+    assert result.lam[2:] == pytest.approx(free_free, rel=1e-10)
+    assert result.info.details["soft_restraint_modes"] == 1
+    assert mass_matrix(result, range(5)) == pytest.approx(np.eye(5), abs=1e-9)
