@@ -8,7 +8,7 @@ Three methods behind one front door, `modal_analysis`:
 - ``"fem"``   cubic Hermite finite elements.
 
 >>> from stepbeam import modal_analysis, paper_beam
->>> [round(v, 5) for v in modal_analysis(paper_beam(), "rmb", n_modes=3, divisions=3).lam]
+>>> modal_analysis(paper_beam(), "rmb", n_modes=3, divisions=3).lam.round(5).tolist()
 [2.51005, 4.44468, 5.81793]
 """
 

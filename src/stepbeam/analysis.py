@@ -84,7 +84,7 @@ def modal_analysis(
     --------
     >>> from stepbeam import modal_analysis, paper_beam
     >>> result = modal_analysis(paper_beam(), method="exact", n_modes=3)
-    >>> [round(v, 5) for v in result.lam]
+    >>> result.lam.round(5).tolist()
     [2.5101, 4.44542, 5.81961]
     """
     solver = _solver(method)

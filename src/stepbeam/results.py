@@ -242,7 +242,7 @@ class ModalResult:
     --------
     >>> from stepbeam import modal_analysis, paper_beam
     >>> result = modal_analysis(paper_beam(), method="rmb", n_modes=3, divisions=1)
-    >>> [round(v, 5) for v in result.lam]
+    >>> result.lam.round(5).tolist()
     [2.50875, 4.41772, 5.75408]
     """
 

@@ -88,7 +88,7 @@ def solve(
     --------
     >>> from stepbeam import paper_beam
     >>> result = solve(paper_beam(), 3, divisions=2, formulation="paper")
-    >>> [round(v, 5) for v in result.lam]
+    >>> result.lam.round(5).tolist()
     [2.50994, 4.44279, 5.81369]
     """
     n_modes = check_count("n_modes", n_modes)

@@ -75,7 +75,7 @@ def beam_plot(beam: Beam, ax: Axes | None = None, *, depth_scale: float | None =
     --------
     >>> from stepbeam import paper_beam
     >>> fig = beam_plot(paper_beam())
-    >>> fig.axes[0].get_title()
+    >>> fig.axes[0].get_title(loc="left")
     'Three-stepped cantilever (Salinic & Nikolic 2013)'
     """
     created = ax is None

@@ -264,7 +264,7 @@ def convergence_study(
     --------
     >>> from stepbeam import paper_beam
     >>> study = convergence_study(paper_beam(), "rmb", [1, 2, 3])
-    >>> [round(v, 3) for v in study.error_percent[0]]
+    >>> study.error_percent[0].round(3).tolist()
     [-0.054, -0.623, -1.126]
     """
     if method not in _DISCRETIZATION:
