@@ -159,3 +159,13 @@ def test_cli_missing_beam_file(capsys, tmp_path):
     status, _, err = run(capsys, "compare", str(tmp_path / "none.toml"))
     assert status == 2
     assert err.startswith("stepbeam: error:") and "none.toml" in err and err.count("\n") == 1
+
+
+def test_plot_puts_every_method_on_the_exact_shapes(comparison):
+    pytest.importorskip("matplotlib")
+    fig = comparison.plot()
+    (ax,) = fig.axes
+    labels = [text.get_text() for text in ax.get_legend().get_texts()]
+    assert any(label.startswith("rmb") for label in labels)
+    assert any(label.startswith("fem") for label in labels)
+    assert sum(label.startswith("mode") for label in labels) == comparison.n_modes

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,6 +21,9 @@ from ..analysis import method_options, modal_analysis
 from ..errors import BeamError
 from ..model import Beam
 from ..results import ModalResult
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
 
 __all__ = ["METHOD_ORDER", "Comparison", "compare_methods"]
 
@@ -104,6 +107,13 @@ class Comparison:
             "methods": methods,
             "modes": modes,
         }
+
+    def plot(self, modes: Any = None, ax: Any = None) -> Figure:
+        """Exact mode shapes with the RMB particles and FEM nodes on them (needs matplotlib)."""
+        from ..post.plots import mode_shapes_plot
+
+        others = [self.results[m] for m in self.methods if m != "exact"]
+        return mode_shapes_plot(self.results["exact"], modes=modes, ax=ax, others=others)
 
 
 def _plain(value: Any) -> Any:
