@@ -60,7 +60,7 @@ def format_result(result: ModalResult, form: str) -> str:
         for n, w, f, lam, r in rows
     ]
     table = to_table(("mode", "lambda", "omega [rad/s]", "f [Hz]", ""), body)
-    return "\n".join(head) + table.rstrip() + "\n"
+    return "\n".join(head) + "\n" + table.rstrip() + "\n"
 
 
 def run(args: argparse.Namespace) -> int:
