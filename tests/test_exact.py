@@ -420,3 +420,32 @@ def test_a_spring_too_soft_to_count_gives_a_near_rigid_mode():
     assert result.lam[2:] == pytest.approx(free_free, rel=1e-10)
     assert result.info.details["soft_restraint_modes"] == 1
     assert mass_matrix(result, range(5)) == pytest.approx(np.eye(5), abs=1e-9)
+
+
+def test_member_stiffness_is_static_stiffness_minus_omega2_consistent_mass():
+    # Przemieniecki, Theory of Matrix Structural Analysis (1968): K(omega) = K0 - omega^2 M
+    # + O(omega^4), M the consistent mass matrix of the cubic Hermite element
+    from stepbeam.methods._exact_member import stiffness_coefficients
+
+    length, ei, mu = 0.7, 3.0, 2.0
+    k0 = ei / length**3 * np.array([[12, 6 * length, -12, 6 * length],
+                                    [6 * length, 4 * length**2, -6 * length, 2 * length**2],
+                                    [-12, -6 * length, 12, -6 * length],
+                                    [6 * length, 2 * length**2, -6 * length, 4 * length**2]])
+    m = mu * length / 420 * np.array([[156, 22 * length, 54, -13 * length],
+                                      [22 * length, 4 * length**2, 13 * length, -3 * length**2],
+                                      [54, 13 * length, 156, -22 * length],
+                                      [-13 * length, -3 * length**2, -22 * length, 4 * length**2]])
+    remainders = []
+    for omega in (0.1, 0.2, 0.4, 2.0):  # nu from 0.2 (series) to 1.6 (closed form)
+        nu = length * (omega**2 * mu / ei) ** 0.25
+        k1, k2, k3, k4, k5, k6, _ = (v[0] for v in stiffness_coefficients(np.array([nu])))
+        ln = length
+        k = ei / ln**3 * np.array([[k1, k2 * ln, -k4, k5 * ln], [k2 * ln, k3 * ln**2, -k5 * ln, k6 * ln**2],
+                                   [-k4, -k5 * ln, k1, -k2 * ln], [k5 * ln, k6 * ln**2, -k2 * ln, k3 * ln**2]])
+        remainders.append(np.abs(k - (k0 - omega**2 * m)).max() / omega**4)
+    # the remainder is O(omega^4): its coefficient settles to a constant as omega -> 0
+    # (a wrong K0 or M would leave O(1) or O(omega^2) and blow this ratio up)
+    assert remainders[0] == pytest.approx(remainders[1], rel=1e-3)
+    assert remainders[2] == pytest.approx(remainders[1], rel=1e-2)
+    assert remainders[3] == pytest.approx(remainders[1], rel=0.3)

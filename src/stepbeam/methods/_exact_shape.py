@@ -125,7 +125,7 @@ class ExactModeShape(ModeShape):
         x = xs[top]
         m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
         lo, hi = chain.x[m], chain.x[m + 1]
-        for _ in range(6):
+        for _ in range(4):
             _, th, mo, _ = self._states(x)
             curvature = mo / members.stiffness[m]
             with np.errstate(divide="ignore", invalid="ignore"):

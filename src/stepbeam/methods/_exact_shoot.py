@@ -242,26 +242,33 @@ def log_det(chain: Chain, omega: np.ndarray, short: np.ndarray) -> tuple[np.ndar
 
 
 def null_vectors(
-    chain: Chain, omega: float, short: np.ndarray, count: int, seed: int = 0
-) -> np.ndarray:
-    """``count`` orthonormal (near-)null vectors of A(omega), shape (count, N, 4)."""
+    chain: Chain, omega: np.ndarray, short: np.ndarray, counts: list[int], seed: int = 0
+) -> list[np.ndarray]:
+    """``counts[t]`` orthonormal (near-)null vectors of A(omega[t]), each (count, N, 4)."""
+    omega = np.asarray(omega, dtype=float)
     size = 4 * chain.members.n
-    ab = _assemble(chain, np.array([omega]), short[:, None])[0]
-    lu, ipiv, info = lapack.dgbtrf(ab, KL, KU)
-    if info > 0:  # an exactly zero pivot: move off the root by a rounding error
-        lu, ipiv, info = lapack.dgbtrf(
-            _assemble(chain, np.array([omega * (1 + 4e-16)]), short[:, None])[0], KL, KU
-        )
-        if info > 0:
-            diag = lu[KL + KU]
-            diag[diag == 0.0] = 1e-300 * max(1.0, float(np.abs(diag).max()))
-    # inverse subspace iteration on A^T A: its smallest eigenvectors are the right
-    # singular vectors of the smallest singular values (a well-conditioned basis of
-    # the null space even when it has several dimensions)
+    chunk = max(1, _CHUNK // (_ROWS * size))
     rng = np.random.default_rng(seed)
-    x = rng.standard_normal((size, count))
-    for _ in range(3):
-        x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv, trans=1)
-        x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv)
-        x, _ = np.linalg.qr(x)
-    return x.T.reshape(count, chain.members.n, 4)
+    out: list[np.ndarray] = []
+    for start in range(0, len(omega), chunk):
+        stop = min(len(omega), start + chunk)
+        bands = _assemble(chain, omega[start:stop], short[:, start:stop])
+        for t in range(stop - start):
+            lu, ipiv, info = lapack.dgbtrf(bands[t], KL, KU)
+            if info > 0:  # an exactly zero pivot: move off the root by a rounding error
+                moved = np.array([omega[start + t] * (1 + 4e-16)])
+                ab = _assemble(chain, moved, short[:, start + t : start + t + 1])[0]
+                lu, ipiv, info = lapack.dgbtrf(ab, KL, KU)
+                if info > 0:
+                    diag = lu[KL + KU]
+                    diag[diag == 0.0] = 1e-300 * max(1.0, float(np.abs(diag).max()))
+            # inverse subspace iteration on A^T A: its smallest eigenvectors are the right
+            # singular vectors of the smallest singular values (a well-conditioned basis
+            # of the null space even when it has several dimensions)
+            x = rng.standard_normal((size, counts[start + t]))
+            for _ in range(3):
+                x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv, trans=1)
+                x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv)
+                x, _ = np.linalg.qr(x)
+            out.append(x.T.reshape(-1, chain.members.n, 4))
+    return out

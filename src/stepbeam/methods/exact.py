@@ -230,12 +230,15 @@ def _shapes(
     chain: Chain, roots: Roots, n_rigid: int, normalization: Normalization
 ) -> list[ModeShape]:
     out: list[ModeShape] = []
-    for group in _groups(roots):
-        w = float(np.mean(roots.omega[group]))
-        short_kinds = short_mask(chain, np.array([w]))[:, 0]
-        vectors = null_vectors(chain, w, short_kinds, len(group), seed=group[0])
-        short = short_kinds[chain.kinds]
-        reference = reference_length(chain, np.array([w]))[chain.kinds, 0]
+    groups = _groups(roots)
+    omega = np.array([np.mean(roots.omega[g]) for g in groups])
+    short_kinds = short_mask(chain, omega)
+    references = reference_length(chain, omega)
+    null = null_vectors(chain, omega, short_kinds, [len(g) for g in groups])
+    for t, group in enumerate(groups):
+        vectors = null[t]
+        short = short_kinds[chain.kinds, t]
+        reference = references[chain.kinds, t]
         raw = [
             ExactModeShape(
                 number=n_rigid + k + 1,
