@@ -5,11 +5,11 @@ natural frequencies below omega, with multiplicity). All brackets are bisected t
 one vectorised sweep per round, every evaluated omega tightening every bracket it falls
 into. A bracket holding exactly one root (J(lo) = k - 1, J(hi) = k) goes to Brent's
 method (inverse quadratic interpolation safeguarded by bisection) on the determinant of
-the multiple-shooting system
-(`._exact_shoot`), which is continuous, pole-free and changes sign there; all such modes
-are refined at once. A bracket that shrinks to the tolerance still holding several roots
-is a repeated root (or roots closer than the tolerance): every mode in it gets its
-midpoint. Finally the count is checked on both sides of every root.
+the multiple-shooting system (`._exact_shoot`), which is continuous, pole-free and
+changes sign there; all such modes are refined at once. A bracket that shrinks to the
+tolerance still holding several roots is a repeated root (or roots closer than the
+tolerance): every mode in it gets its midpoint. Finally the count is checked on both
+sides of every root, which confirms its mode number.
 
 References
 ----------
@@ -34,7 +34,8 @@ _MAX_ROUNDS = 400
 _MAX_ITERATIONS = 100
 _EPS = float(np.finfo(float).eps)
 _JITTER = 0.3819660112501051  # keeps grid points off "round" frequencies of uniform beams
-#: the count is checked at omega (1 -+ this) for every root (1e-10 on lambda)
+#: the count is checked at omega (1 -+ d) for every root, d from this (1e-10 on lambda)
+#: up to 1e-6 or a quarter of the gap to the next root
 VERIFY = 2e-10
 
 

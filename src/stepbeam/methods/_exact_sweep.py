@@ -6,26 +6,29 @@ gives the block pivots ``D_i = S_i + K11^(i+1)``, where ``S_i`` is the dynamic s
 of everything left of node i (its attachments included) condensed on node i::
 
     S_{i+1} = N_{i+1} + K22 - K21 D_i^{-1} K12                      (stiffness form)
-            = N_{i+1} + H (T21 + T22 G S_i) (T11 + T12 G S_i)^{-1}   (transfer form)
+            = N_{i+1} + H (T21 U + T22 V) (T11 U + T12 V)^{-1}       (transfer form)
 
 with ``N = diag(k_t - omega^2 m, k_r - omega^2 J)``, T the member's transfer matrix of
-(w, theta, M, V), ``G = [[0, 1], [-1, 0]]`` and ``H = G^-1``. Both forms are exact. The
-stiffness form subtracts numbers of size E I / l^3 to get S, which for members much
-shorter than a wavelength (S of size E I / x^3 with x >> l) loses about 3 log10(x / l)
-digits; the transfer form does not, so members with nu <= `NU_TRANSFER` whose left node
-is free in both DOFs use it.
+(w, theta, M, V), and (w, theta) = U q, (M, V) = V q the states at the member's left end
+that everything left of it allows (U = I, V = G S_i if node i is free, G = [[0, 1],
+[-1, 0]], H = G^-1; a held DOF swaps its displacement for its reaction). Both forms are
+exact. The stiffness form subtracts numbers of size E I / l^3 to get S, which for
+members much shorter than a wavelength (S of size E I / x^3 with x >> l) loses about
+3 log10(x / l) digits; the transfer form does not, so members with nu <= `NU_TRANSFER`
+use it.
 
 The same elimination from the right end (the mirrored chain) gives ``S^R_i``; the
 *twisted* factorisation at node k uses the left pivots of nodes < k, the right pivots of
 nodes > k and ``gamma_k = S^L_k + S^R_k - N_k``. By Sylvester's law of inertia every k
 gives the same number of negative eigenvalues, but a pivot that passes near zero (a
 sub-structure frequency close to the trial frequency) spoils the rounding of everything
-after it; each trial uses the k whose path avoids the worst pivots.
+after it; each trial uses the k whose path avoids the worst pivots. Trials close to a
+member's own clamped-clamped frequency (a pole of K) are counted on a chain with that
+member cut in half (`halved`).
 
 The Wittrick-Williams count of natural frequencies below omega is the members'
-clamped-clamped counts J0 plus the negative eigenvalues of the pivots (Sylvester's law
-of inertia). Roots are refined on the determinant of `._exact_shoot` instead, which has
-no poles and no cancellation.
+clamped-clamped counts J0 plus the negative eigenvalues of the pivots. Roots are refined
+on the determinant of `._exact_shoot` instead, which has no poles and no cancellation.
 """
 
 from __future__ import annotations

@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-from ..errors import BeamError
+from ..errors import BeamError, SolverError
 from ..model import Beam, Support
 from ..results import ModalResult, ModeShape, Normalization, RigidModeShape, SolverInfo
 from ._common import check_choice, check_count, rigid_mass_matrix, rigid_modes
@@ -85,7 +85,7 @@ def solve(
     --------
     >>> from stepbeam import paper_beam
     >>> result = solve(paper_beam(), 3)
-    >>> [round(v, 5) for v in result.lam]
+    >>> [round(float(v), 5) for v in result.lam]
     [2.5101, 4.44542, 5.81961]
     """
     n_modes = check_count("n_modes", n_modes)
@@ -237,6 +237,10 @@ def _shapes(
     null = null_vectors(chain, omega, short_kinds, [len(g) for g in groups])
     for t, group in enumerate(groups):
         vectors = null[t]
+        if not np.all(np.isfinite(vectors)):
+            raise SolverError(
+                f"exact: no mode shape at omega = {omega[t]:.12g} rad/s (non-finite null vector)"
+            )
         short = short_kinds[chain.kinds, t]
         reference = references[chain.kinds, t]
         raw = [
@@ -283,6 +287,4 @@ def _warnings(chain: Chain, roots: Roots, n_rigid: int, tolerance: float) -> lis
             f"exact: mode {n_rigid + index + 1}: bracketed only to {width[index]:.1e} "
             f"relative ({roots.multiplicity[index]} roots in the bracket)"
         )
-    if not math.isfinite(float(np.max(roots.omega))):  # pragma: no cover
-        out.append("exact: a frequency is not finite")
     return out
