@@ -449,3 +449,24 @@ def test_member_stiffness_is_static_stiffness_minus_omega2_consistent_mass():
     assert remainders[0] == pytest.approx(remainders[1], rel=1e-3)
     assert remainders[2] == pytest.approx(remainders[1], rel=1e-2)
     assert remainders[3] == pytest.approx(remainders[1], rel=0.3)
+
+
+@pytest.mark.parametrize(
+    "beam",
+    [
+        Beam([Segment(1.0, Circle(0.01), STEEL)], masses=[PointMass(0.5, 1e6, 0.0)]),
+        Beam([Segment(1.0, Circle(0.02), STEEL)], left=FREE, right=FREE,
+             springs=[Spring(0.5, 1e15, 0.0)]),
+        Beam([Segment(1.0, Circle(0.01), STEEL)], left=PINNED, right=PINNED,
+             masses=[PointMass(0.5, 0.0, 1e4)]),
+        Beam([Segment(1.0, Circle(0.02), STEEL)], left=Support(1e-3, 0.0),
+             right=Support(0.0, 1e-4)),
+    ],
+    ids=["mass 1e6 kg on 0.6 kg", "spring 1e12 EI/L^3", "rotary inertia 1e4", "near-free ends"],
+)
+def test_extreme_attachments(beam):
+    result = modal_analysis(beam, "exact", 8)
+    elastic = result.lam[~result.rigid]
+    assert_roots_of_transfer_determinant(beam, elastic, 1e-12, dps=60)
+    cut = modal_analysis(beam.split_at([0.137, 0.61]), "exact", 8)
+    assert cut.lam[~cut.rigid] == pytest.approx(elastic, rel=1e-12)

@@ -169,6 +169,9 @@ def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
     nt = chain.k_t[None, :] - chain.mass[None, :] * om2[:, None]  # (n, N + 1)
     nr = chain.k_r[None, :] - chain.inertia[None, :] * om2[:, None]
     st, sm, sv = ls, ls**2 / es, ls**3 / es  # (n, N + 1)
+    # rows that a stiff spring or a heavy mass dominates are scaled down to size one
+    sv = sv / (1.0 + np.abs(nt) * sv)
+    sm = sm / (1.0 + np.abs(nr) * sm / st)
     free = chain.free
     W, TH, M, V = 0, 1, 2, 3
     ab = np.zeros((n, _ROWS, n_members, 4))  # band storage, columns as (member, q)
