@@ -8,6 +8,8 @@ frequencies must obey them to rounding (STYLE.md, Tests):
 - mirroring the beam (x -> L - x, supports swapped) changes nothing;
 - omega scales as sqrt(E / rho) r / L^2 (r = sqrt(I / A), here d / 4 for circles):
   E I w'''' = omega^2 rho A w with x = L xi;
+- every frequency is a root of the beam's transfer-matrix determinant, evaluated
+  independently in mpmath (`test_exact.transfer_determinant`);
 - modes are orthogonal in the kinetic-energy inner product
   int rho A w_i w_j dx + sum m w_i w_j + sum J w_i' w_j' (and have unit modal mass
   when ``normalization="mass"``).
@@ -32,7 +34,7 @@ from stepbeam import (
     Support,
     modal_analysis,
 )
-from test_exact import mass_matrix
+from test_exact import assert_roots_of_transfer_determinant, mass_matrix
 
 SETTINGS = settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 N_MODES = 6
@@ -151,3 +153,14 @@ def test_cutting_every_segment_into_equal_pieces_changes_no_frequency(beam, piec
     # the split beam has the same number of rigid-body modes and the same shapes' nodes
     split = replace(beam.split_at(cuts))
     assert len(split.rigid_body_modes()) == len(beam.rigid_body_modes())
+
+
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(beam=beams())
+def test_frequencies_are_roots_of_the_transfer_determinant(beam):
+    result = modal_analysis(beam, "exact", N_MODES)
+    top = result.omega[-1]
+    nu = sum(s.length * (s.mass_per_length * top**2 / s.bending_stiffness) ** 0.25
+             for s in beam.segments)
+    assert_roots_of_transfer_determinant(beam, result.lam[~result.rigid], 1e-11,
+                                         dps=40 + int(nu))
