@@ -470,3 +470,23 @@ def test_extreme_attachments(beam):
     assert_roots_of_transfer_determinant(beam, elastic, 1e-12, dps=60)
     cut = modal_analysis(beam.split_at([0.137, 0.61]), "exact", 8)
     assert cut.lam[~cut.rigid] == pytest.approx(elastic, rel=1e-12)
+
+
+@pytest.mark.parametrize("method", ["exact", "rmb", "fem"])
+def test_max_normalization_finds_the_peak_next_to_a_step(method):
+    """A peak just past a step (two-step cantilever with a tip mass, mode 2 peaks at
+    x = 0.6437 m, 0.0437 m into the second segment) must be the unit maximum."""
+    from stepbeam import STEEL, Beam, Circle, PointMass, Segment
+
+    beam = Beam(
+        [Segment(0.6, Circle(0.040), STEEL), Segment(0.4, Circle(0.025), STEEL)],
+        masses=[PointMass(1.0, 2.0, 1e-3)],
+    )
+    result = modal_analysis(beam, method, 3)
+    x = np.linspace(0.0, 1.0, 20001)
+    if method == "rmb":  # piecewise linear with jumps at the joints: extremes at body ends
+        joints = result.shapes[0].chain.joints
+        x = np.sort(np.concatenate([x, joints - 1e-12, joints + 1e-12]))
+    for shape in result.shapes:
+        peak = np.abs(shape.deflection(x)).max()
+        assert 1 - 1e-6 < peak < 1 + 1e-9

@@ -122,8 +122,10 @@ class ExactModeShape(ModeShape):
         if len(interior) == 0:
             return xs
         top = interior[np.argsort(size[interior])[-4:]]
-        x = xs[top]
-        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
+        # Newton from both sides of each sampled peak: a peak sampled at a node may lie
+        # in either member next to it
+        x = np.concatenate([(xs[top] + xs[top - 1]) / 2, (xs[top] + xs[top + 1]) / 2])
+        m = np.clip(np.searchsorted(chain.x, x, side="right") - 1, 0, members.n - 1)
         lo, hi = chain.x[m], chain.x[m + 1]
         for _ in range(4):
             _, th, mo, _ = self._states(x)

@@ -91,8 +91,21 @@ class FEMModeShape(ModeShape):
         return self.raw_modal_mass
 
     def _sample_points(self) -> np.ndarray:
-        mid = (self.nodes[:-1] + self.nodes[1:]) / 2.0
-        return np.concatenate([self.nodes, mid])
+        """The nodes and every element's interior extrema (roots of the quadratic w')."""
+        nodes = self.nodes
+        e = np.arange(len(nodes) - 1)
+        h = nodes[1:] - nodes[:-1]
+        w1, p1, w2, p2 = self._ends(e, h)
+        a = 6 * (w1 - w2) + 3 * (p1 + p2)  # h w'(s) = a s^2 + b s + c
+        b = -6 * (w1 - w2) - 4 * p1 - 2 * p2
+        c = p1
+        disc = np.maximum(b * b - 4 * a * c, 0.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            roots = np.stack([(-b + np.sqrt(disc)) / (2 * a), (-b - np.sqrt(disc)) / (2 * a)])
+            roots = np.where(a == 0, -c / b, roots)
+        inside = np.isfinite(roots) & (roots > 0) & (roots < 1)
+        x = (nodes[:-1] + h * roots)[inside]
+        return np.concatenate([nodes, x])
 
     @property
     def points(self) -> tuple[np.ndarray, np.ndarray]:
