@@ -168,11 +168,13 @@ def transfer_determinant(beam: Beam, lam, dps: int):
         col2 = [0, 0, 1, 0] if nr is None else [0, 1, nr, 0]  # -M + n_r theta = 0
         return mp.matrix([[col1[i], col2[i]] for i in range(4)])
 
+    tol = 1e-12 * beam.length  # as Beam.split_at: closer attachments share a node
+
     def attached(x):
-        kt = sum(s.translational for s in beam.springs if abs(s.position - x) < 1e-12)
-        kr = sum(s.rotational for s in beam.springs if abs(s.position - x) < 1e-12)
-        m = sum(p.mass for p in beam.masses if abs(p.position - x) < 1e-12)
-        j = sum(p.rotary_inertia for p in beam.masses if abs(p.position - x) < 1e-12)
+        kt = sum(s.translational for s in beam.springs if abs(s.position - x) <= tol)
+        kr = sum(s.rotational for s in beam.springs if abs(s.position - x) <= tol)
+        m = sum(p.mass for p in beam.masses if abs(p.position - x) <= tol)
+        j = sum(p.rotary_inertia for p in beam.masses if abs(p.position - x) <= tol)
         return kt, kr, m, j
 
     split = beam.split_at_attachments()
