@@ -6,7 +6,7 @@ Run from the repository root::
     python bench/bench_rmb.py --quick    # p up to 10^4
 
 Every case runs in a fresh subprocess, so its peak resident memory is its own. Times are
-wall-clock medians over ``--repeat`` runs (one run for p >= 10^5). Errors are
+wall-clock medians over ``--repeat`` runs (three for p >= 10^5). Errors are
 max_i |lambda_i / lambda_i,exact - 1| over the modes solved, against the exact method.
 A second table measures the rounding error of each formulation against an
 extended-precision (long double) evaluation of the same discrete model.
@@ -29,7 +29,9 @@ def _case(formulation: str, divisions: int, n_modes: int, repeat: int) -> dict[s
 
     beam = paper_beam()
     times = []
+    result = None
     for _ in range(repeat):
+        result = None  # one result alive at a time: the peak memory is that of one run
         start = time.perf_counter()
         result = modal_analysis(beam, "rmb", n_modes, divisions=divisions, formulation=formulation)
         times.append(time.perf_counter() - start)
@@ -92,7 +94,7 @@ def main() -> None:
     print(header)
     print("-" * len(header))
     for formulation, p, k in cases:
-        repeat = args.repeat if p < 10**5 else 1
+        repeat = args.repeat if p < 10**5 else 3
         r = _run(formulation, p, k, repeat)
         print(
             f"{formulation:<11} {p:>8} {k:>5} {int(r['dofs']):>10} {r['time']:>10.3g} "

@@ -41,7 +41,7 @@ from ..errors import BeamError
 from ..model import Beam
 from ..results import ModeShape
 
-__all__ = ["Attachment", "Chain", "Disposition", "RmbModeShape", "build_chain"]
+__all__ = ["Attachment", "Chain", "Disposition", "RmbModeShape", "Workspace", "build_chain"]
 
 Disposition = Literal["paper", "simpson"]
 
@@ -111,8 +111,13 @@ class Chain:
         """1/c_t, 1/c_r and the joint spacing half[j] + half[j+1], computed once."""
         return 1.0 / self.c_t, 1.0 / self.c_r, self.half[:-1] + self.half[1:]
 
+    def workspace(self) -> Workspace:
+        """Arrays one sweep writes into; reusing them avoids fresh memory on every call."""
+        n = self.n_joints
+        return Workspace(np.empty(n), np.empty(n), np.empty(n), np.empty(n + 1), np.empty(n + 1))
+
     def joint_forces(
-        self, force: np.ndarray, moment: np.ndarray | None
+        self, force: np.ndarray, moment: np.ndarray | None, work: Workspace | None = None
     ) -> tuple[np.ndarray, np.ndarray]:
         """Shear and moment in every joint of the cantilever under node loads.
 
@@ -120,6 +125,8 @@ class Chain:
         ----------
         force, moment : ndarray, shape (n + 1,) or (n + 1, batch)
             Transverse force [N] and moment [N*m] (or None) on each node.
+        work : Workspace, optional
+            Arrays to write the result into (1-D loads only).
 
         Returns
         -------
@@ -133,24 +140,32 @@ class Chain:
                 for k in range(force.shape[1])
             ]
             return np.stack([p[0] for p in pairs], 1), np.stack([p[1] for p in pairs], 1)
+        work = work or self.workspace()
+        shear, bending, step = work.shear, work.bending, work.step
         f = force[1:]
-        spacing = self._weights[2]
-        shear = np.cumsum(f[::-1])[::-1]
-        step = f * self.half
+        np.cumsum(f[::-1], out=shear[::-1])
+        np.multiply(f, self.half, out=step)
         if moment is not None:
             step += moment[1:]
         # moment carried from joint j+1 to joint j by the shear beyond it
-        step[:-1] += shear[1:] * spacing
-        bending = np.cumsum(step[::-1])[::-1]
+        carried = bending[:-1]  # scratch until the last sum overwrites it
+        np.multiply(shear[1:], self._weights[2], out=carried)
+        step[:-1] += carried
+        np.cumsum(step[::-1], out=bending[::-1])
         return shear, bending
 
-    def node_motion(self, q_t: np.ndarray, q_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def node_motion(
+        self, q_t: np.ndarray, q_r: np.ndarray, work: Workspace | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Deflection and slope of every node for joint coordinates, with node 0 held.
 
         Parameters
         ----------
         q_t, q_r : ndarray, shape (n,) or (n, batch)
             Prismatic [m] and revolute [rad] joint coordinates.
+        work : Workspace, optional
+            Arrays to write the result into (1-D coordinates only); ``q_t`` and ``q_r``
+            must not be its ``step``.
 
         Returns
         -------
@@ -160,30 +175,50 @@ class Chain:
         if q_t.ndim > 1:
             pairs = [self.node_motion(q_t[:, k], q_r[:, k]) for k in range(q_t.shape[1])]
             return np.stack([p[0] for p in pairs], 1), np.stack([p[1] for p in pairs], 1)
-        theta = np.empty(len(q_r) + 1)
+        work = work or self.workspace()
+        w, theta, step = work.w, work.theta, work.step
         theta[0] = 0.0
         np.cumsum(q_r, out=theta[1:])
-        step = theta[:-1] + theta[1:]
+        np.add(theta[:-1], theta[1:], out=step)
         step *= self.half
         step += q_t
-        w = np.empty_like(theta)
         w[0] = 0.0
         np.cumsum(step, out=w[1:])
         return w, theta
 
-    def cantilever(self, force: np.ndarray, moment: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    def cantilever(
+        self, force: np.ndarray, moment: np.ndarray | None, work: Workspace | None = None
+    ) -> tuple[np.ndarray, ...]:
         """Static response of the chain clamped at node 0: (w, theta, q_t, q_r).
 
         ``force`` and ``moment`` have shape (n + 1,) or (n + 1, batch); ``moment`` may be
         None (no moments). Batches are swept one column at a time (faster than 2-D sums).
+        With a ``work`` space (1-D loads) the results are its arrays, overwritten by the
+        next sweep that uses it.
         """
-        shear, bending = self.joint_forces(force, moment)
         inv_t, inv_r, _ = self._weights
-        shape = (-1,) + (1,) * (force.ndim - 1)
-        q_t = shear * inv_t.reshape(shape)
-        q_r = bending * inv_r.reshape(shape)
-        w, theta = self.node_motion(q_t, q_r)
+        if force.ndim > 1:
+            shear, bending = self.joint_forces(force, moment)
+            q_t, q_r = shear * inv_t[:, None], bending * inv_r[:, None]
+            return (*self.node_motion(q_t, q_r), q_t, q_r)
+        work = work or self.workspace()
+        q_t, q_r = self.joint_forces(force, moment, work)
+        q_t *= inv_t  # the shear and moment arrays become the joint coordinates
+        q_r *= inv_r
+        w, theta = self.node_motion(q_t, q_r, work)
         return w, theta, q_t, q_r
+
+
+@dataclass(frozen=True, eq=False)
+class Workspace:
+    """Scratch arrays of one chain: joint-sized ``shear``, ``bending``, ``step`` and
+    node-sized ``w``, ``theta``."""
+
+    shear: np.ndarray
+    bending: np.ndarray
+    step: np.ndarray
+    w: np.ndarray
+    theta: np.ndarray
 
 
 def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") -> Chain:
@@ -209,8 +244,9 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
         masses.append(np.tile(fractions * seg.mass / divisions, divisions))
     x_all = np.concatenate(positions)
     m_all = np.concatenate(masses)
-    order = np.argsort(x_all, kind="stable")
-    x_all, m_all = x_all[order], m_all[order]
+    if np.any(x_all[1:] < x_all[:-1]):  # pragma: no cover - laid out in order already
+        order = np.argsort(x_all, kind="stable")
+        x_all, m_all = x_all[order], m_all[order]
     # merge coincident points (Simpson's shared division ends, x = 0)
     tol = 1e-12 * length
     new = np.concatenate([[True], np.diff(x_all) > tol])
@@ -220,7 +256,8 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     inertia = np.zeros_like(mass)
 
     def node_at(position: float, what: str) -> int:
-        k = int(np.argmin(np.abs(x - position)))
+        k = int(np.clip(np.searchsorted(x, position), 1, len(x) - 1))
+        k = k if abs(x[k] - position) < abs(x[k - 1] - position) else k - 1
         if abs(x[k] - position) > 1e-9 * length:  # pragma: no cover - guaranteed by the split
             raise BeamError(f"{what}: position {position!r} is not on a node of the model")
         return k

@@ -27,7 +27,7 @@ import scipy.linalg
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
 from ..errors import BeamError, SolverError
-from ._rmb_chain import Chain
+from ._rmb_chain import Chain, Workspace
 
 __all__ = ["DENSE_LIMIT", "FastSolution", "solve_fast"]
 
@@ -70,8 +70,8 @@ class _Supported:
         for col, i in enumerate(self.loaded):
             a = real[i]
             (force if a.kind == "w" else moment)[a.node, col] = 1.0
-        if self.loaded:
-            self.phi = chain.cantilever(force, moment)
+        if self.loaded:  # columns contiguous: they are added to the fields one at a time
+            self.phi = tuple(np.asfortranarray(a) for a in chain.cantilever(force, moment))
         else:
             self.phi = ()
         flex = np.zeros((n_att, n_att))
@@ -102,13 +102,16 @@ class _Supported:
             out[i] = (w if a.kind == "w" else theta)[a.node, col]
         return out
 
-    def solve(self, force: np.ndarray, moment: np.ndarray | None) -> tuple[np.ndarray, ...]:
+    def solve(
+        self, force: np.ndarray, moment: np.ndarray | None, work: Workspace | None = None
+    ) -> tuple[np.ndarray, ...]:
         """Response (w, theta, q_t, q_r, w0, theta0) to node loads.
 
-        ``force`` and ``moment`` (or None) have shape (n + 1,) or (n + 1, batch).
+        ``force`` and ``moment`` (or None) have shape (n + 1,) or (n + 1, batch). With a
+        ``work`` space (1-D loads) the arrays returned are its own, overwritten next time.
         """
         chain = self.chain
-        w, theta, q_t, q_r = chain.cantilever(force, moment)
+        w, theta, q_t, q_r = chain.cantilever(force, moment, work)
         n_att = self.e_matrix.shape[1]
         rhs = np.zeros((2 + n_att,) + force.shape[1:])
         rhs[0] = force.sum(axis=0)
@@ -119,17 +122,22 @@ class _Supported:
         sol *= self.col_scale.reshape(shape)
         w0, theta0 = sol[0], sol[1]
         reactions = sol[2 + np.array(self.loaded, dtype=int)]
-        if self.loaded:
-            pw, pth, pqt, pqr = self.phi
-            w = w - pw @ reactions
-            theta = theta - pth @ reactions
-            q_t = q_t - pqt @ reactions
-            q_r = q_r - pqr @ reactions
-        if w.ndim == 1:
-            w += w0 + chain.x * theta0
-        else:
-            w = w + w0 + np.outer(chain.x, theta0)
-        theta = theta + theta0
+        if w.ndim > 1:
+            if self.loaded:
+                pw, pth, pqt, pqr = self.phi
+                w, theta = w - pw @ reactions, theta - pth @ reactions
+                q_t, q_r = q_t - pqt @ reactions, q_r - pqr @ reactions
+            return w + w0 + np.outer(chain.x, theta0), theta + theta0, q_t, q_r, w0, theta0
+        # in place: these may be workspace arrays
+        for field, phi in zip((w, theta, q_t, q_r), self.phi, strict=False):
+            for col, reaction in enumerate(reactions):
+                if reaction != 0.0:
+                    field -= reaction * phi[:, col]
+        if theta0 != 0.0:
+            w += theta0 * chain.x
+            theta += theta0
+        if w0 != 0.0:
+            w += w0
         return w, theta, q_t, q_r, w0, theta0
 
 
@@ -193,25 +201,35 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
         w_index = slice(int(i_w[0]), int(i_w[-1]) + 1)
     s_ww = s_w
 
+    # one set of arrays for every product: fresh arrays of 10^7 entries cost page faults
+    work = chain.workspace()
+    force_1d = np.zeros(n_nodes)
+    out_1d = np.empty(n_dof)
+
     def loads(u: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
         if psi.shape[1]:
             u = u - psi @ (psi.T @ u)
-        scale_w = s_ww if u.ndim == 1 else s_ww[:, None]
-        force = np.zeros((n_nodes,) + u.shape[1:])
-        force[w_index] = scale_w * u[:n_w]
+        if u.ndim == 1:
+            force = force_1d
+            np.multiply(s_ww, u[:n_w], out=force[w_index])
+        else:
+            force = np.zeros((n_nodes, u.shape[1]))
+            force[w_index] = s_ww[:, None] * u[:n_w]
         if not len(i_t):
             return force, None
         moment = np.zeros_like(force)
         moment[i_t] = (s_t if u.ndim == 1 else s_t[:, None]) * u[n_w:]
         return force, moment
 
-    def response(u: np.ndarray) -> tuple[np.ndarray, ...]:
-        return supported.solve(*loads(u))
+    def response(u: np.ndarray, shared: bool = False) -> tuple[np.ndarray, ...]:
+        return supported.solve(*loads(u), work if shared and u.ndim == 1 else None)
 
     def operator(u: np.ndarray) -> np.ndarray:
-        w, theta = response(u)[:2]
+        w, theta = response(u, shared=True)[:2]
         if u.ndim == 1:
-            out = np.concatenate([s_ww * w[w_index], s_t * theta[i_t]])
+            out = out_1d
+            np.multiply(s_ww, w[w_index], out=out[:n_w])
+            np.multiply(s_t, theta[i_t], out=out[n_w:])
         else:
             out = np.vstack([s_ww[:, None] * w[w_index], s_t[:, None] * theta[i_t]])
         if psi.shape[1]:
