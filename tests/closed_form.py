@@ -29,13 +29,11 @@ EQUATIONS = {
 RIGID = {("free", "free"): 2, ("pinned", "free"): 1, ("sliding", "free"): 1, ("sliding", "sliding"): 1}
 
 
-def roots(left: str, right: str, n: int) -> list[float]:
-    """First ``n`` positive roots lambda of the pair's frequency equation."""
-    key = (left, right) if (left, right) in EQUATIONS else (right, left)
-    f = EQUATIONS[key]
+def sign_change_roots(f, n: int, start: float = 0.01, step: float = 0.05) -> list[float]:
+    """First ``n`` sign changes of ``f`` on a grid from ``start``, refined to 30 digits."""
+    mp.mp.dps = 30
     out: list[float] = []
-    step = mp.mpf("0.05")
-    x = mp.mpf("0.01")
+    x = mp.mpf(start)
     fx = f(x)
     while len(out) < n:
         y = x + step
@@ -44,3 +42,18 @@ def roots(left: str, right: str, n: int) -> list[float]:
             out.append(float(mp.findroot(f, (x, y), solver="anderson")))
         x, fx = y, fy
     return out
+
+
+def equation(left: str, right: str):
+    """The frequency equation of a support pair, in either order."""
+    return EQUATIONS[(left, right)] if (left, right) in EQUATIONS else EQUATIONS[(right, left)]
+
+
+def rigid_count(left: str, right: str) -> int:
+    """Rigid-body modes of a support pair, in either order."""
+    return RIGID.get((left, right), RIGID.get((right, left), 0))
+
+
+def roots(left: str, right: str, n: int) -> list[float]:
+    """First ``n`` positive roots lambda of the pair's frequency equation."""
+    return sign_change_roots(equation(left, right), n)

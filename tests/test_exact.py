@@ -47,43 +47,23 @@ from stepbeam import (
     paper_beam,
 )
 
+from closed_form import EQUATIONS, sign_change_roots
+from closed_form import RIGID as RIGID_PAIRS
 from conftest import uniform_beam
 
 SUPPORTS = ("clamped", "pinned", "free", "sliding")
 
-#: f(lambda) whose positive roots are the frequency coefficients, written without
-#: overflow (divided by cosh). Derivation: clamped w = w' = 0, pinned w = w'' = 0,
-#: free w'' = w''' = 0, sliding w' = w''' = 0; e.g. sliding-free: w = A cos + C cosh
-#: (w' = w''' = 0 at 0), then w''(L) = w'''(L) = 0 give cos sinh + sin cosh = 0.
-FREQUENCY_EQUATIONS = {
-    frozenset({"clamped", "free"}): lambda x: mp.cos(x) + 1 / mp.cosh(x),  # 1 + cos cosh
-    frozenset({"clamped"}): lambda x: mp.cos(x) - 1 / mp.cosh(x),  # 1 - cos cosh
-    frozenset({"free"}): lambda x: mp.cos(x) - 1 / mp.cosh(x),
-    frozenset({"clamped", "pinned"}): lambda x: mp.sin(x) - mp.cos(x) * mp.tanh(x),  # tan = tanh
-    frozenset({"pinned", "free"}): lambda x: mp.sin(x) - mp.cos(x) * mp.tanh(x),
-    frozenset({"pinned"}): lambda x: mp.sin(x),
-    frozenset({"clamped", "sliding"}): lambda x: mp.sin(x) + mp.cos(x) * mp.tanh(x),
-    frozenset({"sliding", "free"}): lambda x: mp.sin(x) + mp.cos(x) * mp.tanh(x),
-    frozenset({"sliding"}): lambda x: mp.sin(x),
-    frozenset({"pinned", "sliding"}): lambda x: mp.cos(x),
-}
-RIGID = {frozenset({"free"}): 2, frozenset({"pinned", "free"}): 1, frozenset({"sliding", "free"}): 1,
-         frozenset({"sliding"}): 1}
+#: f(lambda) whose positive roots are the frequency coefficients (tests/closed_form.py):
+#: clamped w = w' = 0, pinned w = w'' = 0, free w'' = w''' = 0, sliding w' = w''' = 0;
+#: e.g. sliding-free: w = A cos + C cosh (w' = w''' = 0 at 0), then w''(L) = w'''(L) = 0
+#: give cos sinh + sin cosh = 0.
+FREQUENCY_EQUATIONS = {frozenset(pair): f for pair, f in EQUATIONS.items()}
+RIGID = {frozenset(pair): count for pair, count in RIGID_PAIRS.items()}
 
 
 def mp_roots(f, n: int, start: float = 0.05, step: float = 0.05) -> list[float]:
     """First n sign changes of f on a grid, refined to 30 digits."""
-    mp.mp.dps = 30
-    out: list[float] = []
-    x = mp.mpf(start)
-    fx = f(x)
-    while len(out) < n:
-        y = x + step
-        fy = f(y)
-        if fx * fy < 0:
-            out.append(float(mp.findroot(f, (x, y), solver="anderson")))
-        x, fx = y, fy
-    return out
+    return sign_change_roots(f, n, start=start, step=step)
 
 
 # --------------------------------------------------------------------------- the paper
