@@ -7,12 +7,13 @@ discrete model written here; the exact method (dynamic stiffness) for attachment
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from stepbeam import BeamError, PointMass, Spring, modal_analysis
+from stepbeam import BeamError, PointMass, Spring, Support, modal_analysis
 from stepbeam.methods._rmb_chain import build_chain
 from stepbeam.methods._rmb_paper import extended_precision_omega2
 from stepbeam.methods.rmb import model
@@ -153,12 +154,28 @@ def test_fast_formulation_is_exact_for_the_discrete_model(beam, p):
         assert paper_error > 100 * np.max(np.abs(fast / reference - 1))
 
 
-def test_intermediate_support_and_tip_mass_against_exact():
-    """A two-span beam with a tip mass and a spring: RMB converges to the exact method."""
-    base = uniform_beam("pinned", "free")
-    b = base.__class__(base.segments, base.left, base.right,
-                       masses=[PointMass(1.0, 0.2, 0.01)],
-                       springs=[Spring(0.6, math.inf, 0.0), Spring(0.3, 50.0, 2.0)])
+ATTACHED = {
+    "two spans, tip mass, spring": dict(
+        left=Support.from_name("pinned"), right=Support.from_name("free"),
+        masses=[PointMass(1.0, 0.2, 0.01)],
+        springs=[Spring(0.6, math.inf, 0.0), Spring(0.3, 50.0, 2.0)],
+    ),
+    "elastic ends, inner mass, clamped slope": dict(
+        left=Support(80.0, 5.0), right=Support(300.0, math.inf),
+        masses=[PointMass(0.45, 0.3, 0.002)], springs=[Spring(0.8, 0.0, 1.5)],
+    ),
+    "free-free on springs": dict(
+        left=Support.from_name("free"), right=Support.from_name("free"),
+        masses=[PointMass(0.0, 0.1)], springs=[Spring(0.25, 40.0), Spring(0.75, 40.0, 0.5)],
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(ATTACHED))
+def test_attachments_against_exact(case):
+    """Supports, springs and masses: RMB converges to the exact method at order 3."""
+    base = uniform_beam()
+    b = dataclasses.replace(base, **ATTACHED[case])
     exact = modal_analysis(b, "exact", 4).lam
     errs = [np.abs(modal_analysis(b, "rmb", 4, divisions=p).lam / exact - 1) for p in (8, 16)]
     assert np.all(errs[1] < 1e-4)

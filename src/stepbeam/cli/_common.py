@@ -124,6 +124,7 @@ _METHOD_FLAGS: dict[str, tuple[str, tuple[str, ...]]] = {
     "formulation": ("formulation", ("rmb",)),
     "elements": ("elements", ("fem",)),
     "mass": ("mass", ("fem",)),
+    "tolerance": ("tolerance", ("exact",)),
 }
 
 
@@ -164,6 +165,22 @@ def add_method_arguments(parser: argparse.ArgumentParser, *, divisions: bool = T
         default=None,
         help="fem: mass matrix (default consistent)",
     )
+    group.add_argument(
+        "--tolerance",
+        type=_positive_float,
+        default=None,
+        help="exact: relative tolerance of each frequency (default 1e-12)",
+    )
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return value
 
 
 def method_options(args: argparse.Namespace, method: str) -> dict[str, Any]:

@@ -20,7 +20,7 @@ from ._common import (
 )
 
 # Method options of add_method_arguments, passed on when given (defaults: the study's).
-_OPTIONS = ("divisions", "elements", "disposition", "formulation", "mass")
+_OPTIONS = ("divisions", "elements", "disposition", "formulation", "mass", "tolerance")
 
 
 def register(sub: Any) -> None:
