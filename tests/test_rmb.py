@@ -233,3 +233,21 @@ def test_bad_options(beam):
         modal_analysis(beam.with_supports("pinned", "pinned"), "rmb", 3, formulation="paper")
     with pytest.raises(BeamError, match="this RMB model has 12 modes"):
         modal_analysis(beam, "rmb", 13, divisions=1, formulation="paper")
+
+
+def test_hundred_thousand_divisions_agree_with_exact(beam):
+    """p = 10^5 (1.2 million particles): lambda_1..3 equal the exact solution to 1e-11."""
+    exact = modal_analysis(beam, "exact", 3, tolerance=1e-14).lam
+    result = modal_analysis(beam, "rmb", 3, divisions=100_000)
+    assert result.info.details["formulation"] == "fast"
+    assert result.info.details["particles"] == 1_200_000
+    assert result.lam == pytest.approx(exact, rel=1e-11)
+    assert result.lam[0] == pytest.approx(2.5100969394, abs=1e-10)
+
+
+@pytest.mark.slow
+def test_million_divisions_stay_exact(beam):
+    """p = 10^6 (12 million particles, about 20 s): still at double precision."""
+    exact = modal_analysis(beam, "exact", 3, tolerance=1e-14).lam
+    result = modal_analysis(beam, "rmb", 3, divisions=1_000_000)
+    assert result.lam == pytest.approx(exact, rel=1e-12)
