@@ -93,7 +93,7 @@ def cantilever_result(method: str = "fem", n_modes: int = 3, *, flip: bool = Fal
         for k, (w, z) in enumerate(zip(omega, roots, strict=True))
     )
     info = SolverInfo(method, options={"normalization": normalization, "elements": 10})
-    return ModalResult(UNIFORM, method, omega, np.zeros(n_modes, bool), shapes, info)
+    return ModalResult(UNIFORM, method, shapes, info)
 
 
 @dataclass(frozen=True)

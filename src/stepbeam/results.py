@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Literal
 
@@ -229,14 +230,14 @@ class ModalResult:
         The beam analysed (unchanged).
     method : str
         The method's name.
+    shapes : tuple of ModeShape
+        One shape per mode, lowest first (each carries its omega and rigid flag).
+    info : SolverInfo
+        Solver facts: degrees of freedom, time, warnings.
     omega : ndarray, shape (n_modes,)
         Angular frequencies [rad/s], ascending; rigid-body modes (0) first.
     rigid : ndarray of bool, shape (n_modes,)
         True for rigid-body modes.
-    shapes : tuple of ModeShape
-        One shape per mode.
-    info : SolverInfo
-        Solver facts: degrees of freedom, time, warnings.
 
     Examples
     --------
@@ -248,21 +249,25 @@ class ModalResult:
 
     beam: Beam
     method: str
-    omega: np.ndarray
-    rigid: np.ndarray
     shapes: tuple[ModeShape, ...]
     info: SolverInfo
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "omega", _frozen_array(self.omega))
-        object.__setattr__(self, "rigid", _frozen_array(self.rigid, dtype=bool))
         object.__setattr__(self, "shapes", tuple(self.shapes))
-        if not (len(self.omega) == len(self.rigid) == len(self.shapes)):
-            raise ValueError("omega, rigid and shapes must have one entry per mode")
+
+    @cached_property
+    def omega(self) -> np.ndarray:
+        """Angular frequencies [rad/s], shape (n_modes,), ascending; rigid-body modes first."""
+        return _frozen_array([s.omega for s in self.shapes])
+
+    @cached_property
+    def rigid(self) -> np.ndarray:
+        """True for rigid-body modes, shape (n_modes,)."""
+        return _frozen_array([s.rigid for s in self.shapes], dtype=bool)
 
     @property
     def n_modes(self) -> int:
-        return len(self.omega)
+        return len(self.shapes)
 
     @property
     def frequency(self) -> np.ndarray:

@@ -142,8 +142,6 @@ def solve(
     return ModalResult(
         beam=beam,
         method="exact",
-        omega=omega,
-        rigid=np.array([s.rigid for s in shapes], dtype=bool),
         shapes=tuple(shapes),
         info=info,
     )

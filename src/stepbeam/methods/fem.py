@@ -204,8 +204,6 @@ def solve(
     return ModalResult(
         beam=beam,
         method="fem",
-        omega=np.array(omega),
-        rigid=np.array([s.rigid for s in shapes]),
         shapes=tuple(shapes),
         info=info,
     )

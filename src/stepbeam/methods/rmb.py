@@ -154,7 +154,6 @@ def solve(
         ).normalized(normalization)
         for k in range(len(omega2))
     ]
-    omega = np.concatenate([np.zeros(min(n_rigid, n_modes)), np.sqrt(omega2)])
     free_rigid = 2 - sum(1 for a in chain.attachments if a.node == 0 and math.isinf(a.stiffness))
     info = SolverInfo(
         method="rmb",
@@ -172,8 +171,6 @@ def solve(
     return ModalResult(
         beam=beam,
         method="rmb",
-        omega=omega,
-        rigid=np.array([s.rigid for s in shapes], dtype=bool),
         shapes=tuple(shapes),
         info=info,
     )
