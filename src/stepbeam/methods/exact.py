@@ -115,12 +115,10 @@ def solve(
     }
     warnings: list[str] = []
     shapes: list[ModeShape] = (rigid_shapes + soft)[:n_modes]
-    omega = np.array([s.omega for s in shapes], dtype=float)
     evaluations = 0
     if n_modes > n_low:
         roots = find_roots(chain, n_low, n_low + 1, n_modes, tolerance)
         evaluations = roots.evaluations
-        omega = np.concatenate([omega, roots.omega])
         shapes += _shapes(chain, roots, n_low, normalization)
         warnings += _warnings(chain, roots, n_low, tolerance)
         width = (roots.upper - roots.lower) / roots.omega

@@ -134,7 +134,6 @@ def solve(
         )
 
     shapes: list[ModeShape] = list(rigid[:n_modes])
-    omega = [0.0] * len(shapes)
     details: dict[str, object] = {
         "elements": mesh.n_elements,
         "elements_per_segment": elements,
@@ -175,10 +174,9 @@ def solve(
         modal_mass = np.einsum("ik,ik->k", eig.vectors, model.mass @ eig.vectors)
         nodes, stiffness = _frozen(mesh.nodes), _frozen(mesh.stiffness)
         for k in range(wanted):
-            omega.append(math.sqrt(float(eig.omega2[k])))
             shape = FEMModeShape(
                 number=n_rigid + k + 1,
-                omega=omega[-1],
+                omega=math.sqrt(float(eig.omega2[k])),
                 nodes=nodes,
                 nodal_deflection=_frozen(w_nodes[:, k]),
                 nodal_slope=_frozen(theta_nodes[:, k]),
