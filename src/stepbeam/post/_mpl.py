@@ -70,13 +70,18 @@ def figure_format(path: str | Path) -> str:
     ValueError
         For any other extension; the message lists the known ones.
     """
+    return format_by_suffix(path, FIGURE_FORMATS, "figure")
+
+
+def format_by_suffix(path: str | Path, formats: dict[str, Any], what: str) -> Any:
+    """``formats[suffix of path]``, or a ValueError naming the path and the known suffixes."""
     suffix = Path(path).suffix.lower()
     try:
-        return FIGURE_FORMATS[suffix]
+        return formats[suffix]
     except KeyError:
-        known = ", ".join(FIGURE_FORMATS)
+        known = ", ".join(formats)
         raise ValueError(
-            f"cannot tell the figure format of {str(path)!r}: the file name must end in {known}"
+            f"cannot tell the {what} format of {str(path)!r}: the file name must end in {known}"
         ) from None
 
 

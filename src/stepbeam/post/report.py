@@ -48,6 +48,7 @@ from ._document import (
     render_html,
     render_markdown,
 )
+from ._mpl import format_by_suffix
 from ._symbols import section_label, support_label
 
 __all__ = ["REPORT_FORMATS", "write_report"]
@@ -72,14 +73,8 @@ DASH = "—"
 
 def report_format(path: str | Path) -> Literal["html", "markdown"]:
     """``"html"`` or ``"markdown"`` from the extension of ``path``, else ValueError."""
-    suffix = Path(path).suffix.lower()
-    try:
-        return REPORT_FORMATS[suffix]
-    except KeyError:
-        known = ", ".join(REPORT_FORMATS)
-        raise ValueError(
-            f"cannot tell the report format of {str(path)!r}: the file name must end in {known}"
-        ) from None
+    fmt: Literal["html", "markdown"] = format_by_suffix(path, REPORT_FORMATS, "report")
+    return fmt
 
 
 # ---------------------------------------------------------------------------- numbers
