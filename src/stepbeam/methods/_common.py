@@ -1,17 +1,36 @@
-"""Pieces every method shares: rigid-body modes and option checks."""
+"""Pieces every method shares: rigid-body modes, soft restraints, option and memory checks."""
 
 from __future__ import annotations
 
 import math
+import os
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 
 from ..errors import BeamError
-from ..model import Beam
-from ..results import Normalization, RigidModeShape
+from ..model import Beam, Support
+from ..results import ModeShape, Normalization, RigidModeShape
 
-__all__ = ["check_choice", "check_count", "rigid_mass_matrix", "rigid_modes"]
+__all__ = [
+    "SOFT",
+    "available_memory",
+    "check_choice",
+    "check_count",
+    "require_memory",
+    "rigid_mass_matrix",
+    "rigid_modes",
+    "soft_restraints",
+]
+
+#: a spring softer than this times E I_min / L^3 (or E I_min / L) is "soft": it only
+#: turns a rigid-body motion into a mode of tiny frequency, which no count can resolve;
+#: that mode is the rigid motion (error ~ this, relative) and the spring is left out of
+#: the rest of the analysis (which it changes by ~ this, relative)
+SOFT = 1e-12
+
 
 
 def rigid_mass_matrix(beam: Beam) -> np.ndarray:
@@ -82,3 +101,109 @@ def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
     if value not in choices:
         raise BeamError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
     return str(value)
+
+
+def soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, list[ModeShape]]:
+    """The beam without its `SOFT` springs, and the modes those springs alone restrain.
+
+    The soft modes are the rigid motions of the stiffened beam that the soft springs
+    restrain, with omega^2 from the springs' stiffness and the rigid-body mass in that
+    subspace (first-order perturbation: exact to ~`SOFT` relative).
+    """
+    ei = min(s.bending_stiffness for s in beam.segments)
+    length = beam.length
+    limit_t, limit_r = SOFT * ei / length**3, SOFT * ei / length
+
+    def soft(k: float, limit: float) -> bool:
+        return 0.0 < k < limit
+
+    def keep(k: float, limit: float) -> float:
+        return 0.0 if soft(k, limit) else k
+
+    if not any(
+        soft(kt, limit_t) or soft(kr, limit_r) for _, kt, kr in beam.ground_springs()
+    ):
+        return beam, []
+    stiff = replace(
+        beam,
+        left=Support(keep(beam.left.translational, limit_t), keep(beam.left.rotational, limit_r)),
+        right=Support(
+            keep(beam.right.translational, limit_t), keep(beam.right.rotational, limit_r)
+        ),
+        springs=tuple(
+            replace(s, translational=keep(s.translational, limit_t),
+                    rotational=keep(s.rotational, limit_r))
+            for s in beam.springs
+        ),
+    )
+    basis = stiff.rigid_body_modes()  # rows (a, b) of w = a + b x
+    n_soft = len(basis) - len(beam.rigid_body_modes())
+    if n_soft <= 0:
+        return stiff, []
+    k = np.zeros((2, 2))
+    for x, kt, kr in beam.ground_springs():
+        if soft(kt, limit_t):
+            k += kt * np.array([[1.0, x], [x, x * x]])
+        if soft(kr, limit_r):
+            k += kr * np.array([[0.0, 0.0], [0.0, 1.0]])
+    mass = rigid_mass_matrix(beam)
+    values, vectors = scipy.linalg.eigh(basis @ k @ basis.T, basis @ mass @ basis.T)
+    frozen = tuple(tuple(float(v) for v in row) for row in mass)
+    n_rigid = len(basis) - n_soft
+    out: list[ModeShape] = []
+    for j in range(n_rigid, len(basis)):
+        a, b = vectors[:, j] @ basis
+        shape = RigidModeShape(
+            number=n_rigid + len(out) + 1,
+            omega=math.sqrt(max(float(values[j]), 0.0)),
+            rigid=False,
+            a=float(a),
+            b=float(b),
+            length=length,
+            mass_matrix=frozen,  # type: ignore[arg-type]
+        )
+        out.append(shape.normalized(normalization))
+    return stiff, out
+
+
+def available_memory() -> int | None:
+    """Memory the system can give this process now [bytes] (``MemAvailable``), if known."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (AttributeError, OSError, ValueError):
+        return None
+
+
+def require_memory(estimate: float, what: str) -> None:
+    """Refuse, before allocating, a computation whose peak memory will not fit.
+
+    Parameters
+    ----------
+    estimate : float
+        Peak memory the computation needs [bytes], estimated from its sizes.
+    what : str
+        The computation in the user's words, e.g. ``"rmb formulation='paper' with
+        6000 joint coordinates"``.
+
+    Raises
+    ------
+    BeamError
+        When ``estimate`` exceeds the memory available now; the message gives both.
+    """
+    available = available_memory()
+    if available is not None and estimate > available:
+        raise BeamError(
+            f"{what} needs about {_gib(estimate)} of memory; "
+            f"this machine has {_gib(available)} available"
+        )
+
+
+def _gib(nbytes: float) -> str:
+    return f"{nbytes / 2**30:.3g} GiB" if nbytes >= 2**30 else f"{nbytes / 2**20:.3g} MiB"

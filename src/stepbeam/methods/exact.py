@@ -23,17 +23,14 @@ up to three step changes in cross-section, Int. J. Mech. Sci. 44 (2002) 2541-255
 
 from __future__ import annotations
 
-import math
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
-import scipy.linalg
 
 from ..errors import BeamError, SolverError
-from ..model import Beam, Support
-from ..results import ModalResult, ModeShape, Normalization, RigidModeShape, SolverInfo
-from ._common import check_choice, check_count, rigid_mass_matrix, rigid_modes
+from ..model import Beam
+from ..results import ModalResult, ModeShape, Normalization, SolverInfo
+from ._common import check_choice, check_count, rigid_modes, soft_restraints
 from ._exact_member import NU_SERIES, NU_TRANSFER
 from ._exact_roots import Roots, find_roots
 from ._exact_shape import ExactModeShape, mass_gram
@@ -45,11 +42,6 @@ __all__ = ["solve"]
 #: roots closer than this (relative) share their shapes' computation and are made
 #: mass-orthogonal to each other
 _CLUSTER = 1e-9
-#: a spring softer than this times E I_min / L^3 (or E I_min / L) is "soft": it only
-#: turns a rigid-body motion into a mode of tiny frequency, which no count can resolve;
-#: that mode is the rigid motion (error ~ this, relative) and the spring is left out of
-#: the rest of the analysis (which it changes by ~ this, relative)
-SOFT = 1e-12
 
 
 def solve(
@@ -100,7 +92,7 @@ def solve(
     if not isinstance(beam, Beam):
         raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
 
-    stiff, soft = _soft_restraints(beam, normalization)
+    stiff, soft = soft_restraints(beam, normalization)
     chain = build_chain(stiff)
     rigid_shapes: list[ModeShape] = list(rigid_modes(beam, normalization))
     n_rigid = len(rigid_shapes)
@@ -143,69 +135,6 @@ def solve(
         shapes=tuple(shapes),
         info=info,
     )
-
-
-def _soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, list[ModeShape]]:
-    """The beam without its `SOFT` springs, and the modes those springs alone restrain.
-
-    The soft modes are the rigid motions of the stiffened beam that the soft springs
-    restrain, with omega^2 from the springs' stiffness and the rigid-body mass in that
-    subspace (first-order perturbation: exact to ~`SOFT` relative).
-    """
-    ei = min(s.bending_stiffness for s in beam.segments)
-    length = beam.length
-    limit_t, limit_r = SOFT * ei / length**3, SOFT * ei / length
-
-    def soft(k: float, limit: float) -> bool:
-        return 0.0 < k < limit
-
-    def keep(k: float, limit: float) -> float:
-        return 0.0 if soft(k, limit) else k
-
-    if not any(
-        soft(kt, limit_t) or soft(kr, limit_r) for _, kt, kr in beam.ground_springs()
-    ):
-        return beam, []
-    stiff = replace(
-        beam,
-        left=Support(keep(beam.left.translational, limit_t), keep(beam.left.rotational, limit_r)),
-        right=Support(
-            keep(beam.right.translational, limit_t), keep(beam.right.rotational, limit_r)
-        ),
-        springs=tuple(
-            replace(s, translational=keep(s.translational, limit_t),
-                    rotational=keep(s.rotational, limit_r))
-            for s in beam.springs
-        ),
-    )
-    basis = stiff.rigid_body_modes()  # rows (a, b) of w = a + b x
-    n_soft = len(basis) - len(beam.rigid_body_modes())
-    if n_soft <= 0:
-        return stiff, []
-    k = np.zeros((2, 2))
-    for x, kt, kr in beam.ground_springs():
-        if soft(kt, limit_t):
-            k += kt * np.array([[1.0, x], [x, x * x]])
-        if soft(kr, limit_r):
-            k += kr * np.array([[0.0, 0.0], [0.0, 1.0]])
-    mass = rigid_mass_matrix(beam)
-    values, vectors = scipy.linalg.eigh(basis @ k @ basis.T, basis @ mass @ basis.T)
-    frozen = tuple(tuple(float(v) for v in row) for row in mass)
-    n_rigid = len(basis) - n_soft
-    out: list[ModeShape] = []
-    for j in range(n_rigid, len(basis)):
-        a, b = vectors[:, j] @ basis
-        shape = RigidModeShape(
-            number=n_rigid + len(out) + 1,
-            omega=math.sqrt(max(float(values[j]), 0.0)),
-            rigid=False,
-            a=float(a),
-            b=float(b),
-            length=length,
-            mass_matrix=frozen,  # type: ignore[arg-type]
-        )
-        out.append(shape.normalized(normalization))
-    return stiff, out
 
 
 def _groups(roots: Roots) -> list[list[int]]:
