@@ -83,8 +83,13 @@ def format_study(study: ConvergenceStudy, form: str, digits: int) -> str:
         if study.exact is not None:
             rows.append(["exact", "", ""] + [float(v) for v in study.exact] + [0.0] * n)
         if rich is not None:
+            flags = study.richardson_flags or (None,) * n
             errs = list(rich_err) if rich_err is not None else [""] * n
-            rows.append(["richardson", "", ""] + [float(v) for v in rich] + errs)
+            rows.append(
+                ["richardson", "", ""]
+                + [float(v) if f is None else "" for v, f in zip(rich, flags, strict=True)]
+                + [e if f is None else "" for e, f in zip(errs, flags, strict=True)]
+            )
         return to_csv(header, rows)
 
     unit = "divisions" if study.method == "rmb" else "elements"
@@ -98,9 +103,13 @@ def format_study(study: ConvergenceStudy, form: str, digits: int) -> str:
         body.append([str(int(p)), str(int(study.degrees_of_freedom[i])), *cells])
     if study.exact is not None:
         body.append(["exact", "", *[f"{v:.{digits}f}" for v in study.exact]])
+    flags = study.richardson_flags or (None,) * n
     if rich is not None:
         cells = [
-            f"{rich[k]:.{digits}f}" + (f" ({_err(rich_err[k])})" if rich_err is not None else "")
+            "n/a *"
+            if flags[k] is not None
+            else f"{rich[k]:.{digits}f}"
+            + (f" ({_err(rich_err[k])})" if rich_err is not None else "")
             for k in range(n)
         ]
         body.append(["Richardson", "", *cells])
@@ -125,6 +134,9 @@ def format_study(study: ConvergenceStudy, form: str, digits: int) -> str:
             f"Richardson row: order {study.richardson_order} extrapolation of "
             f"{unit} {p_c} and {p_f}"
         )
+        for k, reason in enumerate(flags):
+            if reason is not None:
+                lines.append(f"* mode {k + 1}: no Richardson value: {reason}")
     if study.exact is not None:
         lines.append("exact: transcendental solution (dynamic stiffness, Wittrick-Williams count)")
     return "\n".join(lines) + "\n"

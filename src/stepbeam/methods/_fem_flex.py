@@ -39,6 +39,14 @@ from ._fem_mesh import Mesh, Model
 
 __all__ = ["Flexibility", "flexibility", "rigid_vectors"]
 
+EPS = float(np.finfo(float).eps)
+#: A support-system singular value below this is zero: the supports then allow a
+#: rigid-body motion the beam's own count does not have. Above it the system is solved
+#: and the effect of its conditioning on each mode measured
+#: (`Flexibility.support_rounding`): a rigid support 3e-5 L from a clamp has 2e-15 and
+#: costs omega^2 ~1e-9 relative.
+SINGULAR = EPS**2
+
 
 def _sweep(
     mesh: Mesh, force: np.ndarray, moment: np.ndarray
@@ -115,6 +123,44 @@ class Flexibility:
     _fields_t: np.ndarray
     _solve: np.ndarray
     _mass_rigid: np.ndarray
+    _row: np.ndarray
+    _sensitive: np.ndarray
+
+    def support_rounding(self, vectors: np.ndarray, omega2: np.ndarray) -> np.ndarray:
+        """Estimated relative error of omega^2 that the support system's rounding causes.
+
+        For each mode x (unit modal mass) the load M x gives the support conditions b;
+        a rounding of b (eps relative, in the scaled system) moves the solution along
+        each right singular vector v_j by eps |b| / s_j, which changes the deflection
+        by the field of v_j and mu = 1 / omega^2 by (M x)^T (that field). This measures
+        the effect on the result, not the singular value alone: a rigid support near a
+        clamp makes s_j small (the couple of two nearly coincident reactions) but its
+        field small too.
+
+        Parameters
+        ----------
+        vectors : ndarray, shape (n_free, k)
+            Eigenvectors, unit modal mass.
+        omega2 : ndarray, shape (k,)
+            Their omega^2 [1/s^2].
+        """
+        if self._sensitive.shape[1] == 0:
+            return np.zeros(len(omega2))
+        model = self.model
+        mesh = model.mesh
+        load = model.mass @ vectors
+        full = np.zeros((2 * len(mesh.nodes), load.shape[1]))
+        full[model.free] = load
+        scale = mesh.slope_scale[:, None]
+        w, theta, m_end, v_end = _sweep(mesh, full[0::2], full[1::2] * scale)
+        b = self._conditions(w, theta, m_end, v_end) / self._row[:, None]
+        size = np.linalg.norm(b, axis=0)  # [1] in the scaled system
+        # (M x)^T times the field of each sensitive direction, divided by its singular value
+        fields = np.zeros((2 * len(mesh.nodes), self._sensitive.shape[1]))
+        fields[0::2] = self._fields_w @ self._sensitive
+        fields[1::2] = (self._fields_t @ self._sensitive) * scale
+        effect = np.abs(load.T @ fields[model.free])  # (k, n_directions)
+        return np.asarray(EPS * omega2 * size * np.max(effect, axis=1))
 
     def _conditions(
         self, w: np.ndarray, theta: np.ndarray, m_end: np.ndarray, v_end: np.ndarray
@@ -224,12 +270,15 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
         )
     kept = sing[:rank]
     smallest = float(kept[-1] / top) if rank else 1.0
-    if smallest < 1e-13:
+    if not smallest >= SINGULAR:
         raise SolverError(
-            f"fem: the supports and springs leave more rigid-body modes than the beam's {n_rigid}"
+            f"fem: the supports and springs leave more rigid-body modes than the beam's "
+            f"{n_rigid} (support system singular value {smallest:.1e}, numerically zero)"
         )
     inverse = (vt[:rank].T / kept) @ u[:, :rank].T
     solve = inverse * col[:, None] / row[None, :]
+    # directions of the unknowns, in their units, divided by their singular value
+    sensitive = (vt[:rank].T * col[:, None]) / kept[None, :]
     return Flexibility(
         model=model,
         rigid=rigid,
@@ -240,4 +289,6 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
         _fields_t=fields_t,
         _solve=solve,
         _mass_rigid=np.asarray(model.mass @ rigid),
+        _row=row,
+        _sensitive=sensitive,
     )

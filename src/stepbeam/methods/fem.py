@@ -26,11 +26,11 @@ import math
 
 import numpy as np
 
-from ..errors import BeamError
+from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ._common import check_choice, check_count, rigid_modes
-from ._fem_eigen import Eigensolver, solve_eigen
+from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
+from ._fem_eigen import DENSE_LIMIT, Eigensolver, solve_eigen
 from ._fem_flex import flexibility
 from ._fem_mesh import (
     ELEMENT_MASS_CONSISTENT,
@@ -42,7 +42,7 @@ from ._fem_mesh import (
 )
 from ._fem_shape import FEMModeShape
 
-__all__ = ["FEMModeShape", "solve"]
+__all__ = ["FEMModeShape", "memory_estimate", "solve"]
 
 EPS = float(np.finfo(float).eps)
 #: Largest eigenvalue of (K, M) times rho A h^4 / (E I): the element bound for the
@@ -51,6 +51,13 @@ _ELEMENT_MAX = {"consistent": 8400.0, "lumped": 48.0}
 #: Measured rounding: the relative error of omega_i^2 stays below
 #: eps * (ROUNDING * elements * sqrt(r) + r), r = omega_i^2 / omega_1^2 (docs/fem.md).
 ROUNDING = 1.0
+#: Peak memory per free unknown [bytes] besides the Lanczos basis and the mode shapes,
+#: calibrated on the measured 428 B per unknown in all for 3 modes at 8e6 unknowns (the
+#: paper's beam, elements=1000000, ru_maxrss): 220 + 8 * 20 Lanczos vectors + 16 * 3 modes.
+BYTES_PER_UNKNOWN = 220.0
+#: Largest relative uncertainty of omega^2 from the support system that is returned
+#: (with a warning); beyond it the solve is refused.
+SUPPORT_LIMIT = 1e-2
 
 
 def solve(
@@ -116,12 +123,24 @@ def solve(
         "eigensolver", eigensolver, ("auto", "dense", "sparse")
     )
     normalization = check_choice("normalization", normalization, ("max", "mass"))  # type: ignore[assignment]
-
-    mesh = build_mesh(beam, elements)
+    n_modes = check_count("n_modes", n_modes)
+    require_memory(
+        memory_estimate(beam, elements, n_modes, eigensolver),
+        f"fem with elements={elements} ({_element_count(beam, elements)} elements)",
+    )
+    original = beam
+    mesh = build_mesh(beam, elements)  # soft springs stay attachments: the same mesh
+    _check_range(mesh)
+    beam, soft = soft_restraints(beam, normalization)
     model = assemble(beam, mesh, mass)
-    flex = flexibility(beam, model)
-    rigid = rigid_modes(beam, normalization)
-    n_rigid = len(rigid)
+    try:
+        flex = flexibility(beam, model)
+    except np.linalg.LinAlgError as err:  # pragma: no cover - _check_range comes first
+        raise SolverError(f"fem: the support system could not be solved ({err})") from None
+    # the rigid-body modes of the beam, then the modes only its soft springs restrain
+    # (the rigid motions of the stiffened beam, `soft_restraints`), then the elastic ones
+    low: list[ModeShape] = [*rigid_modes(original, normalization), *soft]
+    n_rigid = len(low)
     if n_rigid != flex.rigid.shape[1]:  # pragma: no cover - both come from the beam
         raise AssertionError("rigid-body mode count differs")
     n_massive = model.size if mass == "consistent" else int(np.count_nonzero(model.mass.diagonal()))
@@ -133,20 +152,16 @@ def solve(
             f"(the mesh has {available} elastic modes), got {n_modes}; raise elements"
         )
 
-    shapes: list[ModeShape] = list(rigid[:n_modes])
+    shapes: list[ModeShape] = low[:n_modes]
     details: dict[str, object] = {
         "elements": mesh.n_elements,
         "elements_per_segment": elements,
         "mass": mass,
-        "rigid_body_modes": n_rigid,
+        "rigid_body_modes": n_rigid - len(soft),
+        "soft_restraint_modes": len(soft),
     }
     warnings: list[str] = []
     applications = None
-    if flex.smallest_singular_value < 1e-10:
-        warnings.append(
-            "fem: the supports and springs nearly allow a rigid-body motion (support system "
-            f"singular value {flex.smallest_singular_value:.1e}); the lowest modes may lose digits"
-        )
     if wanted:
         eig = solve_eigen(flex, wanted, eigensolver)
         applications = eig.applications
@@ -154,13 +169,32 @@ def solve(
         condition = _pencil_max(model) / float(eig.omega2[0])
         ratio = eig.omega2 / eig.omega2[0]
         rounding = EPS * (ROUNDING * mesh.n_elements * np.sqrt(ratio) + ratio)
+        supports = flex.support_rounding(eig.vectors, eig.omega2)
         details.update(
             eigensolver=eig.solver,
             operator_applications=applications,
             condition_estimate=condition,
             discretization_error=disc,
-            rounding_error=rounding,
+            rounding_error=rounding + supports,
+            support_rounding_error=supports,
+            support_singular_value=flex.smallest_singular_value,
         )
+        if np.any(supports > SUPPORT_LIMIT):
+            i = int(np.argmax(supports))
+            raise SolverError(
+                "fem: the supports and springs nearly allow a rigid-body motion (support "
+                f"system singular value {flex.smallest_singular_value:.1e}): omega^2 of mode "
+                f"{n_rigid + i + 1} would be uncertain to ~{supports[i]:.0e} relative"
+            )
+        loose = np.flatnonzero((supports > disc) & (supports > rounding))
+        if len(loose):
+            i = int(loose[0])
+            warnings.append(
+                "fem: the supports and springs nearly allow a rigid-body motion (support "
+                f"system singular value {flex.smallest_singular_value:.1e}): omega^2 of mode "
+                f"{n_rigid + i + 1} is uncertain to ~{supports[i]:.0e} relative, more than "
+                f"its discretization error (~{disc[i]:.0e})"
+            )
         worse = np.flatnonzero(rounding > disc)
         if len(worse):
             i = int(worse[0])
@@ -200,11 +234,61 @@ def solve(
         details=details,
     )
     return ModalResult(
-        beam=beam,
+        beam=original,
         method="fem",
         shapes=tuple(shapes),
         info=info,
     )
+
+
+def _element_count(beam: Beam, elements: int) -> int:
+    """Number of elements `build_mesh` makes, without making them."""
+    split = beam.split_at_attachments()
+    owner = beam.segment_index((split.boundaries[:-1] + split.boundaries[1:]) / 2.0)
+    return sum(
+        max(1, round(elements * piece.length / beam.segments[int(i)].length))
+        for piece, i in zip(split.segments, owner, strict=True)
+    )
+
+
+def memory_estimate(beam: Beam, elements: int, n_modes: int, eigensolver: str = "auto") -> float:
+    """Peak memory of `solve` [bytes], from the sizes alone (nothing is allocated).
+
+    ``BYTES_PER_UNKNOWN`` per unknown for the mesh, the matrices and the sweeps, 8 bytes
+    per unknown for each Lanczos vector (``max(2 k + 1, 20)`` of them) and 16 for each
+    mode (eigenvector, nodal deflection and slope); the dense eigensolver adds
+    three n-by-n matrices of the mass-carrying unknowns.
+    """
+    n = 2.0 * (_element_count(beam, elements) + 1)
+    k = float(n_modes)
+    total = n * (BYTES_PER_UNKNOWN + 8.0 * max(2.0 * k + 1.0, 20.0) + 16.0 * k)
+    if eigensolver == "dense" or (eigensolver == "auto" and n <= DENSE_LIMIT + 2):
+        total += 3.0 * 8.0 * n * n
+    return total
+
+
+def _check_range(mesh: Mesh) -> None:
+    """Refuse a mesh whose sizes do not fit in double precision (before any solve)."""
+    h, ei, mu = mesh.length, mesh.stiffness, mesh.mass_per_length
+    with np.errstate(all="ignore"):
+        checks = {
+            "element length h [m]": h,
+            "bending stiffness E I [N*m^2]": ei,
+            "mass per length rho A [kg/m]": mu,
+            "element stiffness E I / h^3 [N/m]": ei / h**3,
+            "element mass rho A h [kg]": mu * h,
+            "flexibility h^3 / (E I) [m/N]": h**3 / ei,
+            "element eigenvalue E I / (rho A h^4) [1/s^2]": ei / (mu * h**4),
+            "beam flexibility L^3 / (E I) [m/N]": np.array([np.sum(h) ** 3 / np.min(ei)]),
+        }
+    for name, values in checks.items():
+        bad = ~np.isfinite(values) | (values <= 0) | (values < 1e-280) | (values > 1e280)
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            raise BeamError(
+                f"fem: the {name} of element {i + 1} is {float(values[i]):.3g}, outside the "
+                "range double precision can solve with; rescale the beam's sizes or units"
+            )
 
 
 def _frozen(values: np.ndarray) -> np.ndarray:

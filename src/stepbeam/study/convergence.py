@@ -6,7 +6,18 @@ lambda_i with their error against the exact solution (eq. 16 of Salinic & Nikoli
     error = (approximate value / exact value - 1) * 100 %,
 
 the observed order of convergence, and a Richardson-extrapolated row built from the two
-finest results.
+finest results with the method's theoretical order (`THEORETICAL_ORDER`).
+
+A mode's Richardson value is *flagged* (kept in `ConvergenceStudy.richardson`, with its
+reason in `ConvergenceStudy.richardson_flags`; the CLI table leaves it out and says why
+in a footnote) unless the two finest rows are in the asymptotic range:
+
+1. the observed order between them is measurable and within `ORDER_BAND` of the
+   theoretical order (a mode that diverges, or whose error changes sign, is not);
+2. the extrapolation moves the finest value by less than the last difference
+   ``|fine - coarse|`` (it interpolates the trend, it does not leap beyond it);
+3. where the exact solution is known, the extrapolated value is not farther from it than
+   the finest row (beyond the `ROUNDING_FLOOR`).
 """
 
 from __future__ import annotations
@@ -26,12 +37,51 @@ from ..model import Beam
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
-__all__ = ["ConvergenceStudy", "convergence_study"]
+__all__ = [
+    "MAX_STUDY_DOFS",
+    "ORDER_BAND",
+    "THEORETICAL_ORDER",
+    "ConvergenceStudy",
+    "convergence_study",
+    "study_cost",
+]
 
 #: Relative errors below this are taken as rounding, not discretization, in order fits.
 ROUNDING_FLOOR = 1e-12
 
 _DISCRETIZATION = {"rmb": "divisions", "fem": "elements"}
+
+#: Order of convergence of lambda_i (and omega_i) in the divisions per segment, by method
+#: and option: RMB with the paper's disposition 3 (Salinic & Nikolic 2013, Table 1), with
+#: Simpson's disposition 4; Hermite FEM with the consistent mass 4 (omega^2 ~ h^4, and
+#: lambda ~ omega^(1/2) has the same order), with the lumped mass 2. Measured on the
+#: paper's beam with all 16 pairs of classical end conditions (tests/test_convergence_flags.py).
+THEORETICAL_ORDER: dict[tuple[str, str], int] = {
+    ("rmb", "paper"): 3,
+    ("rmb", "simpson"): 4,
+    ("fem", "consistent"): 4,
+    ("fem", "lumped"): 2,
+}
+_ORDER_OPTION = {"rmb": ("disposition", "paper"), "fem": ("mass", "consistent")}
+
+#: A Richardson value is trusted only where the observed order is within this of the
+#: theoretical order.
+ORDER_BAND = 1.0
+
+#: Largest total cost of a study, in degrees of freedom summed over its rows (each row
+#: counted as at least `ROW_COST`): about 25 s of RMB (fast formulation) on a 2020 laptop.
+MAX_STUDY_DOFS = 20_000_000
+#: The fixed cost of one row (model set-up, eigensolver start), in degrees of freedom.
+ROW_COST = 1000
+#: Degrees of freedom per division of a segment, by method and option (an estimate made
+#: before any model is built; rmb: 6 joint coordinates per division, 4 with Simpson's
+#: disposition; fem: a deflection and a slope per node).
+_DOFS_PER_DIVISION = {
+    ("rmb", "paper"): 6,
+    ("rmb", "simpson"): 4,
+    ("fem", "consistent"): 2,
+    ("fem", "lumped"): 2,
+}
 
 
 def _frozen(values: Any, dtype: Any = float) -> np.ndarray:
@@ -154,23 +204,93 @@ class ConvergenceStudy:
         return _frozen(out)
 
     @property
+    def theoretical_order(self) -> int | None:
+        """Order of convergence of the method as run (`THEORETICAL_ORDER`), None if unknown."""
+        if self.method not in _ORDER_OPTION:
+            return None
+        name, default = _ORDER_OPTION[self.method]
+        used = self.row_options[-1] if self.row_options else self.options
+        return THEORETICAL_ORDER.get((self.method, str(used.get(name, default))))
+
+    @property
     def richardson_order(self) -> int | None:
-        """The integer order used for extrapolation: the rounded median observed order."""
+        """The integer order used for extrapolation, None without a measurable order.
+
+        The method's `theoretical_order` (an unknown method: the rounded median of the
+        observed orders).
+        """
         orders = self.observed_order
         orders = orders[np.isfinite(orders)]
         if len(orders) == 0 or len(self.divisions) < 2:
             return None
+        theory = self.theoretical_order
+        if theory is not None:
+            return theory
         return max(1, int(round(float(np.median(orders)))))
 
     @property
     def richardson(self) -> np.ndarray | None:
-        """Richardson extrapolation of the two finest rows with `richardson_order`."""
+        """Richardson extrapolation of the two finest rows with `richardson_order`.
+
+        Every mode is extrapolated; see `richardson_flags` for those not to be trusted.
+        """
         order = self.richardson_order
         if order is None:
             return None
         p_c, p_f = float(self.divisions[-2]), float(self.divisions[-1])
         coarse, fine = self.lam[-2], self.lam[-1]
         return _frozen(fine + (fine - coarse) / ((p_f / p_c) ** order - 1.0))
+
+    @property
+    def richardson_flags(self) -> tuple[str | None, ...] | None:
+        """Per mode, why its Richardson value is not to be trusted (None: trusted).
+
+        None when there is no Richardson row. The criteria are those of the module
+        docstring: observed order within `ORDER_BAND` of the theoretical order, a
+        correction smaller than the last difference, and no farther from the exact
+        value than the finest row.
+        """
+        rich = self.richardson
+        order = self.richardson_order
+        if rich is None or order is None:
+            return None
+        observed = self.observed_order_finest
+        theory = self.theoretical_order
+        expected = theory if theory is not None else order
+        fine, coarse = self.lam[-1], self.lam[-2]
+        flags: list[str | None] = []
+        for k in range(self.n_modes):
+            if fine[k] == coarse[k]:
+                flags.append(None)  # nothing to extrapolate (rigid-body mode, converged)
+                continue
+            q = float(observed[k])
+            reason: str | None = None
+            if not math.isfinite(q):
+                reason = (
+                    "order not measurable between the two finest rows (errors at "
+                    "rounding level, or too few rows)"
+                )
+            elif abs(q - expected) > ORDER_BAND:
+                reason = (
+                    f"observed order {q:.2f} is not within {ORDER_BAND:g} of the "
+                    f"theoretical order {expected}: not in the asymptotic range"
+                )
+            elif abs(rich[k] - fine[k]) >= abs(fine[k] - coarse[k]):
+                reason = "the extrapolation moves more than the last difference"
+            elif self.exact is not None:
+                e_rich = abs(rich[k] - self.exact[k])
+                e_fine = abs(fine[k] - self.exact[k])
+                if e_rich > e_fine and e_rich > ROUNDING_FLOOR * abs(self.exact[k]):
+                    reason = "the extrapolation is farther from the exact value than the finest row"
+            flags.append(reason)
+        return tuple(flags)
+
+    @property
+    def observed_order_finest(self) -> np.ndarray:
+        """Order between the two finest rows, per mode (NaN where not measurable)."""
+        if len(self.divisions) < 2:
+            return _frozen(np.full(self.n_modes, np.nan))
+        return _frozen(self.local_order[-1])
 
     @property
     def richardson_error_percent(self) -> np.ndarray | None:
@@ -189,6 +309,7 @@ class ConvergenceStudy:
 
         errors = self.error_percent
         local = self.local_order
+        flags = self.richardson_flags
         rows = [
             {
                 "divisions": int(p),
@@ -212,10 +333,12 @@ class ConvergenceStudy:
             "exact": clean(self.exact),
             "rows": rows,
             "observed_order": clean(self.observed_order),
+            "theoretical_order": self.theoretical_order,
             "richardson": {
                 "order": self.richardson_order,
                 "lambda": clean(self.richardson),
                 "error_percent": clean(self.richardson_error_percent),
+                "flagged": list(flags) if flags is not None else None,
             },
         }
 
@@ -260,6 +383,12 @@ def convergence_study(
     -------
     ConvergenceStudy
 
+    Raises
+    ------
+    BeamError
+        For an invalid option, or a study whose estimated cost (degrees of freedom
+        summed over the rows) exceeds `MAX_STUDY_DOFS`.
+
     Examples
     --------
     >>> from stepbeam import paper_beam
@@ -277,6 +406,7 @@ def convergence_study(
     values = sorted({int(p) for p in divisions})
     if not values or values[0] < 1:
         raise BeamError(f"divisions must be integers >= 1, got {list(divisions)!r}")
+    _check_cost(beam, method, values, options)
     lam, dofs, times = [], [], []
     resolved: list[dict[str, Any]] = []
     for row, p in enumerate(values, start=1):
@@ -299,3 +429,26 @@ def convergence_study(
         options=options,
         row_options=tuple(resolved),
     )
+
+
+def study_cost(beam: Beam, method: str, divisions: Sequence[int], **options: Any) -> int:
+    """Estimated cost of a study: degrees of freedom summed over its rows.
+
+    Each row counts ``k * n * p`` unknowns (``n`` segments after the cuts at point masses
+    and springs, ``p`` divisions, ``k`` unknowns per division: `_DOFS_PER_DIVISION`), and
+    at least `ROW_COST`. Computed before any model is built.
+    """
+    name, default = _ORDER_OPTION[method]
+    per = _DOFS_PER_DIVISION.get((method, str(options.get(name, default))), 6)
+    pieces = beam.split_at_attachments().n_segments
+    return int(sum(max(per * pieces * int(p), ROW_COST) for p in divisions))
+
+
+def _check_cost(beam: Beam, method: str, divisions: Sequence[int], options: Any) -> None:
+    cost = study_cost(beam, method, divisions, **options)
+    if cost > MAX_STUDY_DOFS:
+        raise BeamError(
+            f"divisions: {len(divisions)} rows up to {max(divisions)} per segment would solve "
+            f"about {cost:.3g} degrees of freedom in all, more than the limit of "
+            f"{MAX_STUDY_DOFS:.3g} (MAX_STUDY_DOFS); give fewer or coarser rows"
+        )
