@@ -15,6 +15,7 @@ from stepbeam import (
     CLAMPED,
     FREE,
     STEEL,
+    AccuracyWarning,
     Beam,
     BeamError,
     Circle,
@@ -67,7 +68,8 @@ def test_support_rounding_estimate_is_the_size_of_the_actual_error() -> None:
     beam = _uniform(left=CLAMPED, right=FREE,
                     springs=(Spring(position=3e-6, translational=float("inf")),))
     exact = modal_analysis(beam, "exact", 4, tolerance=1e-13)
-    fem = modal_analysis(beam, "fem", 4, elements=1000)
+    with pytest.warns(AccuracyWarning):
+        fem = modal_analysis(beam, "fem", 4, elements=1000)
     error = np.abs(fem.omega**2 / exact.omega**2 - 1)
     estimate = np.asarray(fem.info.details["support_rounding_error"])
     assert np.max(error) < 10 * np.max(estimate)
