@@ -1,0 +1,95 @@
+"""Random stepped beams: the three methods agree to their stated accuracy, or warn.
+
+The exact method (dynamic stiffness + Wittrick-Williams, relative accuracy 1e-12) is the
+reference. FEM (consistent mass, error of omega ~ h^4) and RMB (formulation "fast",
+paper's disposition, error ~ p^-3) are each run at two resolutions, n and 2n, chosen so
+that the coarse one resolves the local wavelength of every requested mode
+(beta_i h_i <= 0.5 with beta_i = (omega^2 rho A_i / E I_i)^(1/4)); cases beyond the size
+budget are discarded, not loosened. For a method of order q the asymptotic error of
+the fine result is |f(2n) - f(n)| / (2^q - 1) (Richardson); it must bound the actual
+error to a factor S = 3 (pre-asymptotic slack), plus a floor of 1e-9 relative (the
+rounding level at which RMB warns; far above the exact method's 1e-12). A method may
+instead say, in ``info.warnings``, that its result is worse. Consistent-mass FEM is a
+Rayleigh-Ritz method: its frequencies are upper bounds of the exact ones.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from adv_strategies import random_beams
+from hypothesis import HealthCheck, assume, given, note, settings
+from hypothesis import strategies as st
+
+from stepbeam import Beam, modal_analysis
+
+SAFETY = 3.0
+FLOOR = 1e-9
+BETA_H = 0.5
+MAX_FEM = 200  # elements per segment (coarse)
+MAX_RMB = 60  # divisions per piece (coarse)
+
+QUICK = settings(
+    max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+)
+BIG = settings(QUICK, max_examples=200)
+
+
+def _resolution(beam: Beam, omega_max: float) -> float:
+    """max_i beta_i L_i over the pieces the methods use (segments split at attachments)."""
+    pieces = beam.split_at_attachments().segments
+    return max(
+        (omega_max**2 * s.mass_per_length / s.bending_stiffness) ** 0.25 * s.length for s in pieces
+    )
+
+
+def _check(beam: Beam, exact, method: str, order: int, options: tuple[dict, dict]) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        coarse = modal_analysis(beam, method, exact.n_modes, **options[0])
+        fine = modal_analysis(beam, method, exact.n_modes, **options[1])
+    note(f"{method}: coarse {coarse.omega}, fine {fine.omega}, warnings {fine.info.warnings}")
+    assert np.array_equal(fine.rigid, exact.rigid), (fine.rigid, exact.rigid)
+    if fine.info.warnings:
+        return  # the method says its result is worse than asked
+    elastic = ~exact.rigid
+    ref = exact.omega[elastic]
+    estimate = np.abs(fine.omega - coarse.omega)[elastic] / (2.0**order - 1)
+    error = np.abs(fine.omega[elastic] - ref)
+    bound = SAFETY * estimate + FLOOR * ref
+    assert np.all(error <= bound), (method, error / ref, bound / ref)
+    if method == "fem":
+        assert np.all(fine.omega[elastic] >= ref * (1 - FLOOR)), "FEM below exact"
+
+
+def _agree(beam: Beam, n_modes: int) -> None:
+    note(repr(beam))
+    exact = modal_analysis(beam, "exact", n_modes)
+    assert not exact.info.warnings, exact.info.warnings
+    omega_max = float(exact.omega.max())
+    assume(omega_max > 0)
+    reach = _resolution(beam, omega_max)
+    elements = max(4, math.ceil(reach / BETA_H))
+    divisions = max(2, math.ceil(reach / BETA_H))
+    assume(elements <= MAX_FEM and divisions <= MAX_RMB)
+    _check(beam, exact, "fem", 4, ({"elements": elements}, {"elements": 2 * elements}))
+    _check(
+        beam, exact, "rmb", 3,
+        ({"divisions": divisions, "formulation": "fast"}, {"divisions": 2 * divisions, "formulation": "fast"}),
+    )
+
+
+@QUICK
+@given(beam=random_beams(max_segments=4), n_modes=st.integers(1, 3))
+def test_methods_agree_quick(beam, n_modes):
+    _agree(beam, n_modes)
+
+
+@pytest.mark.slow
+@BIG
+@given(beam=random_beams(), n_modes=st.integers(1, 4))
+def test_methods_agree(beam, n_modes):
+    _agree(beam, n_modes)
