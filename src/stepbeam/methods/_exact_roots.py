@@ -34,8 +34,9 @@ _MAX_ROUNDS = 400
 _MAX_ITERATIONS = 100
 _EPS = float(np.finfo(float).eps)
 _JITTER = 0.3819660112501051  # keeps grid points off "round" frequencies of uniform beams
-#: the count is checked at omega (1 -+ d) for every root, d from this (1e-10 on lambda)
-#: up to 1e-6 or a quarter of the gap to the next root
+#: the count is checked at omega (1 -+ d) for every root (or the ends of its final
+#: bracket, if wider), d from this (1e-10 on lambda) up to 1e-6 or a quarter of the gap
+#: to the next root
 VERIFY = 2e-10
 
 
@@ -257,11 +258,15 @@ def find_roots(chain: Chain, n_zero: int, first: int, last: int, tolerance: floa
             omega[rest] = 0.5 * (x_lo + x_hi)
             lower[rest], upper_b[rest] = x_lo, x_hi
 
-    # the numbering: J(omega (1 - d)) < first and J(omega (1 + d)) >= last of each group
-    # of equal roots, d a quarter of the gap to the next distinct root (at most 1e-6)
+    # the numbering: J(lo) < first and J(hi) >= last of each group of equal roots, where
+    # [lo, hi] holds the final bracket [lower, upper] (which holds the root, and the
+    # result to the tolerance) and omega (1 -+ d), d a quarter of the gap to the next
+    # distinct root, from VERIFY (clear of the count's rounding) up to 1e-6
     k_first, k_last, gap = _groups(omega, k, multiplicity)
-    delta = np.clip(0.25 * gap, max(VERIFY, 2.0 * tolerance), 1e-6)
-    check = sweep(chain, np.concatenate([omega * (1 - delta), omega * (1 + delta)])).count
+    delta = np.clip(0.25 * gap, VERIFY, 1e-6)
+    lo = np.minimum(omega * (1 - delta), lower)
+    hi = np.maximum(omega * (1 + delta), upper_b)
+    check = sweep(chain, np.concatenate([lo, hi])).count
     ok = (check[:n] <= k_first - 1) & (check[n:] >= k_last)
     return Roots(
         omega=omega,

@@ -48,7 +48,9 @@ Entries = tuple[np.ndarray | float, np.ndarray | float, np.ndarray | float, np.n
 
 _TINY = 1e-300
 #: trial frequencies are processed in chunks of about this many (node, trial) pairs
-_CHUNK = 300_000
+_CHUNK = 2_000_000
+#: nodes whose step terms are gathered at once
+_BLOCK = 2048
 
 
 @dataclass(frozen=True)
@@ -267,6 +269,12 @@ class _Side:
 
 
 def _eliminate(chain: Chain, values: _Values, om2: np.ndarray) -> _Side:
+    """The left-to-right elimination: O(N) per trial, one short step per node.
+
+    The member terms of every step are gathered for a block of nodes at once; the loop
+    over nodes does only the recurrence S_i -> S_{i+1}. The pivots' inertia and rounding
+    factors of fully free nodes are evaluated afterwards for all nodes together.
+    """
     n = len(om2)
     n_nodes = len(chain.x)
     side = _Side(
@@ -276,83 +284,173 @@ def _eliminate(chain: Chain, values: _Values, om2: np.ndarray) -> _Side:
     )
     lengths = chain.members.length
     free = chain.free
-    sa = chain.k_t[0] - om2 * chain.mass[0]
-    sb = np.zeros(n)
-    sc = chain.k_r[0] - om2 * chain.inertia[0]
+    full = free[:, 0] & free[:, 1]
+    kinds = chain.kinds
+    attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]  # (n_nodes, n)
+    attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
+    st = np.zeros((n, 2, 2))  # S_i, full symmetric
+    st[:, 0, 0] = attach_t[0]
+    st[:, 1, 1] = attach_r[0]
+    history = np.empty((n_nodes, n, 2, 2))
     state: tuple[Entries, Entries]
-    for i in range(n_nodes - 1):
-        side.s[0, i], side.s[1, i], side.s[2, i] = sa, sb, sc
-        fw, ft = bool(free[i, 0]), bool(free[i, 1])
-        kd = chain.kinds[i]
+    for first in range(0, n_nodes - 1, _BLOCK):
+        last = min(n_nodes - 1, first + _BLOCK)
+        block = _StepTerms(values, kinds[first:last])
+        for i in range(first, last):
+            history[i] = st
+            kd = kinds[i]
+            j = i - first
+            if full[i]:
+                new = block.step(j, st)
+            else:
+                sa, sc = st[:, 0, 0], st[:, 1, 1]
+                fw, ft = bool(free[i, 0]), bool(free[i, 1])
+                a, b, c = values.a[kd], values.b[kd], values.c[kd]
+                pww, pwt = values.pww[kd], values.pwt[kd]
+                ptw, ptt = values.ptw[kd], values.ptt[kd]
+                length = lengths[i]
+                if fw or ft:
+                    d = sa + a if fw else sc + c
+                    d = np.where(d == 0.0, _TINY, d)
+                    side.neg[i] = d < 0.0
+                    rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
+                    if fw:
+                        summands = np.abs(sa) + np.abs(a)
+                        coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
+                            np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
+                        )
+                    else:
+                        summands = np.abs(sc) + np.abs(c)
+                        coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
+                            np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
+                        )
+                    side.bad[i] = np.maximum(summands, coupling) / np.abs(d)
+                    if not values.all_short[kd]:
+                        na = a - rw * rw / d
+                        nb = -b - rw * rt / d
+                        nc = c - rt * rt / d
+                    one, zero = 1.0, 0.0
+                    if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
+                        state = ((zero, zero, one, zero), (sc, zero, zero, one))
+                    else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
+                        state = ((one, zero, zero, zero), (zero, one, -sa, zero))
+                    if values.any_short[kd]:
+                        ta, tb, tc = _transfer(values, kd, *state)
+                        if values.all_short[kd]:
+                            na, nb, nc = ta, tb, tc
+                        else:
+                            short = values.short[kd]
+                            na, nb, nc = (
+                                np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
+                            )
+                else:
+                    na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
+                new = np.empty((n, 2, 2))
+                new[:, 0, 0], new[:, 1, 1] = na, nc
+                new[:, 0, 1] = new[:, 1, 0] = nb
+            st = new
+            st[:, 0, 0] += attach_t[i + 1]
+            st[:, 1, 1] += attach_r[i + 1]
+    history[-1] = st
+    side.s[0], side.s[1], side.s[2] = history[:, :, 0, 0], history[:, :, 0, 1], history[:, :, 1, 1]
+    _full_pivots(chain, values, side, np.flatnonzero(full[:-1]))
+    return side
+
+
+class _StepTerms:
+    """The terms of the elimination step of a block of members (fully free left node).
+
+    Stiffness form: ``S' = K22 - K21 (S + K11)^-1 K12``. Transfer form:
+    ``[Z; W] = C0 + C S`` with Z = T11 + T12 G S, W = T21 + T22 G S (4 x 2, S the
+    full symmetric 2 x 2) and ``S' = [[-W10, -W11], [W00, W01]] Z^-1``.
+    """
+
+    def __init__(self, v: _Values, kinds: np.ndarray) -> None:
+        self.stiff = ~v.all_short[kinds]
+        self.transfer = v.any_short[kinds]
+        self.mixed = self.stiff & self.transfer
+        self.short = v.short[kinds]  # (B, n)
+        if self.stiff.any():
+            a, b, c = v.a[kinds], v.b[kinds], v.c[kinds]
+            pww, pwt, ptw, ptt = v.pww[kinds], v.pwt[kinds], v.ptw[kinds], v.ptt[kinds]
+            self.k11 = np.stack([np.stack([a, b], -1), np.stack([b, c], -1)], -2)  # (B, n, 2, 2)
+            self.base = np.stack([a, c], axis=-1)
+            self.b = b
+            self.k12 = np.stack([np.stack([pww, pwt], -1), np.stack([ptw, ptt], -1)], -2)
+        if self.transfer.any():
+            sel = np.where(self.transfer, kinds, 0)
+            p, qq, r = v.tp[sel], v.tq[sel], v.tr[sel]
+            e, f, g, h = v.te[sel], v.tf[sel], v.tg[sel], v.th[sel]
+            he = h * e
+            # Z = T11 + T12 G S and W = T21 + T22 G S, rows (Z0, Z1, W0, W1)
+            self.c0 = np.stack(
+                [np.stack(row, axis=-1) for row in ((p, qq), (r, p), (he, h * f), (h * g, he))],
+                axis=-2,
+            )  # (B, n, 4, 2)
+            self.c = np.stack(
+                [np.stack(row, axis=-1) for row in ((-f, e), (-e, g), (-qq, p), (-p, r))],
+                axis=-2,
+            )  # (B, n, 4, 2): the coefficients of the full symmetric S
+
+    def step(self, j: int, s: np.ndarray) -> np.ndarray:
+        """S_{i+1} without the attachments of node i + 1, from S_i, both (n, 2, 2)."""
+        if self.stiff[j]:
+            # the operations and their order of the scalar formulas (same rounding)
+            d = s + self.k11[j]
+            da, db, dc = d[:, 0, 0], d[:, 0, 1], d[:, 1, 1]
+            det = da * dc - db * db
+            det[det == 0.0] = _TINY
+            ia, ib, ic = dc / det, -db / det, da / det
+            k12 = self.k12[j]  # rows (pww, pwt), (ptw, ptt)
+            x = ia[:, None] * k12[:, 0] + ib[:, None] * k12[:, 1]  # (xww, xwt)
+            y = ib[:, None] * k12[:, 0] + ic[:, None] * k12[:, 1]  # (xtw, xtt)
+            ac = self.base[j] - (k12[:, 0] * x + k12[:, 1] * y)
+            (pww, pwt), (ptw, ptt) = k12[:, 0].T, k12[:, 1].T
+            nb = -self.b[j] - 0.5 * (pww * x[:, 1] + ptw * y[:, 1] + pwt * x[:, 0] + ptt * y[:, 0])
+            stiff = np.empty_like(s)
+            stiff[:, 0, 0], stiff[:, 1, 1] = ac[:, 0], ac[:, 1]
+            stiff[:, 0, 1] = stiff[:, 1, 0] = nb
+            if not self.transfer[j]:
+                return stiff
+        zw = self.c0[j] + np.matmul(self.c[j], s)
+        (z00, z01), (z10, z11), (w00, w01), (w10, w11) = zw.transpose(1, 2, 0)
+        det = z00 * z11 - z01 * z10
+        det[det == 0.0] = _TINY
+        # S' = [[-w10, -w11], [w00, w01]] Z^-1
+        out = np.empty_like(s)
+        out[:, 0, 0] = (w11 * z10 - w10 * z11) / det
+        out[:, 0, 1] = out[:, 1, 0] = 0.5 * (
+            (w10 * z01 - w11 * z00) / det + (w00 * z11 - w01 * z10) / det
+        )
+        out[:, 1, 1] = (w01 * z00 - w00 * z01) / det
+        if self.mixed[j]:
+            return np.where(self.short[j][:, None, None], out, stiff)
+        return out
+
+
+def _full_pivots(chain: Chain, values: _Values, side: _Side, nodes: np.ndarray) -> None:
+    """Inertia and rounding factor of the 2 x 2 pivots of the fully free ``nodes``."""
+    for start in range(0, len(nodes), _BLOCK):
+        idx = nodes[start : start + _BLOCK]
+        kd = chain.kinds[idx]
+        sa, sb, sc = side.s[0, idx], side.s[1, idx], side.s[2, idx]
         a, b, c = values.a[kd], values.b[kd], values.c[kd]
         pww, pwt, ptw, ptt = values.pww[kd], values.pwt[kd], values.ptw[kd], values.ptt[kd]
-        length = lengths[i]
-        if fw and ft:
-            da, db, dc = sa + a, sb + b, sc + c
-            det = da * dc - db * db
-            det = np.where(det == 0.0, _TINY, det)
-            side.neg[i] = np.where(det < 0.0, 1, np.where(da < 0.0, 2, 0))
-            # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
-            # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
-            inv_l, inv_l2 = 1.0 / length, 1.0 / length**2
-            summands = np.abs(sa) + np.abs(a) + (np.abs(sc) + np.abs(c)) * inv_l2
-            summands = summands + 2.0 * (np.abs(sb) + np.abs(b)) * inv_l
-            coupling = np.abs(pww) + (np.abs(pwt) + np.abs(ptw)) * inv_l + np.abs(ptt) * inv_l2
-            coupling = coupling * coupling
-            coupling = coupling / (np.abs(a) + 2.0 * np.abs(b) * inv_l + np.abs(c) * inv_l2)
-            pivot = np.abs(da) + 2.0 * np.abs(db) * inv_l + np.abs(dc) * inv_l2
-            side.bad[i] = np.maximum(summands, coupling) * pivot / (np.abs(det) * inv_l2)
-            if not values.all_short[kd]:
-                ia, ib, ic = dc / det, -db / det, da / det
-                xww = ia * pww + ib * ptw
-                xwt = ia * pwt + ib * ptt
-                xtw = ib * pww + ic * ptw
-                xtt = ib * pwt + ic * ptt
-                na = a - (pww * xww + ptw * xtw)
-                nb = -b - 0.5 * (pww * xwt + ptw * xtt + pwt * xww + ptt * xtw)
-                nc = c - (pwt * xwt + ptt * xtt)
-            # G S = [[sb, sc], [-sa, -sb]]
-            state = ((1.0, 0.0, 0.0, 1.0), (sb, sc, -sa, -sb))
-        elif fw or ft:
-            d = sa + a if fw else sc + c
-            d = np.where(d == 0.0, _TINY, d)
-            side.neg[i] = d < 0.0
-            rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
-            if fw:
-                summands = np.abs(sa) + np.abs(a)
-                coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
-                    np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
-                )
-            else:
-                summands = np.abs(sc) + np.abs(c)
-                coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
-                    np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
-                )
-            side.bad[i] = np.maximum(summands, coupling) / np.abs(d)
-            if not values.all_short[kd]:
-                na = a - rw * rw / d
-                nb = -b - rw * rt / d
-                nc = c - rt * rt / d
-            one, zero = 1.0, 0.0
-            if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
-                state = ((zero, zero, one, zero), (sc, zero, zero, one))
-            else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
-                state = ((one, zero, zero, zero), (zero, one, -sa, zero))
-        else:
-            na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
-        if (fw or ft) and values.any_short[kd]:
-            ta, tb, tc = _transfer(values, kd, *state)
-            if values.all_short[kd]:
-                na, nb, nc = ta, tb, tc
-            else:
-                short = values.short[kd]
-                na, nb, nc = (np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc)))
-        j = i + 1
-        sa = na + (chain.k_t[j] - om2 * chain.mass[j])
-        sb = nb
-        sc = nc + (chain.k_r[j] - om2 * chain.inertia[j])
-    side.s[0, -1], side.s[1, -1], side.s[2, -1] = sa, sb, sc
-    return side
+        length = chain.members.length[idx][:, None]
+        da, db, dc = sa + a, sb + b, sc + c
+        det = da * dc - db * db
+        det = np.where(det == 0.0, _TINY, det)
+        side.neg[idx] = np.where(det < 0.0, 1, np.where(da < 0.0, 2, 0))
+        # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
+        # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
+        inv_l, inv_l2 = 1.0 / length, 1.0 / length**2
+        summands = np.abs(sa) + np.abs(a) + (np.abs(sc) + np.abs(c)) * inv_l2
+        summands = summands + 2.0 * (np.abs(sb) + np.abs(b)) * inv_l
+        coupling = np.abs(pww) + (np.abs(pwt) + np.abs(ptw)) * inv_l + np.abs(ptt) * inv_l2
+        coupling = coupling * coupling
+        coupling = coupling / (np.abs(a) + 2.0 * np.abs(b) * inv_l + np.abs(c) * inv_l2)
+        pivot = np.abs(da) + 2.0 * np.abs(db) * inv_l + np.abs(dc) * inv_l2
+        side.bad[idx] = np.maximum(summands, coupling) * pivot / (np.abs(det) * inv_l2)
 
 
 def _transfer(
@@ -425,9 +523,10 @@ def twisted(chain: Chain, omega: np.ndarray, values: _Values | None = None) -> T
     gamma = left.s + right.s - np.stack([nt, np.zeros_like(nt), nr])
     n_nodes = len(chain.x)
     gamma_neg = np.zeros((n_nodes, len(omega)), dtype=np.int64)
-    for k in range(n_nodes):
-        fw, ft = bool(chain.free[k, 0]), bool(chain.free[k, 1])
-        gamma_neg[k] = _pivot_count(fw, ft, gamma[0, k], gamma[1, k], gamma[2, k])
+    for fw, ft in ((True, True), (True, False), (False, True)):
+        at = np.flatnonzero((chain.free[:, 0] == fw) & (chain.free[:, 1] == ft))
+        if len(at):
+            gamma_neg[at] = _pivot_count(fw, ft, gamma[0, at], gamma[1, at], gamma[2, at])
     # the worst pivot on the path of twist k: left pivots < k, right pivots > k
     worst_left = np.maximum.accumulate(left.bad, axis=0)
     worst_right = np.maximum.accumulate(right.bad[::-1], axis=0)[::-1]

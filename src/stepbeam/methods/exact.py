@@ -23,6 +23,7 @@ up to three step changes in cross-section, Int. J. Mech. Sci. 44 (2002) 2541-255
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -30,14 +31,24 @@ import numpy as np
 from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ._common import check_choice, check_count, rigid_modes, soft_restraints
+from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
 from ._exact_member import NU_SERIES, NU_TRANSFER
 from ._exact_roots import Roots, find_roots
 from ._exact_shape import ExactModeShape, mass_gram
 from ._exact_shoot import null_vectors, reference_length, short_mask
 from ._exact_sweep import Chain, build_chain
 
-__all__ = ["solve"]
+__all__ = ["MAX_SECONDS", "estimate_bytes", "estimate_seconds", "solve"]
+
+#: the largest run accepted, in seconds of the measured cost model of `estimate_seconds`
+MAX_SECONDS = 60.0
+#: cost model [s], measured (bench/bench_exact.py, Table 4): a part quadratic in the
+#: number of modes (the root bookkeeping) and the count sweeps, modes x members
+_SECONDS_PER_MODE2 = 7e-7
+_SECONDS_PER_MODE_MEMBER = 3e-5
+#: magnitudes (log10 of SI values) that every intermediate quantity of the method must
+#: stay within: the lengths' 4th powers, E I / l^3, omega^2 and their products
+_LOG_RANGE = 150.0
 
 #: roots closer than this (relative) share their shapes' computation and are made
 #: mass-orthogonal to each other
@@ -92,6 +103,18 @@ def solve(
     if not isinstance(beam, Beam):
         raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
 
+    _check_scales(beam, n_modes)
+    members = len(beam.split_at_attachments().segments)
+    seconds = estimate_seconds(n_modes, members)
+    if seconds > MAX_SECONDS:
+        raise BeamError(
+            f"n_modes = {n_modes} with {members} members would take the exact method about "
+            f"{seconds:.3g} s (more than its cap of {MAX_SECONDS:g} s); ask for fewer modes"
+        )
+    require_memory(
+        estimate_bytes(n_modes, members),
+        f"the exact method with n_modes = {n_modes} and {members} members",
+    )
     stiff, soft = soft_restraints(beam, normalization)
     chain = build_chain(stiff)
     rigid_shapes: list[ModeShape] = list(rigid_modes(beam, normalization))
@@ -109,7 +132,12 @@ def solve(
     shapes: list[ModeShape] = (rigid_shapes + soft)[:n_modes]
     evaluations = 0
     if n_modes > n_low:
-        roots = find_roots(chain, n_low, n_low + 1, n_modes, tolerance)
+        try:
+            roots = find_roots(chain, n_low, n_low + 1, n_modes, tolerance)
+        except (OverflowError, ZeroDivisionError, FloatingPointError) as exc:
+            raise SolverError(f"exact: non-finite intermediate value ({exc})") from exc
+        if not np.all(np.isfinite(roots.omega)):
+            raise SolverError("exact: the root search gave a non-finite frequency")
         evaluations = roots.evaluations
         shapes += _shapes(chain, roots, n_low, normalization)
         warnings += _warnings(chain, roots, n_low, tolerance)
@@ -135,6 +163,67 @@ def solve(
         shapes=tuple(shapes),
         info=info,
     )
+
+
+def estimate_seconds(n_modes: int, members: int) -> float:
+    """Estimated run time [s] of `solve` for ``n_modes`` modes of a chain of ``members``.
+
+    Measured on the development machine (bench/bench_exact.py, Table 4); used to refuse
+    requests above `MAX_SECONDS` before any work is done.
+    """
+    return _SECONDS_PER_MODE2 * n_modes**2 + _SECONDS_PER_MODE_MEMBER * n_modes * members
+
+
+def estimate_bytes(n_modes: int, members: int) -> float:
+    """Estimated peak memory [bytes] of `solve`: the count sweeps' (node, trial) arrays,
+    the banded shooting system and the shapes' coefficients (4 per member and mode)."""
+    nodes = members + 1
+    sweep_arrays = 24 * max(_sweep_chunk(), nodes) * 8
+    banded = 3 * 16 * 4 * members * 8
+    shapes = 32 * members * n_modes + 16 * nodes * n_modes
+    return float(sweep_arrays + banded + shapes)
+
+
+def _sweep_chunk() -> int:
+    from ._exact_sweep import _CHUNK
+
+    return _CHUNK
+
+
+def _check_scales(beam: Beam, n_modes: int) -> None:
+    """Refuse magnitudes whose powers the method forms would overflow or underflow."""
+    worst: tuple[float, str] | None = None
+    length = beam.length
+    for seg in beam.segments:
+        ei, mu, ell = seg.bending_stiffness, seg.mass_per_length, seg.length
+        values = {
+            f"segment length = {ell:g} m": ell,
+            f"beam length = {length:g} m": length,
+            f"E I = {ei:g} N m^2": ei,
+            f"rho A = {mu:g} kg/m": mu,
+        }
+        for what, v in values.items():
+            if not (math.isfinite(v) and v > 0.0):
+                raise BeamError(f"exact: {what} is not a positive finite number")
+        logs = {
+            f"segment length = {ell:g} m (its 4th power)": 4.0 * math.log10(ell),
+            f"beam length = {length:g} m (its cube)": 3.0 * math.log10(length),
+            f"E I / l^3 = {ei:g} / {ell:g}^3": math.log10(ei) - 3.0 * math.log10(ell),
+            f"rho A l = {mu:g} * {ell:g}": math.log10(mu) + math.log10(ell),
+            # omega^2 of mode n_modes ~ (n pi)^4 E I / (rho A L^4)
+            f"omega^2 ~ E I / (rho A L^4) = {ei:g} / ({mu:g} * {length:g}^4)": math.log10(ei)
+            - math.log10(mu)
+            - 4.0 * math.log10(length)
+            + 4.0 * math.log10(math.pi * (n_modes + 2)),
+        }
+        for what, v in logs.items():
+            if abs(v) > _LOG_RANGE and (worst is None or abs(v) > worst[0]):
+                worst = (abs(v), what)
+    if worst is not None:
+        raise BeamError(
+            f"exact: {worst[1]} is outside the range the method computes in "
+            f"(10^-{_LOG_RANGE:g} .. 10^{_LOG_RANGE:g} in SI units); rescale the model"
+        )
 
 
 def _groups(roots: Roots) -> list[list[int]]:
