@@ -22,6 +22,11 @@ against 1 + cos(lambda) cosh(lambda) = 0 (lambda_1 = 1.8751040687119611664...):
 - "method": ``modal_analysis(..., "exact")``, refined on the multiple-shooting
   determinant.
 
+Table 4: time of 3 modes of a cantilever of N segments of alternating diameters (20 / 25
+mm, steel, L = 1 m) for N = 10^3, 10^4, 10^5, and the growth exponent of the time in N
+(least squares on log t = p log N + c): the count sweep and the determinant are O(N) per
+trial frequency, so p is about 1. ``--scaling`` prints this table alone.
+
 Table 3: relative error of the closed-form (cosh-scaled) member coefficients k1..k6 and of
 their power series in nu^4 against mpmath (50 digits), which sets NU_SERIES.
 """
@@ -156,13 +161,51 @@ def series_table() -> list[str]:
     return lines
 
 
+def alternating(n: int) -> Beam:
+    """A 1 m steel cantilever of n segments, diameters 20 and 25 mm in turn."""
+    return Beam([Segment(1.0 / n, Circle(0.02 if i % 2 == 0 else 0.025), STEEL)
+                 for i in range(n)])
+
+
+def scaling_table(repeat: int) -> list[str]:
+    lines = [
+        "",
+        "Table 4: 3 modes of a cantilever of N alternating segments (median wall-clock)",
+        f"{'N':>7} {'runs':>5} {'time [s]':>9} {'counts':>7} {'dets':>5} {'f1 [Hz]':>12}",
+    ]
+    sizes, medians = [], []
+    for n in (1_000, 10_000, 100_000):
+        beam = alternating(n)
+        runs = repeat if n < 100_000 else 1
+        times = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            result = modal_analysis(beam, "exact", 3)
+            times.append(time.perf_counter() - start)
+        t = float(np.median(times))
+        sizes.append(n)
+        medians.append(t)
+        lines.append(
+            f"{n:>7} {runs:>5} {t:>9.3f} {result.info.iterations:>7} "
+            f"{result.info.details['determinant_evaluations']:>5} {result.frequency[0]:>12.8f}"
+        )
+    slope = np.polyfit(np.log(sizes), np.log(medians), 1)[0]
+    lines.append(f"growth exponent p (t ~ N^p): {slope:.2f}")
+    return lines
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, no 1000 modes")
     parser.add_argument("--repeat", type=int, default=None, help="runs per timing (median)")
+    parser.add_argument("--scaling", action="store_true", help="Table 4 only")
     args = parser.parse_args()
     repeat = args.repeat or (3 if args.quick else 7)
-    lines = timing_table(repeat, args.quick) + short_members_table() + series_table()
+    if args.scaling:
+        print("\n".join(scaling_table(repeat)))
+        return
+    lines = (timing_table(repeat, args.quick) + short_members_table() + series_table()
+             + scaling_table(repeat))
     print("\n".join(lines))
 
 

@@ -42,8 +42,9 @@ __all__ = ["MAX_SECONDS", "estimate_bytes", "estimate_seconds", "solve"]
 
 #: the largest run accepted, in seconds of the measured cost model of `estimate_seconds`
 MAX_SECONDS = 60.0
-#: cost model [s], measured (bench/bench_exact.py, Table 4): a part quadratic in the
-#: number of modes (the root bookkeeping) and the count sweeps, modes x members
+#: cost model [s], measured: 2000 / 10000 modes of the paper's beam in 3 / 66 s (a part
+#: quadratic in the number of modes) and 1000 modes of 100 members or 3 modes of 10^5
+#: members in 4 / 9 s (the count sweeps, modes x members)
 _SECONDS_PER_MODE2 = 7e-7
 _SECONDS_PER_MODE_MEMBER = 3e-5
 #: magnitudes (log10 of SI values) that every intermediate quantity of the method must
@@ -168,7 +169,7 @@ def solve(
 def estimate_seconds(n_modes: int, members: int) -> float:
     """Estimated run time [s] of `solve` for ``n_modes`` modes of a chain of ``members``.
 
-    Measured on the development machine (bench/bench_exact.py, Table 4); used to refuse
+    Measured on the development machine (see `MAX_SECONDS`); used to refuse
     requests above `MAX_SECONDS` before any work is done.
     """
     return _SECONDS_PER_MODE2 * n_modes**2 + _SECONDS_PER_MODE_MEMBER * n_modes * members
