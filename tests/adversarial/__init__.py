@@ -1,0 +1,1 @@
+"""The standing adversarial suite (see conftest.py)."""
