@@ -114,3 +114,120 @@ def test_missing_material(tmp_path):
 def test_no_segments():
     with pytest.raises(BeamError, match="at least one"):
         beam_from_dict({"supports": {"left": "clamped", "right": "free"}, "segments": []})
+
+
+# ---------------------------------------------------------------- every wrong type, anywhere
+def _leaves(data, path=()):
+    """Every (path, value) of a parsed beam file, tables and arrays included."""
+    yield path, data
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _leaves(value, (*path, key))
+    elif isinstance(data, list):
+        for index, value in enumerate(data):
+            yield from _leaves(value, (*path, index))
+
+
+def _replaced(data, path, value):
+    if not path:
+        return value
+    head, rest = path[0], path[1:]
+    copy = dict(data) if isinstance(data, dict) else list(data)
+    copy[head] = _replaced(data[head], rest, value)
+    return copy
+
+
+_WHERE = {"title": "title", "material": ("material", "segment 1"), "supports": "supports",
+          "segments": "segment", "masses": "mass", "springs": "spring"}
+_WRONG = [["circle"], {"a": 1}, True, "x", -1, 10**400, [], {}, __import__("datetime").date(2000, 1, 1)]
+
+
+def test_every_wrong_type_anywhere_is_a_beam_error():
+    """Each value of the documented layout replaced by each wrong type: a BeamError or a beam.
+
+    Never another exception (the defect: ``shape = ["circle"]`` gave TypeError: unhashable).
+    """
+    import tomllib
+
+    data = tomllib.loads(LAYOUT)
+    tried = refused = 0
+    for path, _ in list(_leaves(data)):
+        if not path:
+            continue
+        for wrong in _WRONG:
+            tried += 1
+            try:
+                beam_from_dict(_replaced(data, path, wrong))
+            except BeamError as err:
+                refused += 1
+                text = str(err)
+                assert "\n" not in text
+                # the message starts with where: the segment, mass, spring, support ...
+                assert text.startswith(_WHERE[path[0]]), (path, wrong, text)
+    assert tried > 200 and refused > 0.9 * tried
+
+
+@pytest.mark.parametrize("shape", ['["circle"]', "{a = 1}", "1", "true"])
+def test_section_shape_of_the_wrong_type(tmp_path, shape):
+    path = write(tmp_path, LAYOUT.replace('shape = "circle"', f"shape = {shape}", 1))
+    with pytest.raises(BeamError, match=r"segment 1: section\.shape: must be one of circle, tube"):
+        load_beam(path)
+
+
+def test_empty_support_table_is_refused(tmp_path):
+    path = write(tmp_path, LAYOUT.replace('left = "clamped"', "left = {}", 1))
+    with pytest.raises(BeamError, match="supports.left: give 'translational' and/or 'rotational'"):
+        load_beam(path)
+
+
+def test_utf8_bom_is_accepted(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + LAYOUT.encode("utf-8"))
+    assert load_beam(path) == load_beam(write(tmp_path, LAYOUT))
+
+
+@pytest.mark.parametrize("title", ["a\x1b[31mred", "tab\there", "line\nbreak", "nul\x00", "c1\x85"])
+def test_control_characters_in_titles_are_refused(tmp_path, title):
+    import json
+
+    # JSON string escapes are TOML basic-string escapes for these characters
+    text = LAYOUT.replace('title = "Three-stepped cantilever (Salinic & Nikolic 2013)"',
+                          f"title = {json.dumps(title)}")
+    with pytest.raises(BeamError, match=r"title: must not contain control characters, got U\+00"):
+        load_beam(write(tmp_path, text))
+
+
+@pytest.mark.parametrize("title", ["inf", 'say "hi" \\ back', "λ = 2.51, ω in rad/s"])
+def test_titles_round_trip(tmp_path, title):
+    import dataclasses
+
+    beam = dataclasses.replace(paper_beam(), title=title)
+    assert load_beam(write(tmp_path, beam_to_toml(beam))).title == title
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("length = 0.5", "length = 1e300"), "segment 1: length must lie in the physically "
+         "meaningful range 1e-9 .. 1e6 [m], got 1e+300"),
+        (("length = 0.5", "length = 1e-300"), "segment 1: length must lie in the physically "
+         "meaningful range 1e-9 .. 1e6 [m], got 1e-300"),
+        (("diameter = 0.03 }", "diameter = 1e200 }"), "segment 1: section: diameter must lie in "
+         "the physically meaningful range 1e-9 .. 1e6 [m], got 1e+200"),
+        (("diameter = 0.03 }", "diameter = 1e-200 }"), "segment 1: section: diameter must lie in"),
+        (("density = 7850.0 ", "density = 1e-300 "), "segment 1: density must lie in the "
+         "physically meaningful range 0.001 .. 1e6 [kg/m^3], got 1e-300"),
+        (("youngs_modulus = 2.068e11", "youngs_modulus = 1e300"), "segment 1: youngs_modulus "
+         "must lie in the physically meaningful range 1 .. 1e14 [Pa]"),
+        (("mass = 0.5", "mass = 1e40"), "mass 1: mass must lie in the physically meaningful "
+         "range 0 .. 1e30 [kg]"),
+        (("translational = inf", "translational = 1e300"), "spring 1: translational must lie in "
+         "the physically meaningful range 0 .. 1e30 [N/m] (or inf for rigid), got 1e+300"),
+    ],
+)
+def test_absurd_magnitudes_are_refused(tmp_path, edit, message):
+    old, new = edit
+    path = write(tmp_path, LAYOUT.replace(old, new, 1))
+    with pytest.raises(BeamError) as info:
+        load_beam(path)
+    assert message in str(info.value)

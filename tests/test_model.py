@@ -105,3 +105,110 @@ def test_frequency_coefficient_round_trip(beam):
     first = beam.segments[0]
     expected = (omega**2 * first.mass_per_length * beam.length**4 / first.bending_stiffness) ** 0.25
     assert beam.frequency_coefficient(omega) == pytest.approx(expected, rel=1e-14)
+
+
+# ---------------------------------------------------------------- numpy numbers, ranges, types
+def test_numpy_real_scalars_are_numbers():
+    seg = Segment(np.float32(0.5), Circle(np.int64(1) / 100), Material(np.int64(200_000_000_000),
+                                                                       np.float64(7800.0)))
+    assert type(seg.length) is float and seg.length == 0.5
+    assert seg.section.diameter == 0.01
+    assert PointMass(np.float32(0.25), np.int32(2)).mass == 2.0
+    assert Spring(np.float64(0.5), np.float64(np.inf)).translational == math.inf
+    with pytest.raises(BeamError, match=r"length must be a finite number > 0 \[m\], got -0.5$"):
+        Segment(np.float64(-0.5), Circle(0.01), STEEL)
+    with pytest.raises(BeamError, match="got True"):
+        Segment(np.bool_(True), Circle(0.01), STEEL)
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: Segment(1e300, Circle(0.01), STEEL),
+         "segment: length must lie in the physically meaningful range 1e-9 .. 1e6 [m], got 1e+300"),
+        (lambda: Segment(1e-300, Circle(0.01), STEEL), "range 1e-9 .. 1e6 [m], got 1e-300"),
+        (lambda: Circle(1e200), "section: diameter must lie in the physically meaningful range"),
+        (lambda: Circle(1e-200), "section: diameter must lie in"),
+        (lambda: Rectangle(0.01, 1e7), "section: height must lie in"),
+        (lambda: Tube(1e-3, 1e-3 - 1e-18), "section: area of the tube must lie in the physically "
+         "meaningful range 1e-20 .. 1e14 [m^2]"),
+        (lambda: GenericSection(1e-30, 1e-8), "section: area must lie in"),
+        (lambda: Material(1e300, 7800.0), "youngs_modulus must lie in the physically meaningful "
+         "range 1 .. 1e14 [Pa], got 1e+300"),
+        (lambda: Material(2e11, 1e-300), "density must lie in the physically meaningful range "
+         "0.001 .. 1e6 [kg/m^3], got 1e-300"),
+        (lambda: PointMass(0.5, 1e31), "mass: mass must lie in the physically meaningful range "
+         "0 .. 1e30 [kg], got 1e+31"),
+        (lambda: PointMass(0.5, 1.0, 1e40), "rotary_inertia must lie in"),
+        (lambda: Spring(0.5, 1e31), "translational must lie in the physically meaningful range "
+         "0 .. 1e30 [N/m] (or inf for rigid)"),
+        (lambda: Support(0.0, 1e300), "rotational must lie in"),
+        (lambda: Beam(title=5, segments=[Segment(1.0, Circle(0.01), STEEL)]),
+         "title: must be a string, got 5"),
+        (lambda: Beam([Segment(1.0, Circle(0.01), STEEL)], title="a\x1b[2Jb"),
+         r"title: must not contain control characters, got U+001B at character 2 of 'a\x1b[2Jb'"),
+        (lambda: Beam([Segment(1.0, Circle(0.01), STEEL)], masses=PointMass(0.5, 1.0)),
+         "masses: must be a sequence of PointMass (e.g. a list), got PointMass("),
+        (lambda: Beam([Segment(1.0, Circle(0.01), STEEL)], springs=3),
+         "springs: must be a sequence of Spring (e.g. a list), got 3"),
+        (lambda: Beam(Segment(1.0, Circle(0.01), STEEL)), "segments: must be a sequence"),
+    ],
+)
+def test_absurd_values_and_wrong_types_are_refused(make, message):
+    with pytest.raises(BeamError) as info:
+        make()
+    assert message in str(info.value)
+
+
+def test_extreme_but_valid_values_are_accepted():
+    # the range ends themselves, and the ratios within one beam the methods must handle
+    Beam([Segment(1e-9, Circle(1e-9), Material(1.0, 1e-3)), Segment(1e6, Circle(1e6), STEEL)])
+    Beam([Segment(1.0, Circle(0.03), STEEL), Segment(1e-6, Circle(3e-5), STEEL)])
+    assert PointMass(0.0, 1e30, 1e30).mass == 1e30
+    assert Spring(0.0, 1e-300).translational == 1e-300
+
+
+def test_derived_areas_do_not_overflow_or_cancel():
+    # A = pi/4 (D - d)(D + d): a thin wall keeps its digits (pi D t for t << D)
+    tube = Tube(1.0, 1.0 - 2e-9)
+    assert tube.area == pytest.approx(math.pi * 1.0 * 1e-9, rel=1e-6)
+    assert tube.second_moment == pytest.approx(math.pi / 8 * 1.0**3 * 1e-9, rel=1e-6)
+    assert math.isfinite(Circle(1e6).second_moment)
+
+
+class _DuckSection:
+    def __init__(self, area, second_moment=1e-8, depth=0.03):
+        self.area, self.second_moment, self.depth = area, second_moment, depth
+
+    def to_dict(self):
+        return {"area": self.area, "second_moment": self.second_moment}
+
+
+@pytest.mark.parametrize(
+    ("section", "message"),
+    [
+        (_DuckSection(float("nan")), "segment: section area must be a finite number > 0 [m^2], got nan"),
+        (_DuckSection(1e-4, -1.0), "section second_moment must be a finite number > 0 [m^4], got -1.0"),
+        (_DuckSection(1e-4, 1e-8, "deep"), "section depth must be a finite number > 0 [m], got 'deep'"),
+        (_DuckSection(1e200), "section area must lie in the physically meaningful range"),
+    ],
+)
+def test_duck_typed_sections_are_validated(section, message):
+    with pytest.raises(BeamError) as info:
+        Segment(1.0, section, STEEL)
+    assert message in str(info.value)
+
+
+def test_positions_within_the_node_tolerance_snap_to_the_ends():
+    beam = Beam([Segment(1.0, Circle(0.01), STEEL), Segment(1.0, Circle(0.008), STEEL)],
+                masses=[PointMass(2.0 + 1e-13, 1.0)], springs=[Spring(-1e-13, 5.0)])
+    assert beam.masses[0].position == 2.0 and beam.springs[0].position == 0.0
+    mirrored = beam.reversed()
+    assert mirrored.masses[0].position == 0.0 and mirrored.springs[0].position == 2.0
+    assert mirrored.reversed() == beam
+    # lengths whose sum rounds differently backwards (0.1 + 0.2 + 0.3 != 0.3 + 0.2 + 0.1)
+    odd = Beam([Segment(x, Circle(0.01), STEEL) for x in (0.1, 0.2, 0.3)],
+               masses=[PointMass(0.0, 1.0)])
+    assert odd.reversed().masses[0].position == odd.reversed().length
+    with pytest.raises(BeamError, match="mass 1: position must lie on the beam"):
+        Beam([Segment(1.0, Circle(0.01), STEEL)], masses=[PointMass(1.0 + 1e-9, 1.0)])

@@ -77,7 +77,7 @@ def _table(value: Any, where: str) -> Mapping[str, Any]:
 def _check_keys(
     table: Mapping[str, Any], where: str, allowed: set[str], required: tuple[str, ...]
 ) -> None:
-    unknown = sorted(set(table) - allowed)
+    unknown = sorted(set(table) - allowed, key=repr)
     if unknown:
         raise BeamError(
             f"{where}: unknown key {unknown[0]!r} (known keys: {', '.join(sorted(allowed))})"
@@ -90,7 +90,7 @@ def _check_keys(
 def _section(value: Any, where: str) -> Section:
     table = dict(_table(value, where))
     shape = table.pop("shape", "generic")
-    if shape not in _SHAPES:
+    if not isinstance(shape, str) or shape not in _SHAPES:
         raise BeamError(f"{where}.shape: must be one of {', '.join(_SHAPES)}, got {shape!r}")
     cls, keys = _SHAPES[shape]
     _check_keys(table, where, set(keys) | {"shape"}, keys)
@@ -109,6 +109,11 @@ def _support(value: Any, where: str) -> Support:
             raise BeamError(f"{where}: must be {_SUPPORT_HELP}, got {value!r}") from None
     if isinstance(value, Mapping):
         _check_keys(value, where, {"translational", "rotational"}, ())
+        if not value:
+            raise BeamError(
+                f"{where}: give 'translational' and/or 'rotational' stiffness "
+                f"(or a name: {_SUPPORT_HELP}), got an empty table"
+            )
         try:
             return Support(value.get("translational", 0.0), value.get("rotational", 0.0))
         except BeamError as err:
@@ -212,7 +217,7 @@ def load_beam(path: str | Path) -> Beam:
     except OSError as err:
         raise BeamError(f"{path}: cannot read beam file ({err.strerror or err})") from None
     try:
-        data = tomllib.loads(text.decode("utf-8"))
+        data = tomllib.loads(text.decode("utf-8-sig"))  # a leading BOM is not TOML's
     except UnicodeDecodeError:
         raise BeamError(f"{path}: not a TOML beam file (not UTF-8 text)") from None
     except tomllib.TOMLDecodeError as err:
@@ -277,11 +282,14 @@ def beam_to_dict(beam: Beam) -> dict[str, Any]:
     return out
 
 
+def _toml_string(text: str) -> str:
+    """A TOML basic string (titles have no control characters: see `Beam`)."""
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
 def _toml_value(value: Any) -> str:
     if isinstance(value, str):
-        return (
-            "inf" if value == "inf" else '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-        )
+        return "inf" if value == "inf" else _toml_string(value)
     if isinstance(value, Mapping):
         return "{ " + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + " }"
     if isinstance(value, float):
@@ -292,7 +300,7 @@ def _toml_value(value: Any) -> str:
 def beam_to_toml(beam: Beam) -> str:
     """The beam as a beam file that `load_beam` reads back to an equal beam."""
     data = beam_to_dict(beam)
-    lines = [f"title = {_toml_value(data['title'])}", "", "[supports]"]
+    lines = [f"title = {_toml_string(data['title'])}", "", "[supports]"]
     lines += [f"{side} = {_toml_value(data['supports'][side])}" for side in ("left", "right")]
     for key in ("segments", "masses", "springs"):
         for table in data.get(key, []):

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
 from ..errors import BeamError
-from ._checks import finite, non_negative, positive
+from ._checks import finite, in_range, non_negative, positive, shown, to_float
 from .material import Material
 from .section import Section
 from .support import CLAMPED, FREE, Support
@@ -40,6 +43,22 @@ class Segment:
             raise BeamError(f"segment: section must be a Section, got {self.section!r}")
         if not isinstance(self.material, Material):
             raise BeamError(f"segment: material must be a Material, got {self.material!r}")
+        # any Section will do, but what it derives must be a valid number in range
+        for name, unit in (("area", "m^2"), ("second_moment", "m^4"), ("depth", "m")):
+            try:
+                value: Any = getattr(self.section, name)
+            except Exception as err:  # a user's section whose property fails
+                raise BeamError(
+                    f"segment: section {name} cannot be evaluated ({type(err).__name__}: {err})"
+                ) from None
+            number = to_float(value)
+            if number is None or not math.isfinite(number) or number <= 0:
+                raise BeamError(
+                    f"segment: section {name} must be a finite number > 0 [{unit}], "
+                    f"got {shown(value)}"
+                )
+            if name != "depth":  # the depth only draws the beam
+                in_range("segment", f"section {name}", number, unit)
 
     @property
     def bending_stiffness(self) -> float:
@@ -110,6 +129,36 @@ class Spring:
             object.__setattr__(self, name, value)
 
 
+#: Relative distance [-] within which two points of a beam are the same node.
+NODE_TOLERANCE = 1e-12
+
+
+def _sequence(name: str, value: Any, item: type) -> tuple[Any, ...]:
+    """``value`` as a tuple, refusing a single item or a non-sequence with a BeamError."""
+    if isinstance(value, item) or isinstance(value, str | bytes) or not isinstance(value, Iterable):
+        raise BeamError(
+            f"{name}: must be a sequence of {item.__name__} (e.g. a list), got {value!r}"
+        )
+    return tuple(value)
+
+
+#: Control characters (C0, DEL, C1) and lone surrogates: not printable, not writable as UTF-8.
+_CONTROL = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+
+
+def _check_title(title: Any) -> None:
+    """A title is a string without control characters (it is printed and written to files)."""
+    if not isinstance(title, str):
+        raise BeamError(f"title: must be a string, got {title!r}")
+    bad = _CONTROL.search(title)
+    if bad is not None:
+        quoted = repr(title if len(title) <= 60 else title[:60] + "...")
+        raise BeamError(
+            f"title: must not contain control characters, got U+{ord(bad.group()):04X} at "
+            f"character {bad.start() + 1} of {quoted}"
+        )
+
+
 @dataclass(frozen=True)
 class Beam:
     """A stepped Euler-Bernoulli beam: uniform segments from x = 0 (left) to x = L.
@@ -151,7 +200,7 @@ class Beam:
     _boundaries: np.ndarray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        segments = tuple(self.segments)
+        segments = _sequence("segments", self.segments, Segment)
         if not segments:
             raise BeamError("segments: a beam needs at least one segment, got none")
         for number, segment in enumerate(segments, start=1):
@@ -160,25 +209,28 @@ class Beam:
         for side in ("left", "right"):
             if not isinstance(getattr(self, side), Support):
                 raise BeamError(f"supports: {side} must be a Support, got {getattr(self, side)!r}")
+        _check_title(self.title)
         object.__setattr__(self, "segments", segments)
-        object.__setattr__(self, "masses", tuple(self.masses))
-        object.__setattr__(self, "springs", tuple(self.springs))
         bounds = np.concatenate([[0.0], np.cumsum([s.length for s in segments])])
         bounds.flags.writeable = False
         object.__setattr__(self, "_boundaries", bounds)
         length = float(bounds[-1])
-        for kind, items, cls in (
-            ("mass", self.masses, PointMass),
-            ("spring", self.springs, Spring),
-        ):
+        tol = NODE_TOLERANCE * length
+        for kind, name, cls in (("mass", "masses", PointMass), ("spring", "springs", Spring)):
+            items = list(_sequence(name, getattr(self, name), cls))
             for number, item in enumerate(items, start=1):
                 if not isinstance(item, cls):
                     raise BeamError(f"{kind} {number}: must be a {cls.__name__}, got {item!r}")
-                if not 0.0 <= item.position <= length * (1 + 1e-12):
+                if not -tol <= item.position <= length + tol:
                     raise BeamError(
                         f"{kind} {number}: position must lie on the beam, 0 <= x <= {length:g} m, "
                         f"got {item.position!r}"
                     )
+                # within the node tolerance of an end is at the end (also after reversed())
+                snapped = min(max(item.position, 0.0), length)
+                if snapped != item.position:
+                    items[number - 1] = replace(item, position=snapped)
+            object.__setattr__(self, name, tuple(items))
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -224,7 +276,7 @@ class Beam:
     def split_at(self, positions: Iterable[float]) -> Beam:
         """The same beam with segments split at ``positions`` [m] (a no-op where a boundary is)."""
         cuts = sorted({float(x) for x in positions})
-        tol = 1e-12 * self.length
+        tol = NODE_TOLERANCE * self.length
         new: list[Segment] = []
         for segment, start, end in zip(
             self.segments, self._boundaries[:-1], self._boundaries[1:], strict=True

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 from ..errors import BeamError
-from ._checks import positive
+from ._checks import in_range, positive, shown, to_float
 
 __all__ = ["Circle", "GenericSection", "Rectangle", "Section", "Tube"]
 
@@ -56,11 +56,13 @@ class Circle:
 
     @property
     def area(self) -> float:
-        return math.pi * self.diameter**2 / 4.0
+        d = self.diameter
+        return math.pi / 4.0 * d * d
 
     @property
     def second_moment(self) -> float:
-        return math.pi * self.diameter**4 / 64.0
+        d2 = self.diameter * self.diameter
+        return math.pi / 64.0 * d2 * d2
 
     @property
     def depth(self) -> float:
@@ -79,26 +81,28 @@ class Tube:
 
     def __post_init__(self) -> None:
         outer = positive("section", "outer_diameter", self.outer_diameter, "m")
-        inner = self.inner_diameter
-        if (
-            isinstance(inner, bool)
-            or not isinstance(inner, int | float)
-            or not (math.isfinite(inner) and 0.0 <= inner < outer)
-        ):
+        inner = to_float(self.inner_diameter)
+        if inner is None or not (math.isfinite(inner) and 0.0 <= inner < outer):
             raise BeamError(
                 f"section: inner_diameter must be a finite number >= 0 and < outer_diameter "
-                f"({outer!r}) [m], got {inner!r}"
+                f"({outer!r}) [m], got {shown(self.inner_diameter)}"
             )
         object.__setattr__(self, "outer_diameter", outer)
-        object.__setattr__(self, "inner_diameter", float(inner))
+        object.__setattr__(self, "inner_diameter", inner)
+        # a wall so thin that A or I leave their range is a typing error
+        in_range("section", "area of the tube", self.area, "m^2")
+        in_range("section", "second_moment of the tube", self.second_moment, "m^4")
 
     @property
     def area(self) -> float:
-        return math.pi * (self.outer_diameter**2 - self.inner_diameter**2) / 4.0
+        # (D - d)(D + d): no cancellation for a thin wall, no overflow
+        outer, inner = self.outer_diameter, self.inner_diameter
+        return math.pi / 4.0 * (outer - inner) * (outer + inner)
 
     @property
     def second_moment(self) -> float:
-        return math.pi * (self.outer_diameter**4 - self.inner_diameter**4) / 64.0
+        outer, inner = self.outer_diameter, self.inner_diameter
+        return math.pi / 64.0 * (outer - inner) * (outer + inner) * (outer * outer + inner * inner)
 
     @property
     def depth(self) -> float:
@@ -129,7 +133,8 @@ class Rectangle:
 
     @property
     def second_moment(self) -> float:
-        return self.width * self.height**3 / 12.0
+        h = self.height
+        return self.width * h * h * h / 12.0
 
     @property
     def depth(self) -> float:
