@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import inspect
+import numbers
 import time
 import warnings
 from dataclasses import replace
 from typing import Any
+
+import numpy as np
 
 from .errors import AccuracyWarning, BeamError
 from .methods import METHODS
@@ -90,7 +93,11 @@ def modal_analysis(
     solver = _solver(method)
     if not isinstance(beam, Beam):
         raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
-    if isinstance(n_modes, bool) or not isinstance(n_modes, int) or n_modes < 1:
+    # any integer, numpy's too (not a bool, not a float however round)
+    if isinstance(n_modes, bool | np.bool_) or not isinstance(n_modes, numbers.Integral):
+        raise BeamError(f"n_modes must be an integer >= 1, got {n_modes!r}")
+    n_modes = int(n_modes)
+    if n_modes < 1:
         raise BeamError(f"n_modes must be an integer >= 1, got {n_modes!r}")
     allowed = method_options(method)
     for name in options:

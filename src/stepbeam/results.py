@@ -11,7 +11,9 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from .errors import BeamError
 from .model import Beam
+from .model.beam import NODE_TOLERANCE
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -50,12 +52,16 @@ class ModeShape:
         True for a rigid-body (zero-frequency) mode.
     scale : float
         Factor applied to the method's raw shape.
+    span : float or None
+        Length L of the beam [m]: the shape is evaluated on 0 <= x <= L only
+        (`ModalResult` sets it; None leaves x unchecked).
     """
 
     number: int
     omega: float
     rigid: bool = False
     scale: float = 1.0
+    span: float | None = None
 
     # -- to be provided by each method: the raw (unscaled) shape ------------------
     def _deflection(self, x: np.ndarray) -> np.ndarray:
@@ -83,21 +89,47 @@ class ModeShape:
         return self._deflection(self._sample_points())
 
     # -- public API ----------------------------------------------------------------
+    def _at(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
+        """``x`` [m] as floats on the beam; within the node tolerance of an end, at it.
+
+        Raises
+        ------
+        BeamError
+            If ``x`` is not numbers, or lies off the beam (x < 0 or x > L).
+        """
+        try:
+            at = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            shown = repr(x) if len(repr(x)) <= 80 else repr(x)[:77] + "..."
+            raise BeamError(f"x must be a number or an array of numbers [m], got {shown}") from None
+        span = self.span
+        if span is None:
+            return at
+        tol = NODE_TOLERANCE * span
+        outside = ~((at >= -tol) & (at <= span + tol))  # NaN is outside too
+        if np.any(outside):
+            bad = float(at[outside].flat[0]) if at.ndim else float(at)
+            raise BeamError(
+                f"x must lie on the beam, 0 <= x <= {span:g} m, got {bad!r}"
+                + (f" (and {int(outside.sum()) - 1} more)" if outside.sum() > 1 else "")
+            )
+        return np.clip(at, 0.0, span)
+
     def deflection(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
-        """Deflection w at ``x`` [m]."""
-        return self.scale * self._deflection(np.asarray(x, dtype=float))
+        """Deflection w at ``x`` [m], 0 <= x <= L."""
+        return self.scale * self._deflection(self._at(x))
 
     def slope(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
-        """Slope w' at ``x`` [m]."""
-        return self.scale * self._slope(np.asarray(x, dtype=float))
+        """Slope w' at ``x`` [m], 0 <= x <= L."""
+        return self.scale * self._slope(self._at(x))
 
     def bending_moment(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
-        """Bending moment M = E I w'' at ``x`` [m]."""
-        return self.scale * self._bending_moment(np.asarray(x, dtype=float))
+        """Bending moment M = E I w'' at ``x`` [m], 0 <= x <= L."""
+        return self.scale * self._bending_moment(self._at(x))
 
     def shear_force(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
-        """Shear force V = dM/dx at ``x`` [m]."""
-        return self.scale * self._shear_force(np.asarray(x, dtype=float))
+        """Shear force V = dM/dx at ``x`` [m], 0 <= x <= L."""
+        return self.scale * self._shear_force(self._at(x))
 
     @property
     def modal_mass(self) -> float:
@@ -253,7 +285,11 @@ class ModalResult:
     info: SolverInfo
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "shapes", tuple(self.shapes))
+        length = self.beam.length
+        shapes = tuple(
+            s if s.span is not None else replace(s, span=length) for s in self.shapes
+        )
+        object.__setattr__(self, "shapes", shapes)
 
     @cached_property
     def omega(self) -> np.ndarray:

@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 import warnings
 from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import AccuracyWarning, BeamError, SolverError
+from ._common import OutputError
 
 __all__ = ["main"]
 
@@ -45,10 +47,42 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _say(text: str) -> None:
+    """One line on standard error, if there is one to write to."""
+    if sys.stderr is None:
+        return
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def _silence_stdout() -> None:
+    """Point standard output at /dev/null, so that the flush at exit cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        if sys.stdout is not None:
+            os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
+    if sys.stdout is None:  # started with standard output closed (stepbeam ... >&-)
+        _say("stepbeam: error: standard output is closed; nothing could be printed")
+        return 2
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit:  # --help, --version or a usage error: printed, then flushed here
+        try:
+            sys.stdout.flush()
+        except OSError as err:
+            _silence_stdout()
+            _say(f"stepbeam: error: cannot write the output ({err.strerror or err})")
+            return 1
+        raise
     if getattr(args, "run", None) is None:
         parser.print_help(sys.stderr)
         return 2
@@ -57,15 +91,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             status = int(args.run(args) or 0)
         except BeamError as err:
-            print(f"stepbeam: error: {err}", file=sys.stderr)
+            _say(f"stepbeam: error: {err}")
             return 2
         except SolverError as err:
-            print(f"stepbeam: numerical failure: {err}", file=sys.stderr)
+            _say(f"stepbeam: numerical failure: {err}")
+            return 1
+        except OutputError as err:
+            _silence_stdout()
+            _say(f"stepbeam: error: {err}")
             return 1
         except KeyboardInterrupt:
-            print("stepbeam: interrupted", file=sys.stderr)
+            _say("stepbeam: interrupted")
             return 130
         except BrokenPipeError:
+            _silence_stdout()
             return 0
         finally:
             seen: set[str] = set()
@@ -73,7 +112,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 text = str(w.message)
                 if issubclass(w.category, AccuracyWarning) and text not in seen:
                     seen.add(text)
-                    print(f"stepbeam: warning: {text}", file=sys.stderr)
+                    _say(f"stepbeam: warning: {text}")
     return status
 
 

@@ -10,8 +10,11 @@ import csv
 import io
 import json
 import math
+import os
+import re
 import sys
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 from typing import Any
 
 from ..beamfile import load_beam, paper_beam
@@ -41,6 +44,31 @@ def beam_from_argument(path: str | None) -> Beam:
     return paper_beam() if path is None else load_beam(path)
 
 
+# Only ASCII digits: int() and float() also take other scripts' digits ("٣" is 3),
+# underscores ("1_000") and words ("infinity"), none of which a command line means.
+_ASCII_INT = re.compile(r"\+?[0-9]+")
+_ASCII_FLOAT = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?")
+
+#: Most values an integer list (``--divisions 1-100``) may hold.
+MAX_LIST = 1000
+
+
+def _ascii_int(text: str) -> int:
+    """``text`` as an int if it is ASCII digits (an optional +), else ValueError."""
+    text = text.strip()
+    if not _ASCII_INT.fullmatch(text):
+        raise ValueError(text)
+    return int(text)
+
+
+def ascii_float(text: str) -> float:
+    """``text`` as a float if it is an ASCII decimal number (1, 0.5, 2e-3), else ValueError."""
+    text = text.strip()
+    if not _ASCII_FLOAT.fullmatch(text):
+        raise ValueError(text)
+    return float(text)
+
+
 def int_list(text: str) -> list[int]:
     """Parse ``"1,2,3"`` (also ``"1-5"`` ranges) into a list of positive integers."""
     values: list[int] = []
@@ -48,22 +76,29 @@ def int_list(text: str) -> list[int]:
         part = part.strip()
         try:
             if "-" in part[1:]:
-                lo, hi = part.split("-", 1)
-                values.extend(range(int(lo), int(hi) + 1))
+                lo, hi = (_ascii_int(v) for v in part.split("-", 1))
+                if hi - lo + 1 > MAX_LIST - len(values):
+                    raise argparse.ArgumentTypeError(
+                        f"expected at most {MAX_LIST} values, got {text!r}"
+                    )
+                values.extend(range(lo, hi + 1))
             else:
-                values.append(int(part))
+                values.append(_ascii_int(part))
         except ValueError:
             raise argparse.ArgumentTypeError(
                 f"expected comma-separated integers like 1,2,3, got {text!r}"
             ) from None
     if not values or min(values) < 1:
         raise argparse.ArgumentTypeError(f"expected integers >= 1, got {text!r}")
+    if len(values) > MAX_LIST:
+        raise argparse.ArgumentTypeError(f"expected at most {MAX_LIST} values, got {text!r}")
     return values
 
 
 def positive_int(text: str) -> int:
+    """An integer >= 1 written in ASCII digits."""
     try:
-        value = int(text)
+        value = _ascii_int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
     if value < 1:
@@ -113,8 +148,52 @@ def fail(message: str) -> BeamError:
     return BeamError(message)
 
 
+class OutputError(Exception):
+    """Output that could not be written (a full disk, a closed pipe): exit status 1."""
+
+
 def write(text: str) -> None:
-    sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    """Print ``text`` (with a final newline) on standard output, flushed.
+
+    Raises
+    ------
+    OutputError
+        If standard output cannot be written (no space, an I/O error).
+    """
+    stream = sys.stdout
+    if stream is None:
+        raise OutputError("cannot write the output: standard output is closed")
+    try:
+        stream.write(text if text.endswith("\n") else text + "\n")
+        stream.flush()
+    except BrokenPipeError:
+        raise
+    except OSError as err:
+        raise OutputError(f"cannot write the output ({err.strerror or err})") from None
+
+
+def check_output_file(path: str | Path, what: str) -> Path:
+    """Refuse, before any work, an output file that cannot be created or overwritten.
+
+    Raises
+    ------
+    BeamError
+        If the directory does not exist or is not writable, or ``path`` is a
+        directory or a file that cannot be overwritten.
+    """
+    path = Path(path)
+    folder = path.parent
+    if path.is_dir():
+        raise BeamError(f"{path}: cannot write the {what}: it is a directory")
+    if not folder.is_dir():
+        raise BeamError(f"{path}: cannot write the {what}: no directory {str(folder)!r}")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise BeamError(
+            f"{path}: cannot write the {what}: directory {str(folder)!r} is not writable"
+        )
+    if path.exists() and not os.access(path, os.W_OK):
+        raise BeamError(f"{path}: cannot write the {what}: the file is not writable")
+    return path
 
 
 # Method options on the command line: flag name -> (option name, methods it applies to).
@@ -167,15 +246,16 @@ def add_method_arguments(parser: argparse.ArgumentParser, *, divisions: bool = T
     )
     group.add_argument(
         "--tolerance",
-        type=_positive_float,
+        type=positive_float,
         default=None,
         help="exact: relative tolerance of each frequency (default 1e-12)",
     )
 
 
-def _positive_float(text: str) -> float:
+def positive_float(text: str) -> float:
+    """A finite number > 0 written in ASCII (1, 0.5, 1e-6)."""
     try:
-        value = float(text)
+        value = ascii_float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}") from None
     if not math.isfinite(value) or value <= 0:

@@ -10,7 +10,18 @@ from typing import Any
 from ..analysis import METHODS, modal_analysis
 from ..analysis import method_options as solver_options
 from ..model import Beam
-from ._common import add_beam_argument, beam_from_argument, fail, int_list, positive_int, write
+from ._common import (
+    OutputError,
+    add_beam_argument,
+    ascii_float,
+    beam_from_argument,
+    check_output_file,
+    fail,
+    int_list,
+    positive_float,
+    positive_int,
+    write,
+)
 
 _APPROXIMATE = tuple(m for m in METHODS if m != "exact")
 
@@ -72,7 +83,8 @@ def _common_arguments(parser: argparse.ArgumentParser) -> None:
                         help="figure file: .png, .svg or .pdf")
     parser.add_argument("--size", type=_size, default=None, metavar="WxH",
                         help="figure size in inches, e.g. 8x4.5 (default: the figure's own)")
-    parser.add_argument("--dpi", type=float, default=150.0, help="PNG resolution (default 150)")
+    parser.add_argument("--dpi", type=_dpi, default=150.0,
+                        help=f"PNG resolution, up to {MAX_DPI:g} (default 150)")
 
 
 def _other_method_arguments(group: Any) -> None:
@@ -96,7 +108,7 @@ def _method_list(text: str) -> list[str]:
 
 def _size(text: str) -> tuple[float, float]:
     try:
-        width, height = (float(v) for v in text.lower().split("x"))
+        width, height = (ascii_float(v) for v in text.lower().split("x"))
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"expected WxH in inches like 8x4.5, got {text!r}"
@@ -104,6 +116,27 @@ def _size(text: str) -> tuple[float, float]:
     if not (0 < width <= 100 and 0 < height <= 100):
         raise argparse.ArgumentTypeError(f"expected sizes in (0, 100] inches, got {text!r}")
     return width, height
+
+
+#: Highest resolution [dots per inch] and most pixels along a side of a figure.
+MAX_DPI = 1200.0
+MAX_PIXELS = 16000
+
+
+def _dpi(text: str) -> float:
+    value = positive_float(text)
+    if value > MAX_DPI:
+        raise argparse.ArgumentTypeError(f"expected a number > 0 and <= {MAX_DPI:g}, got {text!r}")
+    return value
+
+
+def _check_pixels(size: tuple[float, float], dpi: float) -> None:
+    pixels = max(size) * dpi
+    if pixels > MAX_PIXELS:
+        raise fail(
+            f"--size {size[0]:g}x{size[1]:g} at --dpi {dpi:g} is {pixels:.0f} pixels wide; "
+            f"at most {MAX_PIXELS}"
+        )
 
 
 _FLAGS = ("divisions", "elements", "disposition", "formulation", "mass")
@@ -133,6 +166,9 @@ def _prepare(args: argparse.Namespace) -> tuple[Beam, Path]:
         require_matplotlib()
     except (ValueError, ImportError) as err:
         raise fail(str(err)) from None
+    check_output_file(args.output, "figure")
+    if args.size is not None:
+        _check_pixels(args.size, args.dpi)
     return beam_from_argument(args.beam), Path(args.output)
 
 
@@ -141,10 +177,11 @@ def _finish(fig: Any, path: Path, args: argparse.Namespace) -> int:
 
     if args.size is not None:
         fig.set_size_inches(*args.size)
+    _check_pixels(tuple(fig.get_size_inches()), args.dpi)
     try:
         save_figure(fig, path, dpi=args.dpi)
-    except OSError as err:
-        raise fail(f"{path}: cannot write the figure ({err.strerror or err})") from None
+    except OSError as err:  # checked before, so a failure while writing (a full disk)
+        raise OutputError(f"{path}: cannot write the figure ({err.strerror or err})") from None
     write(f"wrote {path}")
     return 0
 

@@ -6,7 +6,16 @@ import argparse
 import sys
 from typing import Any
 
-from ._common import add_beam_argument, beam_from_argument, fail, int_list, positive_int, write
+from ._common import (
+    OutputError,
+    add_beam_argument,
+    beam_from_argument,
+    check_output_file,
+    fail,
+    int_list,
+    positive_int,
+    write,
+)
 
 
 def register(sub: Any) -> None:
@@ -39,9 +48,18 @@ def run(args: argparse.Namespace) -> int:
     from ..post.report import report_format, write_report
 
     try:
-        report_format(args.output)
+        form = report_format(args.output)
     except ValueError as err:
         raise fail(str(err)) from None
+    # before the work (a report takes a while): the file, and the figures a Markdown report
+    # writes beside it, can be written
+    check_output_file(args.output, "report")
+    if form == "markdown" and not args.no_figures:
+        from pathlib import Path
+
+        path = Path(args.output)
+        for name in ("beam", "modes", "convergence"):
+            check_output_file(path.with_name(f"{path.stem}-{name}.svg"), "figure")
     figures = not args.no_figures
     if figures:
         try:
@@ -55,9 +73,9 @@ def run(args: argparse.Namespace) -> int:
             elements=args.elements, study_divisions=args.study_divisions,
             study_elements=args.study_elements, figures=figures,
         )
-    except OSError as err:
-        raise fail(f"{err.filename or args.output}: cannot write the report "
-                   f"({err.strerror or err})") from None
+    except OSError as err:  # checked before, so a failure while writing (a full disk)
+        raise OutputError(f"{err.filename or args.output}: cannot write the report "
+                          f"({err.strerror or err})") from None
     extra = f" and {len(written) - 1} figure file(s)" if len(written) > 1 else ""
     write(f"wrote {written[0]}{extra}")
     return 0
