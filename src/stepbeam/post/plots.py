@@ -46,6 +46,30 @@ def _color(k: int) -> str:
     return _COLORS[k % len(_COLORS)]
 
 
+#: A beam's title in a figure: at most this many lines of this many characters.
+TITLE_LINES, TITLE_WIDTH = 2, 90
+
+
+def figure_title(title: str, default: str = "Beam") -> str:
+    """``title`` wrapped to `TITLE_LINES` lines of `TITLE_WIDTH` characters, cut with "…".
+
+    Only the first few hundred characters are looked at, so any title takes the
+    same time (matplotlib lays text out in time growing with its length). A
+    ``$`` is drawn as itself, not as the start of matplotlib's mathtext.
+
+    >>> figure_title("x" * 1000).count("\n"), len(figure_title("x" * 1000))
+    (1, 181)
+    """
+    import textwrap
+
+    text = " ".join((title or default)[: TITLE_LINES * TITLE_WIDTH + 1].split())
+    lines = textwrap.wrap(text, TITLE_WIDTH, break_long_words=True) or [default]
+    shown = lines[:TITLE_LINES]
+    if len(lines) > TITLE_LINES or len(title) > TITLE_LINES * TITLE_WIDTH:
+        shown[-1] = shown[-1][: TITLE_WIDTH - 1].rstrip() + "…"
+    return "\n".join(shown).replace("$", r"\$")  # a title's "$" is not mathtext
+
+
 # ---------------------------------------------------------------------------- beam
 def beam_plot(beam: Beam, ax: Axes | None = None, *, depth_scale: float | None = None) -> Figure:
     """Draw the beam to scale: segments, supports, springs, masses and dimensions.
@@ -121,7 +145,7 @@ def beam_plot(beam: Beam, ax: Axes | None = None, *, depth_scale: float | None =
     if created:  # a figure as tall as the drawing, plus room for the title
         width = fig.get_figwidth()
         fig.set_figheight(width * (ymax - ymin) / (length + 2 * pad) + 0.3)
-    ax.set_title(beam.title or "Beam", fontsize=10, loc="left")
+    ax.set_title(figure_title(beam.title), fontsize=10, loc="left")
     supports = (f"left: {support_label(beam.left.translational, beam.left.rotational)}, "
                 f"right: {support_label(beam.right.translational, beam.right.rotational)}")
     ax.text(1.0, 1.0, f"{supports}\nsection depth drawn ×{scale:.3g}", transform=ax.transAxes,
@@ -277,7 +301,7 @@ def mode_shapes_plot(
     source = (
         "exact solution" if curves.method == "exact" else f"{_describe(curves)} shape functions"
     )
-    ax.set_title(f"{beam.title or 'Beam'}\nmode shapes; curves: {source}", fontsize=10,
+    ax.set_title(f"{figure_title(beam.title)}\nmode shapes; curves: {source}", fontsize=10,
                  loc="left")
     # Below the axes, modes in the first column and the methods' points in the second:
     # inside, it would hide the shapes.
