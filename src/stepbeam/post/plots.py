@@ -57,8 +57,8 @@ def figure_title(title: str, default: str = "Beam") -> str:
     same time (matplotlib lays text out in time growing with its length). A
     ``$`` is drawn as itself, not as the start of matplotlib's mathtext.
 
-    >>> figure_title("x" * 1000).count("\n"), len(figure_title("x" * 1000))
-    (1, 181)
+    >>> [len(line) for line in figure_title("x" * 1000).splitlines()]
+    [90, 90]
     """
     import textwrap
 
