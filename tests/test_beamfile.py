@@ -209,9 +209,11 @@ def test_titles_round_trip(tmp_path, title):
     ("edit", "message"),
     [
         (("length = 0.5", "length = 1e300"), "segment 1: length must lie in the physically "
-         "meaningful range 1e-9 .. 1e6 [m], got 1e+300"),
+         "meaningful range 1e-21 .. 1e6 [m], got 1e+300"),
         (("length = 0.5", "length = 1e-300"), "segment 1: length must lie in the physically "
-         "meaningful range 1e-9 .. 1e6 [m], got 1e-300"),
+         "meaningful range 1e-21 .. 1e6 [m], got 1e-300"),
+        (("length = 0.5", "length = 1e-15"), "segment 1: length must be at least 1e-12 of the "
+         "beam's length 1.5 m [m], got 1e-15"),
         (("diameter = 0.03 }", "diameter = 1e200 }"), "segment 1: section: diameter must lie in "
          "the physically meaningful range 1e-9 .. 1e6 [m], got 1e+200"),
         (("diameter = 0.03 }", "diameter = 1e-200 }"), "segment 1: section: diameter must lie in"),

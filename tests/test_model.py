@@ -125,8 +125,14 @@ def test_numpy_real_scalars_are_numbers():
     ("make", "message"),
     [
         (lambda: Segment(1e300, Circle(0.01), STEEL),
-         "segment: length must lie in the physically meaningful range 1e-9 .. 1e6 [m], got 1e+300"),
-        (lambda: Segment(1e-300, Circle(0.01), STEEL), "range 1e-9 .. 1e6 [m], got 1e-300"),
+         "segment: length must lie in the physically meaningful range 1e-21 .. 1e6 [m], got 1e+300"),
+        (lambda: Segment(1e-300, Circle(0.01), STEEL), "range 1e-21 .. 1e6 [m], got 1e-300"),
+        (lambda: Beam([Segment(1e-10, Circle(0.01), STEEL)]),
+         "beam: length (the sum of the segments) must lie in the physically meaningful range "
+         "1e-9 .. 1e6 [m], got 1e-10"),
+        (lambda: Beam([Segment(6e5, Circle(0.01), STEEL)] * 2), "range 1e-9 .. 1e6 [m], got 1200000.0"),
+        (lambda: Beam([Segment(1.0, Circle(0.01), STEEL), Segment(1e-13, Circle(0.01), STEEL)]),
+         "segment 2: length must be at least 1e-12 of the beam's length 1 m [m], got 1e-13"),
         (lambda: Circle(1e200), "section: diameter must lie in the physically meaningful range"),
         (lambda: Circle(1e-200), "section: diameter must lie in"),
         (lambda: Rectangle(0.01, 1e7), "section: height must lie in"),
@@ -162,8 +168,12 @@ def test_absurd_values_and_wrong_types_are_refused(make, message):
 
 def test_extreme_but_valid_values_are_accepted():
     # the range ends themselves, and the ratios within one beam the methods must handle
-    Beam([Segment(1e-9, Circle(1e-9), Material(1.0, 1e-3)), Segment(1e6, Circle(1e6), STEEL)])
+    Beam([Segment(1e-9, Circle(1e-9), Material(1.0, 1e-3))])
+    Beam([Segment(1e6 - 1.0, Circle(1e6), Material(1e14, 1e6)), Segment(1.0, Circle(1.0), STEEL)])
     Beam([Segment(1.0, Circle(0.03), STEEL), Segment(1e-6, Circle(3e-5), STEEL)])
+    # splitting at a mass 1e-10 of the length from an end makes a segment that short
+    tiny = Beam([Segment(1e-9, Circle(1e-9), STEEL)], masses=[PointMass(1e-19, 1.0)])
+    assert tiny.split_at_attachments().segments[0].length == pytest.approx(1e-19)
     assert PointMass(0.0, 1e30, 1e30).mass == 1e30
     assert Spring(0.0, 1e-300).translational == 1e-300
 

@@ -24,7 +24,10 @@ __all__ = ["LIMITS", "finite", "in_range", "non_negative", "positive", "shown", 
 
 #: Accepted range (lowest, highest) of each kind of quantity, in SI units.
 LIMITS: dict[str, tuple[float, float]] = {
-    "m": (1e-9, 1e6),  # lengths, positions and section dimensions
+    "m": (1e-9, 1e6),  # section dimensions, the length of a beam
+    # a segment: down to the node tolerance (1e-12) of the shortest beam, as splitting a
+    # beam at its attachments makes them (see Beam)
+    "m (segment)": (1e-21, 1e6),
     "m^2": (1e-20, 1e14),  # section area
     "m^4": (1e-40, 1e26),  # second moment of area
     "Pa": (1.0, 1e14),  # Young's modulus
@@ -66,8 +69,8 @@ def _range_text(unit: str) -> str:
     return f"{_g(lo)} .. {_g(hi)}"
 
 
-def positive(owner: str, field: str, value: Any, unit: str) -> float:
-    """Return ``value`` as a float if it is finite and > 0 (and in ``LIMITS[unit]``).
+def positive(owner: str, field: str, value: Any, unit: str, *, limits: str = "") -> float:
+    """Return ``value`` as a float if it is finite and > 0 (and in ``LIMITS[limits or unit]``).
 
     Raises
     ------
@@ -79,7 +82,7 @@ def positive(owner: str, field: str, value: Any, unit: str) -> float:
         raise BeamError(
             f"{owner}: {field} must be a finite number > 0 [{unit}], got {shown(value)}"
         )
-    return in_range(owner, field, number, unit)
+    return in_range(owner, field, number, unit, limits=limits)
 
 
 def non_negative(
@@ -110,16 +113,18 @@ def finite(owner: str, field: str, value: Any, unit: str) -> float:
 
 
 def in_range(
-    owner: str, field: str, value: float, unit: str, *, inf_allowed: bool = False
+    owner: str, field: str, value: float, unit: str, *, inf_allowed: bool = False,
+    limits: str = "",
 ) -> float:
-    """Return ``value`` if it is 0 (where 0 is allowed) or within ``LIMITS[unit]``."""
-    if unit not in LIMITS:
+    """Return ``value`` if it is 0 (where 0 is allowed) or within ``LIMITS[limits or unit]``."""
+    key = limits or unit
+    if key not in LIMITS:
         return value
-    lo, hi = LIMITS[unit]
+    lo, hi = LIMITS[key]
     if (lo == 0.0 and value == 0.0) or lo <= value <= hi:
         return value
     rigid = " (or inf for rigid)" if inf_allowed else ""
     raise BeamError(
         f"{owner}: {field} must lie in the physically meaningful range "
-        f"{_range_text(unit)} [{unit}]{rigid}, got {shown(value)}"
+        f"{_range_text(key)} [{unit}]{rigid}, got {shown(value)}"
     )

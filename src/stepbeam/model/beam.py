@@ -38,7 +38,9 @@ class Segment:
     material: Material
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "length", positive("segment", "length", self.length, "m"))
+        object.__setattr__(
+            self, "length", positive("segment", "length", self.length, "m", limits="m (segment)")
+        )
         if not isinstance(self.section, Section):
             raise BeamError(f"segment: section must be a Section, got {self.section!r}")
         if not isinstance(self.material, Material):
@@ -215,7 +217,14 @@ class Beam:
         bounds.flags.writeable = False
         object.__setattr__(self, "_boundaries", bounds)
         length = float(bounds[-1])
+        in_range("beam", "length (the sum of the segments)", length, "m")
         tol = NODE_TOLERANCE * length
+        for number, segment in enumerate(segments, start=1):
+            if segment.length < tol:  # shorter than a node: no digits left for it
+                raise BeamError(
+                    f"segment {number}: length must be at least {NODE_TOLERANCE:g} of the beam's "
+                    f"length {length:g} m [m], got {segment.length!r}"
+                )
         for kind, name, cls in (("mass", "masses", PointMass), ("spring", "springs", Spring)):
             items = list(_sequence(name, getattr(self, name), cls))
             for number, item in enumerate(items, start=1):
