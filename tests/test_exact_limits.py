@@ -3,6 +3,8 @@ and a count sweep whose cost grows linearly with the number of members."""
 
 from __future__ import annotations
 
+import re
+
 import time
 
 import numpy as np
@@ -39,9 +41,9 @@ def test_memory_of_a_huge_request_is_refused(monkeypatch):
 
 @pytest.mark.parametrize("length", [1e300, 1e-300, 1e150, 1e-150])
 def test_absurd_lengths_are_refused_with_the_value(length):
-    beam = Beam([Segment(length, Circle(0.02), STEEL)])
-    with pytest.raises(BeamError, match="length|omega"):
-        modal_analysis(beam, "exact", 2)
+    # the model refuses them first; the exact method's own check stays behind it
+    with pytest.raises(BeamError, match="length .*got " + re.escape(f"{length:g}")):
+        modal_analysis(Beam([Segment(length, Circle(0.02), STEEL)]), "exact", 2)
 
 
 def test_large_but_representable_lengths_still_scale_exactly():

@@ -95,7 +95,6 @@ def test_memory_estimate_matches_the_measured_peak() -> None:
     ("length", "diameter"), [(1.0, 1e-200), (1e300, 0.03), (1e-300, 0.03)]
 )
 def test_absurd_magnitudes_are_refused_with_a_message(length: float, diameter: float) -> None:
-    # was: numpy LinAlgError "SVD did not converge"
-    beam = _uniform(length, diameter, left=CLAMPED, right=FREE)
-    with pytest.raises(BeamError, match="outside the range double precision"):
-        modal_analysis(beam, "fem", 2)
+    # was: numpy LinAlgError "SVD did not converge"; the model now refuses them first
+    with pytest.raises(BeamError, match="physically meaningful range"):
+        modal_analysis(_uniform(length, diameter, left=CLAMPED, right=FREE), "fem", 2)
