@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -248,10 +248,18 @@ def _number(value: float) -> float | str:
 
 
 def beam_to_dict(beam: Beam) -> dict[str, Any]:
-    """The beam as plain data in the beam-file layout (per-segment materials)."""
+    """The beam as plain data in the beam-file layout (per-segment materials).
+
+    Infinite springs are written ``"inf"`` (JSON has no infinity); `beam_from_dict`
+    reads them back.
+    """
+    return _beam_data(beam, _number)
+
+
+def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
     out: dict[str, Any] = {"title": beam.title}
     out["supports"] = {
-        side: (lambda v: v if isinstance(v, str) else {k: _number(x) for k, x in v.items()})(
+        side: (lambda v: v if isinstance(v, str) else {k: number(x) for k, x in v.items()})(
             getattr(beam, side).to_value()
         )
         for side in ("left", "right")
@@ -274,35 +282,20 @@ def beam_to_dict(beam: Beam) -> dict[str, Any]:
         out["springs"] = [
             {
                 "position": s.position,
-                "translational": _number(s.translational),
-                "rotational": _number(s.rotational),
+                "translational": number(s.translational),
+                "rotational": number(s.rotational),
             }
             for s in beam.springs
         ]
     return out
 
 
-def _toml_string(text: str) -> str:
-    """A TOML basic string (titles have no control characters: see `Beam`)."""
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, str):
-        return "inf" if value == "inf" else _toml_string(value)
-    if isinstance(value, Mapping):
-        return "{ " + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + " }"
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
-
-
 def beam_to_toml(beam: Beam) -> str:
-    """The beam as a beam file that `load_beam` reads back to an equal beam."""
-    data = beam_to_dict(beam)
-    lines = [f"title = {_toml_string(data['title'])}", "", "[supports]"]
-    lines += [f"{side} = {_toml_value(data['supports'][side])}" for side in ("left", "right")]
-    for key in ("segments", "masses", "springs"):
-        for table in data.get(key, []):
-            lines += ["", f"[[{key}]]"] + [f"{k} = {_toml_value(v)}" for k, v in table.items()]
-    return "\n".join(lines) + "\n"
+    """The beam as a beam file that `load_beam` reads back to an equal beam.
+
+    Written by `tomli_w`, so any title (quotes, backslashes, ``"inf"``, non-ASCII) and
+    infinite springs (TOML's ``inf``) read back exactly.
+    """
+    import tomli_w
+
+    return tomli_w.dumps(_beam_data(beam, float))
