@@ -3,7 +3,7 @@
 from .beam import Beam, PointMass, Segment, Spring
 from .material import STEEL, Material
 from .section import Circle, GenericSection, Rectangle, Section, Tube
-from .support import CLAMPED, FREE, PINNED, SLIDING, Support, SupportKind
+from .support import CLAMPED, FREE, PINNED, SLIDING, Support, SupportKind, SupportName
 
 __all__ = [
     "CLAMPED",
@@ -22,5 +22,6 @@ __all__ = [
     "Spring",
     "Support",
     "SupportKind",
+    "SupportName",
     "Tube",
 ]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field, replace
-from typing import Any
+from dataclasses import dataclass, field, fields, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -14,7 +14,7 @@ from ..errors import BeamError
 from ._checks import finite, in_range, non_negative, positive, shown, to_float
 from .material import Material
 from .section import Section
-from .support import CLAMPED, FREE, Support
+from .support import CLAMPED, FREE, Support, SupportName
 
 __all__ = ["Beam", "PointMass", "Segment", "Spring"]
 
@@ -148,6 +148,29 @@ def _sequence(name: str, value: Any, item: type) -> tuple[Any, ...]:
 _CONTROL = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
 
 
+def _replaced(value: Any, changes: dict[str, Any], where: str) -> Any:
+    """``dataclasses.replace`` with a `BeamError` naming an unknown field."""
+    try:
+        return replace(value, **changes)
+    except TypeError:
+        known = ", ".join(f.name for f in fields(value) if f.init)
+        raise BeamError(
+            f"{where}: {type(value).__name__} has the fields {known}, got {', '.join(changes)}"
+        ) from None
+
+
+def _as_support(side: str, value: Any) -> Support:
+    """A `Support`, or the classical support a name stands for."""
+    if isinstance(value, Support):
+        return value
+    if isinstance(value, str):
+        try:
+            return Support.from_name(value)
+        except BeamError as err:
+            raise BeamError(f"supports: {side}: {err}") from None
+    raise BeamError(f"supports: {side} must be a Support or a support name, got {value!r}")
+
+
 def _check_title(title: Any) -> None:
     """A title is a string without control characters (it is printed and written to files)."""
     if not isinstance(title, str):
@@ -170,8 +193,10 @@ class Beam:
     segments : sequence of Segment
         From the left end to the right end; segment 1 is the reference of the
         frequency coefficient lambda.
-    left, right : Support
-        End supports (default: clamped at the left, free at the right).
+    left, right : Support or str
+        End supports: a `Support` (any springs) or the name of a classical one,
+        ``"clamped"``, ``"pinned"``, ``"free"`` or ``"sliding"`` (default: clamped at
+        the left, free at the right).
     masses : sequence of PointMass
         Concentrated masses anywhere along the beam.
     springs : sequence of Spring
@@ -201,6 +226,18 @@ class Beam:
     title: str = ""
     _boundaries: np.ndarray = field(init=False, repr=False, compare=False)
 
+    if TYPE_CHECKING:  # the generated __init__ also takes support names
+
+        def __init__(
+            self,
+            segments: Sequence[Segment],
+            left: Support | SupportName = CLAMPED,
+            right: Support | SupportName = FREE,
+            masses: Sequence[PointMass] = (),
+            springs: Sequence[Spring] = (),
+            title: str = "",
+        ) -> None: ...
+
     def __post_init__(self) -> None:
         segments = _sequence("segments", self.segments, Segment)
         if not segments:
@@ -209,8 +246,7 @@ class Beam:
             if not isinstance(segment, Segment):
                 raise BeamError(f"segment {number}: must be a Segment, got {segment!r}")
         for side in ("left", "right"):
-            if not isinstance(getattr(self, side), Support):
-                raise BeamError(f"supports: {side} must be a Support, got {getattr(self, side)!r}")
+            object.__setattr__(self, side, _as_support(side, getattr(self, side)))
         _check_title(self.title)
         object.__setattr__(self, "segments", segments)
         bounds = np.concatenate([[0.0], np.cumsum([s.length for s in segments])])
@@ -315,13 +351,63 @@ class Beam:
             springs=tuple(replace(s, position=length - s.position) for s in self.springs),
         )
 
-    def with_supports(self, left: Support | str, right: Support | str) -> Beam:
+    def with_supports(self, left: Support | SupportName, right: Support | SupportName) -> Beam:
         """A copy with other end supports (names or `Support` values)."""
+        return replace(self, left=_as_support("left", left), right=_as_support("right", right))
 
-        def as_support(s: Support | str) -> Support:
-            return s if isinstance(s, Support) else Support.from_name(s)
+    def with_segment(self, index: int, **changes: Any) -> Beam:
+        """A copy with segment ``index`` (0-based, from the left) changed.
 
-        return replace(self, left=as_support(left), right=as_support(right))
+        Parameters
+        ----------
+        index : int
+            Which segment, 0 for the leftmost (negative indices count from the right).
+        **changes
+            Fields of `Segment` to replace: ``length`` [m], ``section``, ``material``.
+
+        Examples
+        --------
+        >>> from stepbeam import paper_beam
+        >>> paper_beam().with_segment(0, length=0.4).length
+        1.9
+        """
+        segment = self.segments[self._segment_position(index)]
+        return self._with_segment_at(index, _replaced(segment, changes, f"segment {index}"))
+
+    def with_section(self, index: int, **changes: Any) -> Beam:
+        """A copy with fields of segment ``index``'s section changed (e.g. ``diameter``).
+
+        Examples
+        --------
+        >>> from stepbeam import paper_beam
+        >>> paper_beam().with_section(1, diameter=0.026).segments[1].section.diameter
+        0.026
+        """
+        segment = self.segments[self._segment_position(index)]
+        section = _replaced(segment.section, changes, f"segment {index}: section")
+        return self._with_segment_at(index, replace(segment, section=section))
+
+    def with_material(self, index: int, **changes: Any) -> Beam:
+        """A copy with fields of segment ``index``'s material changed (``youngs_modulus``
+        [Pa], ``density`` [kg/m^3])."""
+        segment = self.segments[self._segment_position(index)]
+        material = _replaced(segment.material, changes, f"segment {index}: material")
+        return self._with_segment_at(index, replace(segment, material=material))
+
+    def _segment_position(self, index: int) -> int:
+        if isinstance(index, bool) or not isinstance(index, int | np.integer):
+            raise BeamError(f"segment index must be an integer, got {index!r}")
+        if not -self.n_segments <= index < self.n_segments:
+            raise BeamError(
+                f"segment index must be in 0 .. {self.n_segments - 1} "
+                f"(the beam has {self.n_segments} segments), got {index!r}"
+            )
+        return int(index) % self.n_segments
+
+    def _with_segment_at(self, index: int, segment: Segment) -> Beam:
+        segments = list(self.segments)
+        segments[self._segment_position(index)] = segment
+        return replace(self, segments=tuple(segments))
 
     def ground_springs(self) -> list[tuple[float, float, float]]:
         """Every spring to ground as (x [m], k_t [N/m], k_r [N*m/rad]), supports included."""

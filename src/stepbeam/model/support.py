@@ -23,9 +23,12 @@ from typing import Literal, get_args
 from ..errors import BeamError
 from ._checks import non_negative
 
-__all__ = ["CLAMPED", "FREE", "PINNED", "SLIDING", "Support", "SupportKind"]
+__all__ = ["CLAMPED", "FREE", "PINNED", "SLIDING", "Support", "SupportKind", "SupportName"]
 
-SupportKind = Literal["clamped", "pinned", "free", "sliding", "elastic"]
+#: the names a support may be given by (in code and in beam files)
+SupportName = Literal["clamped", "pinned", "free", "sliding"]
+#: what `Support.kind` says of a support: its name, or "elastic" for any other springs
+SupportKind = Literal[SupportName, "elastic"]
 _NAMED: dict[str, tuple[float, float]] = {
     "clamped": (math.inf, math.inf),
     "pinned": (math.inf, 0.0),
@@ -64,7 +67,10 @@ class Support:
 
     @classmethod
     def from_name(cls, name: str) -> Support:
-        """The classical support called ``name`` (clamped, pinned, free or sliding)."""
+        """The classical support called ``name`` (clamped, pinned, free or sliding).
+
+        An elastic support has no name: give its springs, ``Support(k_t, k_r)``.
+        """
         try:
             k_t, k_r = _NAMED[name]
         except (KeyError, TypeError):
@@ -104,7 +110,7 @@ class Support:
         return f"elastic(k_t={self.translational:g} N/m, k_r={self.rotational:g} N*m/rad)"
 
 
-assert set(_NAMED) | {"elastic"} == set(get_args(SupportKind))
+assert set(_NAMED) == set(get_args(SupportName))
 
 CLAMPED = Support.from_name("clamped")
 PINNED = Support.from_name("pinned")
