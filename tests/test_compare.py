@@ -74,10 +74,11 @@ def test_to_dict_is_json(comparison):
 def test_rigid_modes_have_no_error(exact_available):
     c = compare_methods(paper_beam().with_supports("free", "free"), 3)
     assert list(c.rigid) == [True, True, False]
-    assert np.isnan(c.error_percent("fem")[:2]).all()
+    # one rule for eq. (16) everywhere: a rigid-body mode (both 0 rad/s) has error 0
+    assert (c.error_percent("fem")[:2] == 0.0).all()
     data = c.to_dict()
-    assert data["modes"][0]["fem"]["error_percent"] is None
-    assert data["modes"][2]["fem"]["error_percent"] is not None
+    assert data["modes"][0]["fem"]["error_percent"] == 0.0
+    assert data["modes"][2]["fem"]["error_percent"] != 0.0
 
 
 @pytest.mark.parametrize(

@@ -93,7 +93,9 @@ def test_theoretical_orders_hold_on_every_support_pair(left: str, right: str) ->
 def test_an_unbounded_study_is_refused_before_it_runs(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(BeamError, match="MAX_STUDY_DOFS"):
         convergence_study(paper_beam(), "rmb", range(1, 100001))
-    assert main(["convergence", "--divisions", "1-100000"]) == 2  # too many values
+    with pytest.raises(SystemExit) as stop:  # too many values: argparse refuses the list
+        main(["convergence", "--divisions", "1-100000"])
+    assert stop.value.code == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
     assert main(["convergence", "--divisions", "400000,500000,600000"]) == 2
     err = capsys.readouterr().err

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from ._plain import frozen_array, plain
 from .errors import BeamError
 from .model import Beam
 from .model.beam import NODE_TOLERANCE
@@ -21,12 +22,6 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["ModalResult", "ModeShape", "Normalization", "RigidModeShape", "SolverInfo"]
 
 Normalization = Literal["max", "mass"]
-
-
-def _frozen_array(values: Any, dtype: Any = float) -> np.ndarray:
-    array = np.array(values, dtype=dtype)
-    array.flags.writeable = False
-    return array
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -228,28 +223,13 @@ class SolverInfo:
     def to_dict(self) -> dict[str, Any]:
         return {
             "method": self.method,
-            "options": _plain(dict(self.options)),
+            "options": plain(dict(self.options)),
             "degrees_of_freedom": self.degrees_of_freedom,
             "time": self.time,
             "iterations": self.iterations,
             "warnings": list(self.warnings),
-            "details": _plain(dict(self.details)),
+            "details": plain(dict(self.details)),
         }
-
-
-def _plain(value: Any) -> Any:
-    """JSON-ready copy: numpy scalars and arrays to Python, inf/nan to strings."""
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return [_plain(v) for v in value.tolist()]
-    if isinstance(value, np.generic):
-        return _plain(value.item())
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    return value
 
 
 @dataclass(frozen=True)
@@ -294,12 +274,12 @@ class ModalResult:
     @cached_property
     def omega(self) -> np.ndarray:
         """Angular frequencies [rad/s], shape (n_modes,), ascending; rigid-body modes first."""
-        return _frozen_array([s.omega for s in self.shapes])
+        return frozen_array([s.omega for s in self.shapes])
 
     @cached_property
     def rigid(self) -> np.ndarray:
         """True for rigid-body modes, shape (n_modes,)."""
-        return _frozen_array([s.rigid for s in self.shapes], dtype=bool)
+        return frozen_array([s.rigid for s in self.shapes], dtype=bool)
 
     @property
     def n_modes(self) -> int:
@@ -308,12 +288,12 @@ class ModalResult:
     @property
     def frequency(self) -> np.ndarray:
         """Natural frequencies f = omega / (2 pi) [Hz]."""
-        return _frozen_array(self.omega / (2.0 * math.pi))
+        return frozen_array(self.omega / (2.0 * math.pi))
 
     @property
     def lam(self) -> np.ndarray:
         """Frequency coefficients lambda_i = (omega_i^2 rho_1 A_1 L^4 / (E_1 I_1))^(1/4) [-]."""
-        return _frozen_array(self.beam.frequency_coefficient(self.omega))
+        return frozen_array(self.beam.frequency_coefficient(self.omega))
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON: method, beam title, modes and solver facts."""

@@ -17,6 +17,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from .._plain import plain
 from ..beamfile import load_beam, paper_beam
 from ..errors import BeamError
 from ..model import Beam
@@ -107,18 +108,8 @@ def positive_int(text: str) -> int:
 
 
 def to_json(data: Any) -> str:
-    """JSON with inf/nan written as strings (strict JSON has neither)."""
-
-    def clean(value: Any) -> Any:
-        if isinstance(value, dict):
-            return {k: clean(v) for k, v in value.items()}
-        if isinstance(value, list | tuple):
-            return [clean(v) for v in value]
-        if isinstance(value, float) and not math.isfinite(value):
-            return str(value)
-        return value
-
-    return json.dumps(clean(data), indent=2, allow_nan=False)
+    """Strict JSON of ``data`` (`stepbeam._plain.plain`: NaN as null, inf as "inf")."""
+    return json.dumps(plain(data), indent=2, allow_nan=False)
 
 
 def to_csv(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Literal, Protocol
 
 import numpy as np
 
+from .._plain import error_percent
 from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult, ModeShape
@@ -355,8 +356,7 @@ def _errors(study: ConvergenceLike) -> tuple[np.ndarray, str]:
         raise ValueError(
             f"{study.method} study has neither exact values nor a Richardson extrapolation"
         )
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.abs(lam / ref - 1.0) * 100.0, name
+    return np.abs(error_percent(lam, ref)), name
 
 
 def convergence_plot(

@@ -31,6 +31,7 @@ from typing import Any, Literal
 import numpy as np
 
 from .. import __version__
+from .._plain import error_percent
 from ..analysis import modal_analysis
 from ..errors import BeamError, SolverError
 from ..model import Beam
@@ -94,11 +95,8 @@ def _err(value: float) -> str:
     return f"{value:+.2g}" if abs(value) >= 1e-12 else "0"
 
 
-def _error_percent(approx: float, exact: float) -> float:
-    """The paper's eq. (16): (approximate / exact - 1) * 100 [%]; nan where undefined."""
-    if not (math.isfinite(approx) and math.isfinite(exact)) or exact == 0:
-        return math.nan
-    return (approx / exact - 1.0) * 100.0
+def _percent(approx: float, exact: float) -> float:
+    return float(error_percent(approx, exact))
 
 
 # ---------------------------------------------------------------------------- computing
@@ -280,7 +278,7 @@ def _frequency_section(runs: Sequence[_Run], n_modes: int, comparison: Compariso
             errors[r.method] = comparison.error_percent(r.method)
         else:  # the same eq. (16), where the exact values are there
             errors[r.method] = np.array([
-                _error_percent(float(v), float(exact.lam[k]) if exact is not None else math.nan)
+                _percent(float(v), float(exact.lam[k]) if exact is not None else math.nan)
                 for k, v in enumerate(r.result.lam)
             ])
     rows = []
@@ -361,7 +359,7 @@ def _study_table(item: _Study, number: int) -> list[Block]:
     for i, steps in enumerate(np.asarray(s.divisions)):
         cells = [str(int(steps))]
         for k in range(n_modes):
-            err = _error_percent(lam[i, k], exact[k]) if exact is not None else math.nan
+            err = _percent(lam[i, k], exact[k]) if exact is not None else math.nan
             cells.append(_lam(lam[i, k]) + ("" if math.isnan(err) else f" ({_err(err)})"))
         cells += [str(int(s.degrees_of_freedom[i])), f"{float(s.times[i]):.3g}"]
         rows.append(cells)

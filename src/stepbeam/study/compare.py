@@ -10,13 +10,13 @@ Salinic & Nikolic (2013) on the frequency coefficient,
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .._plain import error_percent, plain
 from ..analysis import method_options, modal_analysis
 from ..errors import BeamError
 from ..model import Beam
@@ -68,12 +68,10 @@ class Comparison:
         return self.results["exact"].rigid
 
     def error_percent(self, method: str) -> np.ndarray:
-        """(lambda / lambda_exact - 1) * 100 per mode [%]; nan for rigid-body modes."""
+        """(lambda / lambda_exact - 1) * 100 per mode [%] (eq. 16; 0 for rigid-body modes)."""
         exact = self.results["exact"].lam
         lam = self.results[method].lam
-        with np.errstate(divide="ignore", invalid="ignore"):
-            error = (lam / exact - 1.0) * 100.0
-        return np.where(self.rigid, np.nan, error)
+        return error_percent(lam, exact)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON: per method its facts, per mode every method's values."""
@@ -81,7 +79,7 @@ class Comparison:
         for name in self.methods:
             info = self.results[name].info
             methods[name] = {
-                "options": _plain(dict(info.options)),
+                "options": plain(dict(info.options)),
                 "degrees_of_freedom": int(info.degrees_of_freedom),
                 "time": float(info.time),
                 "warnings": list(info.warnings),
@@ -97,7 +95,7 @@ class Comparison:
                     "lambda": float(result.lam[k]),
                     "omega": float(result.omega[k]),
                     "frequency": float(result.frequency[k]),
-                    "error_percent": None if math.isnan(error) else error,
+                    "error_percent": error,
                 }
             modes.append(row)
         return {
@@ -114,16 +112,6 @@ class Comparison:
 
         others = [self.results[m] for m in self.methods if m != "exact"]
         return mode_shapes_plot(self.results["exact"], modes=modes, ax=ax, others=others)
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, float) and not math.isfinite(value):
-        return str(value)
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def compare_methods(

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .._plain import error_percent, frozen_array, plain, relative_error
 from ..analysis import modal_analysis
 from ..errors import BeamError
 from ..model import Beam
@@ -84,20 +85,6 @@ _DOFS_PER_DIVISION = {
 }
 
 
-def _frozen(values: Any, dtype: Any = float) -> np.ndarray:
-    array = np.array(values, dtype=dtype)
-    array.flags.writeable = False
-    return array
-
-
-def _ratio_error(values: np.ndarray, exact: np.ndarray) -> np.ndarray:
-    """values / exact - 1; 0 for rigid-body modes (both zero), NaN where only exact is 0."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out = values / exact - 1.0
-    rigid = exact == 0
-    return np.where(rigid, np.where(values == 0, 0.0, np.nan), out)
-
-
 @dataclass(frozen=True)
 class ConvergenceStudy:
     """Frequency coefficients of one method for a sequence of refinements.
@@ -136,12 +123,12 @@ class ConvergenceStudy:
     row_options: tuple[Mapping[str, Any], ...] = ()
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "divisions", _frozen(self.divisions, int))
-        object.__setattr__(self, "lam", _frozen(self.lam))
-        object.__setattr__(self, "degrees_of_freedom", _frozen(self.degrees_of_freedom, int))
-        object.__setattr__(self, "times", _frozen(self.times))
+        object.__setattr__(self, "divisions", frozen_array(self.divisions, int))
+        object.__setattr__(self, "lam", frozen_array(self.lam))
+        object.__setattr__(self, "degrees_of_freedom", frozen_array(self.degrees_of_freedom, int))
+        object.__setattr__(self, "times", frozen_array(self.times))
         if self.exact is not None:
-            object.__setattr__(self, "exact", _frozen(self.exact))
+            object.__setattr__(self, "exact", frozen_array(self.exact))
         object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
         object.__setattr__(
             self, "row_options", tuple(MappingProxyType(dict(o)) for o in self.row_options)
@@ -156,14 +143,14 @@ class ConvergenceStudy:
         """(lambda / exact - 1) * 100 [%] (eq. 16), shape (n_rows, n_modes); None without exact."""
         if self.exact is None:
             return None
-        return _frozen(_ratio_error(self.lam, self.exact) * 100.0)
+        return frozen_array(error_percent(self.lam, self.exact))
 
     @property
     def relative_error(self) -> np.ndarray | None:
         """|lambda / exact - 1|, shape (n_rows, n_modes); None without exact."""
         if self.exact is None:
             return None
-        return _frozen(np.abs(_ratio_error(self.lam, self.exact)))
+        return frozen_array(np.abs(relative_error(self.lam, self.exact)))
 
     @property
     def local_order(self) -> np.ndarray:
@@ -181,7 +168,7 @@ class ConvergenceStudy:
                 with np.errstate(divide="ignore", invalid="ignore"):
                     order = np.log(err[i - 1] / err[i]) / np.log(p[i] / p[i - 1])
                 out[i] = np.where(ok, order, np.nan)
-            return _frozen(out)
+            return frozen_array(out)
         for i in range(2, len(p)):
             d1 = np.abs(self.lam[i - 1] - self.lam[i - 2])
             d2 = np.abs(self.lam[i] - self.lam[i - 1])
@@ -190,7 +177,7 @@ class ConvergenceStudy:
             with np.errstate(divide="ignore", invalid="ignore"):
                 order = np.log(d1 / d2) / np.log(r2)
             out[i] = np.where(ok, order, np.nan)
-        return _frozen(out)
+        return frozen_array(out)
 
     @property
     def observed_order(self) -> np.ndarray:
@@ -201,7 +188,7 @@ class ConvergenceStudy:
             valid = np.flatnonzero(np.isfinite(local[:, k]))
             if len(valid):
                 out[k] = local[valid[-1], k]
-        return _frozen(out)
+        return frozen_array(out)
 
     @property
     def theoretical_order(self) -> int | None:
@@ -239,7 +226,7 @@ class ConvergenceStudy:
             return None
         p_c, p_f = float(self.divisions[-2]), float(self.divisions[-1])
         coarse, fine = self.lam[-2], self.lam[-1]
-        return _frozen(fine + (fine - coarse) / ((p_f / p_c) ** order - 1.0))
+        return frozen_array(fine + (fine - coarse) / ((p_f / p_c) ** order - 1.0))
 
     @property
     def richardson_flags(self) -> tuple[str | None, ...] | None:
@@ -289,24 +276,19 @@ class ConvergenceStudy:
     def observed_order_finest(self) -> np.ndarray:
         """Order between the two finest rows, per mode (NaN where not measurable)."""
         if len(self.divisions) < 2:
-            return _frozen(np.full(self.n_modes, np.nan))
-        return _frozen(self.local_order[-1])
+            return frozen_array(np.full(self.n_modes, np.nan))
+        return frozen_array(self.local_order[-1])
 
     @property
     def richardson_error_percent(self) -> np.ndarray | None:
         rich = self.richardson
         if rich is None or self.exact is None:
             return None
-        return _frozen(_ratio_error(rich, self.exact) * 100.0)
+        return frozen_array(error_percent(rich, self.exact))
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain data for JSON (NaN orders become None)."""
-
-        def clean(values: np.ndarray | None) -> list[float | None] | None:
-            if values is None:
-                return None
-            return [float(v) if math.isfinite(v) else None for v in values]
-
+        """Plain data for JSON (undefined values, such as NaN orders, become None)."""
+        clean = plain
         errors = self.error_percent
         local = self.local_order
         flags = self.richardson_flags
@@ -324,7 +306,7 @@ class ConvergenceStudy:
                 zip(self.divisions, self.degrees_of_freedom, self.times, strict=True)
             )
         ]
-        return {
+        return plain({
             "method": self.method,
             "beam": self.beam.title,
             "n_modes": self.n_modes,
@@ -340,7 +322,7 @@ class ConvergenceStudy:
                 "error_percent": clean(self.richardson_error_percent),
                 "flagged": list(flags) if flags is not None else None,
             },
-        }
+        })
 
     def plot(self, ax: Any = None) -> Figure:
         """Log-log error against degrees of freedom (needs matplotlib)."""
