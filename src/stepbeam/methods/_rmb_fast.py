@@ -29,7 +29,7 @@ from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 from ..errors import BeamError, SolverError
 from ._rmb_chain import Chain, Workspace
 
-__all__ = ["DENSE_LIMIT", "FastSolution", "solve_fast"]
+__all__ = ["DENSE_LIMIT", "FastSolution", "compliance_check", "solve_fast"]
 
 #: Largest number of mass degrees of freedom for which the operator is formed densely.
 DENSE_LIMIT = 400
@@ -79,18 +79,7 @@ class _Supported:
         for col, j in enumerate(self.loaded):
             flex[: len(real), j] = self._field_at(self.phi, col)
         comp = np.array([1.0 / a.stiffness for a in real] + [0.0] * len(rigid))
-        system = np.zeros((2 + n_att, 2 + n_att))
-        system[:2, 2:] = self.e_matrix
-        system[2:, :2] = self.e_matrix.T
-        system[2:, 2:] = -(flex + np.diag(comp))
-        self.row_scale, self.col_scale = _equilibrate(system)
-        scaled = system * self.row_scale[:, None] * self.col_scale[None, :]
-        try:
-            self.lu = scipy.linalg.lu_factor(scaled, check_finite=True)
-        except (ValueError, np.linalg.LinAlgError) as err:  # pragma: no cover
-            raise SolverError(f"rmb: the supports leave a singular system ({err})") from None
-        if np.linalg.cond(scaled) > 1e12:
-            raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
+        self.solution_map = _saddle_inverse(self.e_matrix, flex + np.diag(comp), chain.length)
 
     def _field_at(self, fields: tuple[np.ndarray, ...], col: int | slice) -> np.ndarray:
         """Value of every real attachment's functional in ``fields`` = (w, theta, ...)."""
@@ -117,9 +106,7 @@ class _Supported:
         rhs[0] = force.sum(axis=0)
         rhs[1] = chain.x @ force + (0.0 if moment is None else moment.sum(axis=0))
         rhs[2 : 2 + len(self.real)] = -self._field_at((w, theta), slice(None))
-        shape = (-1,) + (1,) * (rhs.ndim - 1)
-        sol = scipy.linalg.lu_solve(self.lu, rhs * self.row_scale.reshape(shape))
-        sol *= self.col_scale.reshape(shape)
+        sol = self.solution_map @ rhs
         w0, theta0 = sol[0], sol[1]
         reactions = sol[2 + np.array(self.loaded, dtype=int)]
         if w.ndim > 1:
@@ -141,18 +128,61 @@ class _Supported:
         return w, theta, q_t, q_r, w0, theta0
 
 
-def _equilibrate(matrix: np.ndarray, sweeps: int = 8) -> tuple[np.ndarray, np.ndarray]:
-    """Row and column scalings that bring every row and column to unit max (Ruiz)."""
-    rows = np.ones(matrix.shape[0])
-    cols = np.ones(matrix.shape[1])
-    a = np.abs(matrix)
-    for _ in range(sweeps):
-        scaled = a * rows[:, None] * cols[None, :]
-        r = scaled.max(axis=1)
-        c = scaled.max(axis=0)
-        rows /= np.sqrt(np.where(r > 0, r, 1.0))
-        cols /= np.sqrt(np.where(c > 0, c, 1.0))
-    return rows, cols
+def _saddle_inverse(e_matrix: np.ndarray, flex: np.ndarray, length: float) -> np.ndarray:
+    """Inverse of the force-method system [[0, E], [E^T, -H]] by the null-space method.
+
+    The unknowns are the rigid motion z = (w0 [m], theta0 [rad]) of the first body and
+    the attachment reactions R (the balance E R = b, the compatibility E^T z - H R = -d).
+    A stiff constraint next to another (a support millimetres from a clamp) makes the
+    bordered matrix nearly singular although the model is not: its reactions are large
+    and opposite. Here R = A b + N y with E N = 0, so only N^T H N, the flexibility of
+    the statically redundant reactions, is inverted; it is singular only when the model
+    is (a mechanism, or redundant rigid constraints on the same motion). Reactions are
+    scaled to forces (moments / L) and z to lengths (theta0 L) first.
+
+    Returns
+    -------
+    ndarray, shape (2 + n, 2 + n)
+        X with [z; R] = X [b; -d].
+    """
+    n = e_matrix.shape[1]
+    s_z = np.array([1.0, 1.0 / length])
+    e_z = s_z[:, None] * e_matrix
+    norms = np.linalg.norm(e_z, axis=0)
+    if np.any(norms == 0) or not np.all(np.isfinite(flex)):
+        raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
+    s_r = 1.0 / norms
+    e_s = e_z * s_r[None, :]  # columns of unit length
+    h_s = s_r[:, None] * flex * s_r[None, :]
+    u, sing, vt = np.linalg.svd(e_s)
+    if len(sing) < 2 or sing[-1] < 1e-9 * sing[0]:
+        raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
+    particular = vt[:2].T @ (u.T / sing[:, None])  # pseudo-inverse of E, (n, 2)
+    null = vt[2:].T  # (n, n - 2), orthonormal, E N = 0
+    reduced = null.T @ h_s @ null
+    reduced = 0.5 * (reduced + reduced.T)
+    if null.shape[1]:
+        d = np.sqrt(np.abs(np.diag(reduced)))
+        if np.any(d == 0):
+            raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
+        values = np.linalg.eigvalsh(reduced / d[:, None] / d[None, :])
+        if values[0] <= 1e3 * n * np.finfo(float).eps * values[-1]:
+            raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
+        k_map = null @ scipy.linalg.solve(reduced, null.T, assume_a="pos")
+    else:
+        k_map = np.zeros((n, n))
+    # R_s = (I - K H) A b_s + K d_s, z_s = A^T (H R_s - d_s)
+    r_b = particular - k_map @ (h_s @ particular)
+    r_d = k_map
+    z_b = particular.T @ (h_s @ r_b)
+    z_d = particular.T @ (h_s @ r_d) - particular.T
+    out = np.zeros((2 + n, 2 + n))
+    # back to physical units; the right-hand side is [b; -d], so d-columns change sign
+    out[:2, :2] = s_z[:, None] * z_b * s_z[None, :]
+    out[:2, 2:] = -(s_z[:, None] * z_d * s_r[None, :])
+    out[2:, :2] = s_r[:, None] * r_b * s_z[None, :]
+    out[2:, 2:] = -(s_r[:, None] * r_d * s_r[None, :])
+    return out
 
 
 def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
@@ -236,6 +266,12 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
             out = out - psi @ (psi.T @ out)
         return out
 
+    probe = operator(np.ones(n_dof) / np.sqrt(n_dof)).copy()
+    if not np.all(np.isfinite(probe)):
+        raise SolverError(
+            "rmb: the compliance of this model overflows double precision (non-finite "
+            "values); rescale the beam's units"
+        )
     count = [0]
     if n_dof <= DENSE_LIMIT or n_elastic >= n_dof - 1:
         a = operator(np.eye(n_dof))
@@ -255,13 +291,21 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
 
         op = LinearOperator((n_dof, n_dof), matvec=matvec, matmat=matvec, dtype=float)
         ncv = min(n_dof, max(2 * n_elastic + 1, 10))  # measured: fewest products and least work
+        # a fixed start vector: identical calls give identical results
+        start = np.random.default_rng(0).standard_normal(n_dof)
+        if psi.shape[1]:
+            start -= psi @ (psi.T @ start)
         try:
-            mu, vec = eigsh(op, k=n_elastic, which="LA", ncv=ncv, tol=0.0, maxiter=20 * n_dof)
+            mu, vec = eigsh(
+                op, k=n_elastic, which="LA", ncv=ncv, tol=0.0, maxiter=20 * n_dof, v0=start
+            )
         except ArpackNoConvergence as err:  # pragma: no cover
             raise SolverError(f"rmb: Lanczos did not converge ({err})") from None
         order = np.argsort(mu)[::-1]
         mu, vec = mu[order], vec[:, order]
         solver = f"Lanczos (ARPACK eigsh, ncv={ncv}) on the compliance operator"
+    if not np.all(np.isfinite(mu)):  # pragma: no cover - the probe above catches it
+        raise SolverError("rmb: non-finite compliance eigenvalue (values out of range)")
     if np.any(mu <= 0):
         raise SolverError("rmb: non-positive compliance eigenvalue; the model is unstable")
     if psi.shape[1]:
@@ -296,3 +340,35 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
         solver=solver,
         rounding=np.asarray(rounding),
     )
+
+
+def compliance_check(
+    chain: Chain, rigid: np.ndarray, deflections: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rayleigh quotients and residuals of trial modes in the chain's flexibility form.
+
+    For a chain without rotary inertia, ``deflections`` (node deflections of k trial
+    modes, shape (n + 1, k)) are weighted u = m^(1/2) y / |m^(1/2) y| and checked against
+    A = m^(1/2) G m^(1/2), applied by the sweeps (no loss of digits with size).
+
+    Returns
+    -------
+    rho : ndarray, shape (k,)
+        u^T A u, the compliance 1/omega^2 the trial vector implies [s^2/rad^2].
+    residual : ndarray, shape (k,)
+        |A u - rho u| [s^2/rad^2]: rho is within residual^2 / gap of an eigenvalue.
+    gram : ndarray, shape (k, k)
+        u^T u (the identity for exact modes).
+    """
+    supported = _Supported(chain, rigid)
+    i_w = np.flatnonzero(chain.mass > 0)
+    s_w = np.sqrt(chain.mass[i_w])
+    u = s_w[:, None] * deflections[i_w]
+    u = u / np.linalg.norm(u, axis=0)
+    force = np.zeros((len(chain.x), u.shape[1]))
+    force[i_w] = s_w[:, None] * u
+    w = supported.solve(force, None)[0]
+    au = s_w[:, None] * w[i_w]
+    rho = np.einsum("ik,ik->k", u, au)
+    residual = np.linalg.norm(au - rho[None, :] * u, axis=0)
+    return rho, residual, u.T @ u

@@ -26,7 +26,11 @@ rotary inertia makes rank M exceed the number of particles; both break the paper
 reduction and are refused with a one-line message (use the fast formulation).
 
 Forming B~ explicitly is ill-conditioned: M11 grows ill-conditioned with the number of
-bodies, and the computed frequencies lose digits accordingly (measured in docs/rmb.md).
+bodies, joint springs of very different stiffness (a short segment) are subtracted from
+each other, and the computed frequencies lose digits accordingly (measured in
+docs/rmb.md). `solve_paper` estimates that loss before solving (`stiffness_spread` times
+cond M11 times the unit roundoff) and refuses above `TRUST_LIMIT`; `stepbeam.methods.rmb`
+checks every eigenpair afterwards in the chain's flexibility form.
 """
 
 from __future__ import annotations
@@ -40,7 +44,14 @@ import scipy.linalg
 from ..errors import BeamError, SolverError
 from ._rmb_chain import Chain
 
-__all__ = ["PaperSolution", "extended_precision_omega2", "paper_applicable", "solve_paper"]
+__all__ = [
+    "TRUST_LIMIT",
+    "PaperSolution",
+    "extended_precision_omega2",
+    "paper_applicable",
+    "solve_paper",
+    "stiffness_spread",
+]
 
 
 @dataclass(frozen=True)
@@ -52,6 +63,29 @@ class PaperSolution:
     n_particles: int
     m11_condition: float
     max_imaginary: float
+    a_priori: float  # estimated relative rounding error of omega^2, before solving
+    all_omega2: np.ndarray  # every eigenvalue of B~ (real parts, ascending)
+
+
+#: Estimated relative rounding error of omega^2 above which the paper's formulation
+#: refuses (a priori, before solving, and a posteriori, after).
+TRUST_LIMIT = 1e-2
+
+
+def stiffness_spread(chain: Chain) -> float:
+    """How many decades the springs of the chain span, as a ratio (>= 1).
+
+    The largest of max/min of the prismatic joint springs, of the revolute ones, and of
+    each elastic attachment to the weakest joint spring of its kind. The reduction of
+    eqs. (12)-(14) subtracts products of these; its rounding grows with this ratio times
+    the condition of M11 (measured, docs/rmb.md).
+    """
+    c_t, c_r = chain.c_t, chain.c_r
+    ratios = [c_t.max() / c_t.min(), c_r.max() / c_r.min()]
+    for att in chain.attachments:
+        if math.isfinite(att.stiffness):
+            ratios.append(att.stiffness / (c_t if att.kind == "w" else c_r).min())
+    return float(max(ratios))
 
 
 def paper_applicable(chain: Chain) -> str | None:
@@ -117,12 +151,21 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
     k11, k12 = stiff[np.ix_(odd, odd)], stiff[np.ix_(odd, even)]
     k21, k22 = stiff[np.ix_(even, odd)], stiff[np.ix_(even, even)]
 
+    cond = float(np.linalg.cond(m11)) if np.all(np.isfinite(m11)) else math.inf
+    spread = stiffness_spread(chain)
+    a_priori = cond * spread * np.finfo(float).eps
+    if not math.isfinite(a_priori) or a_priori > TRUST_LIMIT:
+        raise SolverError(
+            f"rmb (paper): the dense reduction would lose its digits on this model (a-priori "
+            f"rounding estimate {a_priori:.1e} relative: cond M11 = {cond:.2e}, joint "
+            f"stiffnesses spread over {spread:.2e}); use formulation='fast' (or 'auto')"
+        )
     rank = int(np.linalg.matrix_rank(np.sqrt(m)[:, None] * jw))
-    if rank != n_p:  # pragma: no cover - holds by construction
-        raise SolverError(f"rmb (paper): rank M = {rank}, expected {n_p} (number of particles)")
-    cond = float(np.linalg.cond(m11))
-    if not math.isfinite(cond) or cond * np.finfo(float).eps > 1e-2:
-        raise SolverError(f"rmb (paper): M11 is singular to working precision (cond = {cond:.3g})")
+    if rank != n_p:
+        raise SolverError(
+            f"rmb (paper): rank M = {rank} in double precision, not the {n_p} particles "
+            "(masses too far apart); use formulation='fast' (or 'auto')"
+        )
 
     lu = scipy.linalg.lu_factor(m11)
     x = scipy.linalg.lu_solve(lu, m12)  # M11^{-1} M12
@@ -157,6 +200,11 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
         basis = None
         b_tilde = scipy.linalg.lu_solve(lu, reduced)  # eq. (13)
 
+    if not np.all(np.isfinite(b_tilde)):
+        raise SolverError(
+            "rmb (paper): the dense reduction overflowed (non-finite B~); "
+            "use formulation='fast' (or 'auto')"
+        )
     values, vectors = np.linalg.eig(b_tilde)  # eq. (15)
     order = np.argsort(values.real)
     if n_modes > len(order):
@@ -165,10 +213,14 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
         )
     order = order[:n_modes]
     omega2 = values.real[order]
+    if not np.all(np.isfinite(values)) or np.any(omega2 <= 0):
+        raise SolverError(
+            "rmb (paper): rounding in the dense reduction left B~ with non-positive "
+            f"eigenvalues (a-priori rounding estimate {a_priori:.1e} relative); "
+            "use formulation='fast' (or 'auto')"
+        )
     scale = np.abs(values[order])
     max_imag = float(np.max(np.abs(values.imag[order]) / scale)) if len(order) else 0.0
-    if np.any(omega2 <= 0):
-        raise SolverError("rmb (paper): B~ has non-positive eigenvalues; the model is unstable")
     v = vectors[:, order].real
     q1t = basis @ v if basis is not None else v
     q2t = -(condensed @ q1t)[: len(even)]
@@ -183,6 +235,8 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
         n_particles=n_p,
         m11_condition=cond,
         max_imaginary=max_imag,
+        a_priori=a_priori,
+        all_omega2=np.sort(values.real),
     )
 
 

@@ -12,7 +12,15 @@ discrete model give the same frequencies:
     compliance sweeps along the chain and a Lanczos eigensolver (`._rmb_fast`): no
     large matrix, no loss of digits with size, every support and attachment;
 ``"auto"``
-    ``"paper"`` up to `PAPER_LIMIT` joint coordinates where it applies, else ``"fast"``.
+    ``"fast"``: it is as fast as the literal one at every size (measured, `PAPER_LIMIT`)
+    and its rounding does not depend on the model.
+
+The literal formulation is checked: before solving, its rounding is estimated from the
+condition of M11 and the spread of the joint stiffnesses (`_rmb_paper.stiffness_spread`);
+after, every eigenpair is checked in the flexibility form of the same discrete model
+(`_rmb_fast.compliance_check`). An estimate above 1 % refuses (`SolverError`), above
+1e-9 warns. Springs softer than `SOFT` E I / L^3 are left out, and their modes are the
+rigid motions they restrain (`_common.soft_restraints`, the policy of every method).
 
 References
 ----------
@@ -32,20 +40,31 @@ import numpy as np
 from ..errors import BeamError
 from ..model import Beam
 from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ._common import check_choice, check_count, rigid_modes
+from ..errors import SolverError
+from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
 from ._rmb_chain import Chain, Disposition, RmbModeShape, build_chain
-from ._rmb_fast import solve_fast
-from ._rmb_paper import paper_applicable, solve_paper
+from ._rmb_fast import DENSE_LIMIT, compliance_check, solve_fast
+from ._rmb_paper import TRUST_LIMIT, solve_paper
 
 __all__ = ["PAPER_LIMIT", "Formulation", "solve"]
 
 Formulation = Literal["paper", "fast", "auto"]
 
-#: ``formulation="auto"`` uses the paper's dense formulation up to this many joint
-#: coordinates (6 n p for the paper's disposition); above it the fast one is faster.
-#: Measured on the paper's beam (3 modes, medians of 7): 1.5 vs 1.6 ms at 72
-#: coordinates, 2.0 vs 1.9 ms at 96, 3.0 vs 2.3 ms at 120, 133 vs 9 ms at 240.
+#: The paper's dense formulation was once used by ``"auto"`` up to this many joint
+#: coordinates, where it was within noise of the fast one (3 modes of the paper's beam,
+#: medians of 7: 1.5 vs 1.6 ms at 72 coordinates, 2.0 vs 1.9 ms at 96, 3.0 vs 2.3 ms at
+#: 120, 133 vs 9 ms at 240). With its accuracy checks it is slower at every size, so
+#: ``"auto"`` is now always ``"fast"``; the constant is kept for reference.
 PAPER_LIMIT = 96
+
+#: Peak memory of the fast formulation per particle [bytes]: 8 * (_FAST_BASE + ncv + 2 k)
+#: for k modes and ncv Lanczos vectors (measured, bench/bench_rmb.py: 3 modes 300, 10
+#: modes 490 bytes per particle at p = 10^5 and 10^6 on the paper's beam).
+_FAST_BASE = 24
+
+#: Peak memory of the paper's formulation per squared joint coordinate [bytes]
+#: (dense M, K, the partitions and the products of eqs. 12-14; measured below).
+_PAPER_BYTES = 56.0
 
 #: Relative rounding error of omega^2 above which a warning is given.
 _WARN_ROUNDING = 1e-9
@@ -97,19 +116,23 @@ def solve(
     check_choice("formulation", formulation, ("paper", "fast", "auto"))
     check_choice("normalization", normalization, ("max", "mass"))
 
-    chain = build_chain(beam, divisions, disposition)
-    n_coords = 2 * chain.n_joints
     if formulation == "auto":
-        small = n_coords <= PAPER_LIMIT
-        formulation = "paper" if small and paper_applicable(chain) is None else "fast"
+        formulation = "fast"
+    _require_memory(beam, n_modes, divisions, disposition, formulation)
+    stiff, soft_shapes = soft_restraints(beam, normalization)
+    chain = build_chain(stiff, divisions, disposition)
+    _check_finite(chain)
+    n_coords = 2 * chain.n_joints
     rigid_shapes: list[ModeShape] = list(rigid_modes(beam, normalization))
     n_rigid = len(rigid_shapes)
-    n_elastic = max(n_modes - n_rigid, 0)
+    n_low = n_rigid + len(soft_shapes)  # rigid, then the modes of the soft springs
+    n_elastic = max(n_modes - n_low, 0)
     details: dict[str, object] = {
         "formulation": formulation,
         "particles": int(np.count_nonzero(chain.mass[1:] > 0) + (chain.mass[0] > 0)),
         "joint_coordinates": n_coords,
         "rigid_body_modes": n_rigid,
+        "soft_restraint_modes": len(soft_shapes),
     }
     warnings: list[str] = []
     iterations: int | None = None
@@ -123,28 +146,46 @@ def solve(
         sol = solve_paper(chain, n_elastic)
         omega2, q_t, q_r = sol.omega2, list(sol.q_t), list(sol.q_r)
         w0 = theta0 = np.zeros(len(omega2))
+        a_posteriori = _paper_check(chain, sol.omega2, sol.q_t, sol.q_r, sol.all_omega2)
         details.update(
             mass_rank=sol.mass_rank,
             particles_moving=sol.n_particles,
             m11_condition=sol.m11_condition,
             max_relative_imaginary=sol.max_imaginary,
+            rounding_a_priori=sol.a_priori,
+            rounding_a_posteriori=[float(e) for e in a_posteriori],
             eigensolver="numpy eig of B~ (eq. 15)",
         )
+        worst = int(np.argmax(a_posteriori))
+        if not a_posteriori[worst] <= TRUST_LIMIT:
+            raise SolverError(
+                f"rmb (paper): mode {n_low + worst + 1} is off by about "
+                f"{a_posteriori[worst]:.1e} relative in omega^2 (residual in the flexibility "
+                f"form; a-priori estimate {sol.a_priori:.1e}): the dense reduction lost its "
+                "digits on this model; use formulation='fast' (or 'auto')"
+            )
+        for k, err in enumerate(a_posteriori):
+            if err > _WARN_ROUNDING:
+                warnings.append(
+                    f"rmb: mode {n_low + k + 1}: formulation 'paper' rounds omega^2 to about "
+                    f"{err:.1e} relative (checked in the flexibility form; a-priori estimate "
+                    f"{sol.a_priori:.1e}); formulation 'fast' does not"
+                )
     else:
-        fast = solve_fast(chain, n_elastic, beam.rigid_body_modes())
+        fast = solve_fast(chain, n_elastic, stiff.rigid_body_modes())
         omega2, q_t, q_r, w0, theta0 = fast.omega2, fast.q_t, fast.q_r, fast.w0, fast.theta0
         iterations = fast.iterations
         details["eigensolver"] = fast.solver
         for k, err in enumerate(fast.rounding):
             if err > _WARN_ROUNDING:
                 warnings.append(
-                    f"rmb: mode {n_rigid + k + 1}: omega^2 is {omega2[k] / omega2[0]:.3g} times "
+                    f"rmb: mode {n_low + k + 1}: omega^2 is {omega2[k] / omega2[0]:.3g} times "
                     f"that of the first elastic mode, so rounding limits it to about {err:.1e} "
                     "relative"
                 )
-    shapes = rigid_shapes[:n_modes] + [
+    shapes = (rigid_shapes + soft_shapes)[:n_modes] + [
         RmbModeShape(
-            number=n_rigid + k + 1,
+            number=n_low + k + 1,
             omega=float(math.sqrt(omega2[k])),
             chain=chain,
             q_t=q_t[k],
@@ -174,6 +215,71 @@ def solve(
         shapes=tuple(shapes),
         info=info,
     )
+
+
+def _particles(beam: Beam, divisions: int, disposition: Disposition) -> int:
+    """Number of nodes of the chain, from the sizes alone (nothing allocated)."""
+    n_seg = beam.split_at_attachments().n_segments
+    return n_seg * (3 * divisions if disposition == "paper" else 2 * divisions) + 1
+
+
+def _require_memory(
+    beam: Beam, n_modes: int, divisions: int, disposition: Disposition, formulation: str
+) -> None:
+    """Refuse, before building anything, a model whose solve will not fit in memory."""
+    n = _particles(beam, divisions, disposition)
+    if formulation == "paper":
+        estimate = _PAPER_BYTES * float(2 * n) ** 2
+        what = f"rmb formulation='paper' with {2 * n} joint coordinates"
+    else:
+        ncv = max(2 * n_modes + 1, 10)
+        estimate = 8.0 * (_FAST_BASE + ncv + 2 * n_modes) * n
+        if n <= DENSE_LIMIT:
+            estimate += 8.0 * 4 * n**2
+        what = f"rmb with {n} particles and {n_modes} modes"
+    require_memory(estimate, what)
+
+
+def _check_finite(chain: Chain) -> None:
+    """A `SolverError` rather than LAPACK noise when the sizes overflow double precision."""
+    arrays = (chain.x, chain.mass, chain.inertia, chain.c_t, chain.c_r, chain.half)
+    with np.errstate(all="ignore"):
+        finite = all(bool(np.all(np.isfinite(a))) for a in arrays)
+        positive = bool(np.all(chain.c_t > 0) and np.all(chain.c_r > 0) and np.all(chain.half > 0))
+    if not finite or not positive:
+        raise SolverError(
+            "rmb: the joint springs or particle masses of this beam overflow or underflow "
+            "double precision; express it in other units"
+        )
+
+
+def _paper_check(
+    chain: Chain, omega2: np.ndarray, q_t: np.ndarray, q_r: np.ndarray, all_omega2: np.ndarray
+) -> np.ndarray:
+    """Relative error of each omega^2 of the paper's formulation, measured a posteriori.
+
+    The mode's particle displacements are checked in the flexibility form of the same
+    discrete model (compliance by sweeps, accurate to the unit roundoff): the Rayleigh
+    quotient rho is within residual^2 / gap of an eigenvalue, so the error of 1/omega^2 is
+    |1/omega^2 - rho| + residual^2 / gap; two modes that are the same vector (overlap
+    near 1) count as wrong.
+    """
+    w = np.stack([chain.node_motion(q_t[k], q_r[k])[0] for k in range(len(omega2))], 1)
+    rho, residual, gram = compliance_check(chain, np.zeros((0, 2)), w)
+    mu = 1.0 / omega2
+    positive = all_omega2[all_omega2 > 0]
+    others = 1.0 / positive
+    eps = np.finfo(float).eps
+    out = np.empty(len(mu))
+    for k in range(len(mu)):
+        distance = np.abs(others - mu[k])
+        distance = distance[distance > 1e-12 * mu[k]]  # the mode itself
+        gap = max(float(distance.min()) if len(distance) else mu[k], eps * mu[k])
+        out[k] = (abs(mu[k] - rho[k]) + residual[k] ** 2 / gap) / max(rho[k], eps * mu[k])
+    overlap = np.abs(gram - np.eye(len(mu)))
+    if len(mu) > 1:
+        out = np.maximum(out, overlap.max(axis=1))
+    return out
 
 
 def model(beam: Beam, divisions: int = 3, disposition: Disposition = "paper") -> Chain:
