@@ -328,10 +328,16 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
         q_r.append(qr_k)
         w0.append(float(w0_k))
         theta0.append(float(theta0_k))
+    with np.errstate(over="ignore"):
+        omega2 = 1.0 / mu
+    if not np.all(np.isfinite(omega2)):
+        raise SolverError(
+            "rmb: omega^2 overflows double precision for this beam; express it in other units"
+        )
     eps = np.finfo(float).eps
     rounding = 50 * eps * (mu[0] / mu)
     return FastSolution(
-        omega2=1.0 / mu,
+        omega2=omega2,
         q_t=q_t,
         q_r=q_r,
         w0=np.asarray(w0),

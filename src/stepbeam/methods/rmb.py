@@ -37,10 +37,9 @@ from typing import Literal
 
 import numpy as np
 
-from ..errors import BeamError
+from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ..errors import SolverError
 from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
 from ._rmb_chain import Chain, Disposition, RmbModeShape, build_chain
 from ._rmb_fast import DENSE_LIMIT, compliance_check, solve_fast
@@ -63,8 +62,9 @@ PAPER_LIMIT = 96
 _FAST_BASE = 24
 
 #: Peak memory of the paper's formulation per squared joint coordinate [bytes]
-#: (dense M, K, the partitions and the products of eqs. 12-14; measured below).
-_PAPER_BYTES = 56.0
+#: (dense M, K, the partitions and the products of eqs. 12-14; measured: 72 at 960
+#: coordinates on the paper's beam, from the growth of the peak resident memory).
+_PAPER_BYTES = 80.0
 
 #: Relative rounding error of omega^2 above which a warning is given.
 _WARN_ROUNDING = 1e-9
@@ -143,7 +143,16 @@ def solve(
         q_t = q_r = []
         w0 = theta0 = np.zeros(0)
     elif formulation == "paper":
-        sol = solve_paper(chain, n_elastic)
+        try:
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                sol = solve_paper(chain, n_elastic)
+        except BeamError:
+            raise
+        except (ValueError, np.linalg.LinAlgError) as failure:  # non-finite intermediate values
+            raise SolverError(
+                f"rmb (paper): the dense reduction overflowed on this beam ({failure}); "
+                "use formulation='fast' (or 'auto'), or express the beam in other units"
+            ) from None
         omega2, q_t, q_r = sol.omega2, list(sol.q_t), list(sol.q_r)
         w0 = theta0 = np.zeros(len(omega2))
         a_posteriori = _paper_check(chain, sol.omega2, sol.q_t, sol.q_r, sol.all_omega2)
