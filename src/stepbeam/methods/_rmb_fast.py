@@ -104,7 +104,10 @@ class _Supported:
         n_att = self.e_matrix.shape[1]
         rhs = np.zeros((2 + n_att,) + force.shape[1:])
         rhs[0] = force.sum(axis=0)
-        rhs[1] = chain.x @ force + (0.0 if moment is None else moment.sum(axis=0))
+        # not BLAS: a threaded dot product costs more than the whole sweep here
+        rhs[1] = np.einsum("i,i...->...", chain.x, force)
+        if moment is not None:
+            rhs[1] += moment.sum(axis=0)
         rhs[2 : 2 + len(self.real)] = -self._field_at((w, theta), slice(None))
         sol = self.solution_map @ rhs
         w0, theta0 = sol[0], sol[1]
