@@ -340,11 +340,11 @@ def test_j0_equals_refined_fem_count_slender() -> None:
     p = steel_circle(1000.0)
     wc = math.sqrt(p["kga"] / p["rho_i"])
     omegas = np.linspace(0.05, 2.0, 23) * wc
-    fem = fem_count_below(p, 6000, omegas)
-    fem4 = fem_count_below(p, 24000, omegas)
+    fem = fem_count_below(p, 20000, omegas)
+    fem4 = fem_count_below(p, 80000, omegas)
     counts = np.array([tm.clamped_count(**p, omega=float(w))[0] for w in omegas])
     assert np.all(fem4 <= counts)
-    converged = (fem == fem4) & (fem_count_below(p, 24000, omegas * (1 + 1e-3)) == fem4)
+    converged = (fem == fem4) & (fem_count_below(p, 80000, omegas * (1 + 1e-4)) == fem4)
     assert converged.mean() > 0.5
     np.testing.assert_array_equal(counts[converged], fem[converged])
 
