@@ -73,10 +73,11 @@ def test_short_segment_explicit_paper_refuses(case):
 
 def test_a_posteriori_check_catches_what_the_a_priori_misses(monkeypatch):
     """With the a-priori gate lifted, the residual check in the flexibility form refuses
-    the wrong paper frequencies (69.2 rad/s against exact 60.58, p = 3)."""
+    the wrong paper frequencies of the issue's 0.5 | 0.001 | 0.5 m cantilever at p = 3
+    (whose B~ keeps positive eigenvalues, so no earlier check fires)."""
     monkeypatch.setattr(rmb_paper, "TRUST_LIMIT", math.inf)
     with pytest.raises(SolverError, match=r"mode \d is off by about .* relative in omega\^2"):
-        modal_analysis(_mass_past_step(), "rmb", 3, divisions=3, formulation="paper")
+        modal_analysis(_rod(0.5, 0.001, 0.5), "rmb", 3, divisions=3, formulation="paper")
 
 
 def test_paper_warns_with_its_measured_rounding():
@@ -153,12 +154,13 @@ def test_memory_is_checked_before_allocating(monkeypatch):
 
 
 def test_overflow_is_a_clean_error():
-    """density = 1e-300: omega^2 overflows; a SolverError, not LAPACK noise or inf."""
+    """density = 1e-300: omega^2 would overflow; a clean error (the model refuses the
+    density before RMB sees it), not LAPACK noise or inf."""
     beam = paper_beam()
-    material = dataclasses.replace(STEEL, density=1e-300)
-    absurd = dataclasses.replace(
-        beam, segments=tuple(dataclasses.replace(s, material=material) for s in beam.segments)
-    )
     for formulation in ("fast", "paper"):
-        with pytest.raises((SolverError, BeamError)):
+        with pytest.raises((SolverError, BeamError), match="density"):
+            material = dataclasses.replace(STEEL, density=1e-300)
+            absurd = dataclasses.replace(
+                beam, segments=tuple(dataclasses.replace(s, material=material) for s in beam.segments)
+            )
             modal_analysis(absurd, "rmb", 3, divisions=3, formulation=formulation)

@@ -271,7 +271,7 @@ def _paper_check(
     discrete model (compliance by sweeps, accurate to the unit roundoff): the Rayleigh
     quotient rho is within residual^2 / gap of an eigenvalue, so the error of 1/omega^2 is
     |1/omega^2 - rho| + residual^2 / gap; two modes that are the same vector (overlap
-    near 1) count as wrong.
+    above 1/2) count as wrong.
     """
     w = np.stack([chain.node_motion(q_t[k], q_r[k])[0] for k in range(len(omega2))], 1)
     rho, residual, gram = compliance_check(chain, np.zeros((0, 2)), w)
@@ -285,9 +285,12 @@ def _paper_check(
         distance = distance[distance > 1e-12 * mu[k]]  # the mode itself
         gap = max(float(distance.min()) if len(distance) else mu[k], eps * mu[k])
         out[k] = (abs(mu[k] - rho[k]) + residual[k] ** 2 / gap) / max(rho[k], eps * mu[k])
+    # Two trial vectors of distinct modes overlap by delta only if one is off by ~delta,
+    # which its residual already shows (r^2 / gap); but two copies of the same mode
+    # (overlap near 1) both have small residuals while a mode is missed: count them wrong.
     overlap = np.abs(gram - np.eye(len(mu)))
     if len(mu) > 1:
-        out = np.maximum(out, overlap.max(axis=1))
+        out = np.where(overlap.max(axis=1) > 0.5, np.maximum(out, 1.0), out)
     return out
 
 
