@@ -14,8 +14,8 @@ from stepbeam import paper_beam
 from stepbeam.study.convergence import convergence_study
 
 beam = paper_beam()
-rmb = convergence_study(beam, "rmb", divisions=(1, 2, 4, 8, 16), n_modes=3)
-fem = convergence_study(beam, "fem", divisions=(1, 2, 4, 8, 16), n_modes=3)
+rmb = convergence_study(beam, "rmb", 3, divisions=(1, 2, 4, 8, 16))
+fem = convergence_study(beam, "fem", 3, elements=(1, 2, 4, 8, 16))
 
 rmb_order = rmb.observed_order  # per mode, from the two finest rows
 fem_order = fem.observed_order

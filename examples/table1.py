@@ -13,7 +13,7 @@ from stepbeam import paper_beam
 from stepbeam.study.convergence import convergence_study
 
 beam = paper_beam()
-study = convergence_study(beam, "rmb", divisions=(1, 2, 3), n_modes=3)
+study = convergence_study(beam, "rmb", 3, divisions=(1, 2, 3))
 
 lam = study.lam                   # (3 rows p = 1, 2, 3; 3 modes)
 exact = study.exact               # the exact lambda_1..3

@@ -57,7 +57,7 @@ def test_without_the_exact_values_the_jump_criterion_still_holds() -> None:
 
 
 def test_table1_stays_unflagged(capsys: pytest.CaptureFixture[str]) -> None:
-    study = convergence_study(paper_beam(), "rmb", [1, 2, 3])
+    study = convergence_study(paper_beam(), "rmb", 3, divisions=[1, 2, 3])
     assert study.richardson_flags == (None, None, None)
     assert study.richardson_order == 3
 
@@ -83,7 +83,8 @@ def test_theoretical_orders_hold_on_every_support_pair(left: str, right: str) ->
     beam = paper_beam().with_supports(left, right)
     for method, name, value in (("rmb", "disposition", "paper"), ("rmb", "disposition", "simpson"),
                                 ("fem", "mass", "consistent"), ("fem", "mass", "lumped")):
-        study = convergence_study(beam, method, [8, 16, 32], 3, **{name: value})
+        rows = {"divisions" if method == "rmb" else "elements": [8, 16, 32]}
+        study = convergence_study(beam, method, 3, **rows, **{name: value})
         # the lowest elastic mode (higher ones may be pre-asymptotic, as sliding-sliding
         # mode 3 with Simpson's disposition: 0.78, which the flags then report)
         first = study.observed_order[np.isfinite(study.observed_order)][0]
@@ -92,7 +93,7 @@ def test_theoretical_orders_hold_on_every_support_pair(left: str, right: str) ->
 
 def test_an_unbounded_study_is_refused_before_it_runs(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(BeamError, match="MAX_STUDY_DOFS"):
-        convergence_study(paper_beam(), "rmb", range(1, 100001))
+        convergence_study(paper_beam(), "rmb", 3, divisions=range(1, 100001))
     with pytest.raises(SystemExit) as stop:  # too many values: argparse refuses the list
         main(["convergence", "--divisions", "1-100000"])
     assert stop.value.code == 2

@@ -78,7 +78,7 @@ def test_options_that_no_chosen_method_takes_are_an_error(
 ) -> None:
     argv = ["plot", "modes", "-o", "m.png", "--methods", "rmb", "--elements", "3"]
     assert main(argv) == 2
-    assert "--elements applies to none of the methods rmb" in capsys.readouterr().err
+    assert "--elements applies to --method fem, not 'rmb'" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

@@ -43,7 +43,7 @@ def test_table1_errors_against_printed_exact(beam, p):
 
 
 def test_table1_study_with_exact_method(beam):
-    study = convergence_study(beam, "rmb", [1, 2, 3], 3)
+    study = convergence_study(beam, "rmb", 3, divisions=[1, 2, 3])
     assert [round(v, 5) for v in study.exact] == EXACT
     assert study.exact == pytest.approx(EXACT, abs=1e-5)
     for row, p in enumerate([1, 2, 3]):

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import functools
 import inspect
 import numbers
+import re
 import time
+import typing
 import warnings
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -16,7 +19,101 @@ from .methods import METHODS
 from .model import Beam
 from .results import ModalResult
 
-__all__ = ["METHODS", "method_options", "modal_analysis"]
+__all__ = [
+    "DEFAULT_MODES",
+    "METHODS",
+    "OptionSpec",
+    "method_options",
+    "modal_analysis",
+    "option_specs",
+]
+
+#: Number of modes when none is asked for: the API's ``n_modes`` and the CLI's
+#: ``--modes`` everywhere (the paper's Table 1 has three).
+DEFAULT_MODES = 3
+
+
+@dataclass(frozen=True)
+class OptionSpec:
+    """One keyword option of the methods, as the signatures and docstrings define it.
+
+    Attributes
+    ----------
+    name : str
+        The keyword (``divisions``, ``mass`` ...).
+    default : Any
+        Its default; the same in every method that takes it.
+    kind : type
+        ``int``, ``float`` or ``str``.
+    choices : tuple of str or None
+        The values of a closed vocabulary (from the option's ``Literal`` type).
+    methods : tuple of str
+        The methods that take it.
+    help : str
+        Its description in the docstring of the first method that takes it.
+    """
+
+    name: str
+    default: Any
+    kind: type
+    choices: tuple[str, ...] | None
+    methods: tuple[str, ...]
+    help: str
+
+
+@functools.cache
+def option_specs() -> dict[str, OptionSpec]:
+    """Every keyword option of every method: the one vocabulary the CLI is built from.
+
+    Examples
+    --------
+    >>> spec = option_specs()["disposition"]
+    >>> spec.choices, spec.default, spec.methods
+    (('paper', 'simpson'), 'paper', ('rmb',))
+    """
+    specs: dict[str, OptionSpec] = {}
+    for method, solver in METHODS.items():
+        hints = typing.get_type_hints(solver)
+        described = _described_parameters(solver.__doc__ or "")
+        for name, default in method_options(method).items():
+            hint = hints[name]
+            choices = typing.get_args(hint) if typing.get_origin(hint) is typing.Literal else None
+            kind = str if choices else hint
+            if name in specs:
+                known = specs[name]
+                if (known.default, known.kind, known.choices) != (default, kind, choices):
+                    raise RuntimeError(  # pragma: no cover - a programming error
+                        f"option {name!r} differs between methods {known.methods} and {method!r}"
+                    )
+                specs[name] = replace(known, methods=(*known.methods, method))
+                continue
+            if name not in described:  # pragma: no cover - a programming error
+                raise RuntimeError(f"{method}: option {name!r} is not described in its docstring")
+            specs[name] = OptionSpec(name, default, kind, choices, (method,), described[name])
+    return specs
+
+
+def _described_parameters(doc: str) -> dict[str, str]:
+    """Each parameter's description in a numpydoc docstring, as one line."""
+    section = re.search(r"Parameters\n\s*-+\n(.*?)(?:\n\s*\n\s*[A-Z][a-z]+\n\s*-+\n|\Z)", doc, re.S)
+    out: dict[str, str] = {}
+    if section is None:
+        return out
+    lines = section.group(1).splitlines()
+    indent = min((len(x) - len(x.lstrip()) for x in lines if x.strip()), default=0)
+    name = None
+    for line in lines:
+        if not line.strip():
+            continue
+        if len(line) - len(line.lstrip()) == indent:
+            name = line.split(":")[0].strip()
+            out[name] = ""
+        elif name is not None:
+            out[name] = (out[name] + " " + line.strip()).strip()
+    return {
+        key: re.sub(r"\s*\(default [^)]*\)", "", text.replace("``", "")).rstrip(".")
+        for key, text in out.items()
+    }
 
 
 def method_options(method: str) -> dict[str, Any]:
@@ -39,7 +136,7 @@ def _solver(method: str) -> Any:
 
 
 def modal_analysis(
-    beam: Beam, method: str = "rmb", n_modes: int = 5, **options: Any
+    beam: Beam, method: str = "rmb", n_modes: int = DEFAULT_MODES, **options: Any
 ) -> ModalResult:
     """Natural frequencies and mode shapes of a stepped beam.
 

@@ -18,9 +18,11 @@ from pathlib import Path
 from typing import Any
 
 from .._plain import plain
+from ..analysis import DEFAULT_MODES, option_specs
 from ..beamfile import load_beam, paper_beam
 from ..errors import BeamError
 from ..model import Beam
+from ..study.convergence import DEFAULT_STEPS
 
 FORMATS = ("table", "json", "csv")
 
@@ -31,6 +33,13 @@ def add_beam_argument(parser: argparse.ArgumentParser) -> None:
         nargs="?",
         metavar="BEAM.toml",
         help="beam file (TOML); default: the paper's three-stepped cantilever",
+    )
+
+
+def add_modes_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--modes", type=positive_int, default=DEFAULT_MODES,
+        help=f"number of modes, rigid-body modes first (default {DEFAULT_MODES})",
     )
 
 
@@ -187,60 +196,29 @@ def check_output_file(path: str | Path, what: str) -> Path:
     return path
 
 
-# Method options on the command line: flag name -> (option name, methods it applies to).
-_METHOD_FLAGS: dict[str, tuple[str, tuple[str, ...]]] = {
-    "divisions": ("divisions", ("rmb",)),
-    "disposition": ("disposition", ("rmb",)),
-    "formulation": ("formulation", ("rmb",)),
-    "elements": ("elements", ("fem",)),
-    "mass": ("mass", ("fem",)),
-    "tolerance": ("tolerance", ("exact",)),
-}
+def add_method_arguments(
+    parser: argparse.ArgumentParser, *, exclude: Iterable[str] = ()
+) -> None:
+    """A flag for every keyword option of every method (`stepbeam.analysis.option_specs`).
 
-
-def add_method_arguments(parser: argparse.ArgumentParser, *, divisions: bool = True) -> None:
-    """The options of every method; each is passed on only when given."""
+    Each flag takes the option's type or closed vocabulary, says which methods take it
+    and its default, and is passed on only when given (the method's default applies).
+    """
     group = parser.add_argument_group("method options")
-    if divisions:
-        group.add_argument(
-            "--divisions",
-            type=positive_int,
-            default=None,
-            help="rmb: divisions p of each segment (default 3, the paper's finest)",
-        )
-    group.add_argument(
-        "--disposition",
-        choices=("paper", "simpson"),
-        default=None,
-        help="rmb: particles of a division: paper = 5m/9, m/3, m/9 at l/4, 3l/4, l (default); "
-        "simpson = m/6, 2m/3, m/6 at 0, l/2, l (the paper's ref. [6])",
-    )
-    group.add_argument(
-        "--formulation",
-        choices=("paper", "fast", "auto"),
-        default=None,
-        help="rmb: paper = the dense eqs. (9)-(15); fast = compliance sweeps and Lanczos; "
-        "auto (default) = fast above a measured size",
-    )
-    if divisions:
-        group.add_argument(
-            "--elements",
-            type=positive_int,
-            default=None,
-            help="fem: elements per segment (default 10)",
-        )
-    group.add_argument(
-        "--mass",
-        choices=("consistent", "lumped"),
-        default=None,
-        help="fem: mass matrix (default consistent)",
-    )
-    group.add_argument(
-        "--tolerance",
-        type=positive_float,
-        default=None,
-        help="exact: relative tolerance of each frequency (default 1e-12)",
-    )
+    for spec in option_specs().values():
+        if spec.name in exclude:
+            continue
+        kwargs: dict[str, Any] = {"default": None, "dest": spec.name}
+        if spec.choices is not None:
+            kwargs["choices"] = spec.choices
+        else:
+            kwargs["type"] = {int: positive_int, float: positive_float}[spec.kind]
+            kwargs["metavar"] = {int: "N", float: "X"}[spec.kind]
+        takers = "every method" if len(spec.methods) > 1 else spec.methods[0]
+        text = spec.help[:1].lower() + spec.help[1:]
+        help_text = f"{takers}: {text} (default {spec.default})"
+        group.add_argument(f"--{spec.name.replace('_', '-')}", help=help_text.replace("%", "%%"),
+                           **kwargs)
 
 
 def positive_float(text: str) -> float:
@@ -254,16 +232,64 @@ def positive_float(text: str) -> float:
     return value
 
 
+def add_refinement_arguments(parser: argparse.ArgumentParser) -> None:
+    """The rows of a convergence study: ``--divisions`` (rmb) and ``--elements`` (fem) lists."""
+    for name in ("divisions", "elements"):
+        spec = option_specs()[name]
+        parser.add_argument(
+            f"--{name}", type=int_list, default=None, metavar="N1,N2,...", dest=f"{name}_list",
+            help=f"{' and '.join(spec.methods)}: the {name} per segment of the rows, e.g. "
+            f"1,2,4,8 or 1-5 (default {','.join(map(str, DEFAULT_STEPS[spec.methods[0]]))})",
+        )
+
+
+def refinement(args: argparse.Namespace, method: str) -> dict[str, Any]:
+    """The rows given for ``method``'s convergence study, as its keyword (``divisions`` for
+    rmb, ``elements`` for fem); a list given for the other method is refused."""
+    return refinement_by_method(args, (method,))[method]
+
+
+def refinement_by_method(
+    args: argparse.Namespace, methods: Sequence[str]
+) -> dict[str, dict[str, Any]]:
+    """The rows of each method's convergence study; a list no chosen method takes is refused."""
+    out: dict[str, dict[str, Any]] = {m: {} for m in methods}
+    for name in ("divisions", "elements"):
+        value = getattr(args, f"{name}_list", None)
+        if value is not None:
+            for m in _takers(name, methods):
+                out[m][name] = value
+    return out
+
+
+def _takers(name: str, methods: Sequence[str]) -> list[str]:
+    """The methods among ``methods`` that take option ``name``, or a `BeamError`."""
+    spec = option_specs()[name]
+    takers = [m for m in methods if m in spec.methods]
+    if not takers:
+        raise fail(
+            f"--{name.replace('_', '-')} applies to --method {' or '.join(spec.methods)}, "
+            f"not {' or '.join(map(repr, methods))}"
+        )
+    return takers
+
+
 def method_options(args: argparse.Namespace, method: str) -> dict[str, Any]:
     """The method options given on the command line, checked against ``method``."""
-    options: dict[str, Any] = {}
-    for flag, (option, methods) in _METHOD_FLAGS.items():
-        value = getattr(args, flag, None)
+    return options_by_method(args, (method,))[method]
+
+
+def options_by_method(
+    args: argparse.Namespace, methods: Sequence[str]
+) -> dict[str, dict[str, Any]]:
+    """The method options given on the command line, split by the methods that take them."""
+    options: dict[str, dict[str, Any]] = {m: {} for m in methods}
+    for spec in option_specs().values():
+        value = getattr(args, spec.name, None)
         if value is None:
             continue
-        if method not in methods:
-            raise fail(f"--{flag} applies to --method {' or '.join(methods)}, not {method!r}")
-        options[option] = value
+        for m in _takers(spec.name, methods):
+            options[m][spec.name] = value
     return options
 
 

@@ -5,22 +5,21 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ..analysis import METHODS
 from ..study.compare import Comparison, compare_methods
 from ._common import (
     add_beam_argument,
     add_format_argument,
     add_method_arguments,
+    add_modes_argument,
     beam_from_argument,
     describe_options,
-    positive_int,
+    options_by_method,
     to_csv,
     to_json,
     to_table,
     write,
 )
-
-# Method options of add_method_arguments, passed on when given (defaults: the study's).
-_OPTIONS = ("divisions", "elements", "disposition", "formulation", "mass", "tolerance")
 
 
 def register(sub: Any) -> None:
@@ -32,7 +31,7 @@ def register(sub: Any) -> None:
         "(method / exact - 1) * 100 % of lambda, degrees of freedom and solution time.",
     )
     add_beam_argument(parser)
-    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_modes_argument(parser)
     add_method_arguments(parser)
     add_format_argument(parser)
     parser.set_defaults(run=run)
@@ -102,6 +101,7 @@ def _shown_options(method: str, options: dict[str, Any]) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     beam = beam_from_argument(args.beam)
-    options = {name: getattr(args, name) for name in _OPTIONS if getattr(args, name) is not None}
+    given = options_by_method(args, tuple(METHODS))
+    options = {name: value for opts in given.values() for name, value in opts.items()}
     write(format_comparison(compare_methods(beam, args.modes, **options), args.format))
     return 0

@@ -11,10 +11,12 @@ from ._common import (
     add_beam_argument,
     add_format_argument,
     add_method_arguments,
+    add_modes_argument,
+    add_refinement_arguments,
     beam_from_argument,
-    int_list,
     method_options,
     positive_int,
+    refinement,
     to_csv,
     to_json,
     to_table,
@@ -33,15 +35,8 @@ def register(sub: Any) -> None:
     )
     add_beam_argument(parser)
     parser.add_argument("--method", choices=("rmb", "fem"), default="rmb", help="default: rmb")
-    parser.add_argument(
-        "--divisions",
-        type=int_list,
-        default=[1, 2, 3],
-        metavar="P1,P2,...",
-        dest="division_list",
-        help="divisions per segment (rmb) or elements per segment (fem); default 1,2,3",
-    )
-    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_refinement_arguments(parser)
+    add_modes_argument(parser)
     parser.add_argument(
         "--digits",
         type=positive_int,
@@ -51,7 +46,7 @@ def register(sub: Any) -> None:
     parser.add_argument(
         "--no-exact", action="store_true", help="skip the exact reference (orders from differences)"
     )
-    add_method_arguments(parser, divisions=False)
+    add_method_arguments(parser, exclude=("divisions", "elements"))
     add_format_argument(parser)
     parser.set_defaults(run=run)
 
@@ -160,10 +155,10 @@ def run(args: argparse.Namespace) -> int:
     study = convergence_study(
         beam,
         args.method,
-        args.division_list,
         args.modes,
         reference=not args.no_exact,
         progress=progress,
+        **refinement(args, args.method),
         **options,
     )
     write(format_study(study, args.format, args.digits))

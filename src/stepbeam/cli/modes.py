@@ -13,6 +13,7 @@ from ._common import (
     add_beam_argument,
     add_format_argument,
     add_method_arguments,
+    add_modes_argument,
     beam_from_argument,
     fail,
     method_options,
@@ -41,18 +42,12 @@ def register(sub: Any) -> None:
         default="exact",
         help="default: exact (continuous shapes)",
     )
-    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_modes_argument(parser)
     parser.add_argument(
         "--points",
         type=positive_int,
         default=101,
         help="sample points along the beam (default 101)",
-    )
-    parser.add_argument(
-        "--normalization",
-        choices=("max", "mass"),
-        default="max",
-        help="max: unit maximum deflection (default); mass: unit modal mass",
     )
     add_method_arguments(parser)
     add_format_argument(parser)
@@ -70,9 +65,7 @@ def run(args: argparse.Namespace) -> int:
         raise fail(f"--points must be at least 2, got {args.points}")
     beam = beam_from_argument(args.beam)
     options = method_options(args, args.method)
-    result = modal_analysis(
-        beam, args.method, args.modes, normalization=args.normalization, **options
-    )
+    result = modal_analysis(beam, args.method, args.modes, **options)
     x, shapes = sample(result, args.points)
     if args.format == "json":
         data = result.to_dict()
@@ -95,6 +88,7 @@ def run(args: argparse.Namespace) -> int:
         ]
         write(
             f"{beam.title or 'beam'}\nmethod {result.method}: deflection of modes 1..{len(shapes)} "
-            f"(lambda = {lam}), normalization {args.normalization}\n\n" + to_table(header, body)
+            f"(lambda = {lam}), normalization {result.info.options['normalization']}\n\n"
+            + to_table(header, body)
         )
     return 0

@@ -3,23 +3,24 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from ..analysis import METHODS, modal_analysis
-from ..analysis import method_options as solver_options
 from ..model import Beam
 from ._common import (
     OutputError,
     add_beam_argument,
+    add_method_arguments,
+    add_modes_argument,
+    add_refinement_arguments,
     ascii_float,
     beam_from_argument,
     check_output_file,
     fail,
-    int_list,
+    options_by_method,
     positive_float,
-    positive_int,
+    refinement_by_method,
     write,
 )
 
@@ -46,15 +47,10 @@ def register(sub: Any) -> None:
         "the approximate methods (RMB particles, FEM nodes) drawn on them.",
     )
     _common_arguments(modes)
-    modes.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_modes_argument(modes)
     modes.add_argument("--methods", type=_method_list, default=list(_APPROXIMATE),
                        help=f"methods whose points are drawn (default {','.join(_APPROXIMATE)})")
-    group = modes.add_argument_group("method options")
-    group.add_argument("--divisions", type=positive_int, default=None,
-                       help="rmb: divisions p of each segment (method default if not given)")
-    group.add_argument("--elements", type=positive_int, default=None,
-                       help="fem: elements per segment (method default if not given)")
-    _other_method_arguments(group)
+    add_method_arguments(modes)
     modes.set_defaults(run=_run_modes)
 
     conv = kinds.add_parser(
@@ -63,17 +59,11 @@ def register(sub: Any) -> None:
         "coefficients against the exact ones, against the degrees of freedom.",
     )
     _common_arguments(conv)
-    conv.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_modes_argument(conv)
     conv.add_argument("--methods", type=_method_list, default=list(_APPROXIMATE),
                       help=f"methods studied (default {','.join(_APPROXIMATE)})")
-    group = conv.add_argument_group("method options")
-    group.add_argument("--divisions", type=int_list, default=None,
-                       help="rmb: divisions per segment to run, e.g. 1,2,3 (study default if "
-                       "not given)")
-    group.add_argument("--elements", type=int_list, default=None,
-                       help="fem: elements per segment to run, e.g. 1,2,4,8 (study default if "
-                       "not given)")
-    _other_method_arguments(group)
+    add_refinement_arguments(conv)
+    add_method_arguments(conv, exclude=("divisions", "elements"))
     conv.set_defaults(run=_run_convergence)
 
 
@@ -85,15 +75,6 @@ def _common_arguments(parser: argparse.ArgumentParser) -> None:
                         help="figure size in inches, e.g. 8x4.5 (default: the figure's own)")
     parser.add_argument("--dpi", type=_dpi, default=150.0,
                         help=f"PNG resolution, up to {MAX_DPI:g} (default 150)")
-
-
-def _other_method_arguments(group: Any) -> None:
-    group.add_argument("--disposition", choices=("paper", "simpson"), default=None,
-                       help="rmb: particles of a division (default paper)")
-    group.add_argument("--formulation", choices=("paper", "fast", "auto"), default=None,
-                       help="rmb: formulation (default auto)")
-    group.add_argument("--mass", choices=("consistent", "lumped"), default=None,
-                       help="fem: mass matrix (default consistent)")
 
 
 def _method_list(text: str) -> list[str]:
@@ -139,24 +120,6 @@ def _check_pixels(size: tuple[float, float], dpi: float) -> None:
         )
 
 
-_FLAGS = ("divisions", "elements", "disposition", "formulation", "mass")
-
-
-def _options_by_method(
-    args: argparse.Namespace, methods: Sequence[str]
-) -> dict[str, dict[str, Any]]:
-    """The method options given on the command line, split by the method that takes them."""
-    given = {flag: getattr(args, flag) for flag in _FLAGS if getattr(args, flag, None) is not None}
-    options: dict[str, dict[str, Any]] = {m: {} for m in methods}
-    for flag, value in given.items():
-        takers = [m for m in methods if flag in solver_options(m)]
-        if not takers:
-            raise fail(f"--{flag} applies to none of the methods {', '.join(methods)}")
-        for m in takers:
-            options[m][flag] = value
-    return options
-
-
 def _prepare(args: argparse.Namespace) -> tuple[Beam, Path]:
     """Check the output name and matplotlib before any work; read the beam."""
     from ..post._mpl import figure_format, require_matplotlib
@@ -197,7 +160,7 @@ def _run_modes(args: argparse.Namespace) -> int:
     beam, path = _prepare(args)
     from ..post.plots import mode_shapes_plot
 
-    options = _options_by_method(args, args.methods)
+    options = options_by_method(args, args.methods)
     results = [modal_analysis(beam, m, args.modes, **options[m]) for m in args.methods]
     fig = mode_shapes_plot(results[0], others=results[1:], reference="exact")
     return _finish(fig, path, args)
@@ -208,13 +171,11 @@ def _run_convergence(args: argparse.Namespace) -> int:
     from ..post.plots import convergence_plot
     from ..study.convergence import convergence_study
 
-    options = _options_by_method(args, args.methods)
-    studies = []
-    for method in args.methods:
-        opts = dict(options[method])
-        steps = opts.pop("divisions", None) if method == "rmb" else opts.pop("elements", None)
-        if steps is not None:
-            opts["divisions"] = tuple(steps)
-        studies.append(convergence_study(beam, method, n_modes=args.modes, **opts))
+    options = options_by_method(args, args.methods)
+    rows = refinement_by_method(args, args.methods)
+    studies = [
+        convergence_study(beam, method, args.modes, **rows[method], **options[method])
+        for method in args.methods
+    ]
     return _finish(convergence_plot(studies), path, args)
 

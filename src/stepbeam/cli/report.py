@@ -9,6 +9,7 @@ from typing import Any
 from ._common import (
     OutputError,
     add_beam_argument,
+    add_modes_argument,
     beam_from_argument,
     check_output_file,
     fail,
@@ -30,7 +31,7 @@ def register(sub: Any) -> None:
     add_beam_argument(parser)
     parser.add_argument("-o", "--output", required=True, metavar="FILE",
                         help="report file: .html or .md")
-    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_modes_argument(parser)
     parser.add_argument("--divisions", type=positive_int, default=3,
                         help="rmb: divisions per segment for the frequencies and modes (default 3)")
     parser.add_argument("--elements", type=positive_int, default=10,

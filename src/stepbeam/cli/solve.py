@@ -11,10 +11,10 @@ from ._common import (
     add_beam_argument,
     add_format_argument,
     add_method_arguments,
+    add_modes_argument,
     beam_from_argument,
     describe_options,
     method_options,
-    positive_int,
     to_csv,
     to_json,
     to_table,
@@ -31,7 +31,7 @@ def register(sub: Any) -> None:
     )
     add_beam_argument(parser)
     parser.add_argument("--method", choices=tuple(METHODS), default="rmb", help="default: rmb")
-    parser.add_argument("--modes", type=positive_int, default=3, help="number of modes (default 3)")
+    add_modes_argument(parser)
     add_method_arguments(parser)
     add_format_argument(parser)
     parser.set_defaults(run=run)

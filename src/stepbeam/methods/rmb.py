@@ -94,7 +94,9 @@ def solve(
         Particles of a division: the paper's 5m/9, m/3, m/9 at l/4, 3l/4, l, or the
         earlier m/6, 2m/3, m/6 at 0, l/2, l of its ref. [6].
     formulation : {"auto", "paper", "fast"}
-        Dense eqs. (9)-(15), or the structured solver; see the module docstring.
+        "paper": the dense eqs. (9)-(15), checked for rounding (it warns or refuses
+        where it loses digits); "fast": compliance sweeps and Lanczos, exact at any size;
+        "auto": "fast".
     normalization : {"max", "mass"}
         Unit maximum deflection, or unit modal mass.
 

@@ -151,8 +151,9 @@ class _Study:
 def _study(beam: Beam, method: str, steps: Sequence[int], n_modes: int, reference: bool
            ) -> _Study:
     try:
-        return _Study(method, convergence_study(beam, method, divisions=tuple(steps),
-                                                n_modes=n_modes, reference=reference))
+        rows: dict[str, Any] = {"divisions" if method == "rmb" else "elements": tuple(steps)}
+        return _Study(method, convergence_study(beam, method, n_modes, reference=reference,
+                                                **rows))
     except (SolverError, BeamError) as err:
         return _Study(method, None, f"{type(err).__name__}: {err}")
 

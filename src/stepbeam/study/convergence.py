@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .._plain import error_percent, frozen_array, plain, relative_error
-from ..analysis import modal_analysis
+from ..analysis import DEFAULT_MODES, modal_analysis
 from ..errors import BeamError
 from ..model import Beam
 
@@ -39,6 +39,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
 __all__ = [
+    "DEFAULT_STEPS",
     "MAX_STUDY_DOFS",
     "ORDER_BAND",
     "THEORETICAL_ORDER",
@@ -334,9 +335,10 @@ class ConvergenceStudy:
 def convergence_study(
     beam: Beam,
     method: str = "rmb",
-    divisions: Sequence[int] = (1, 2, 3),
-    n_modes: int = 3,
+    n_modes: int = DEFAULT_MODES,
     *,
+    divisions: Sequence[int] | None = None,
+    elements: Sequence[int] | None = None,
     reference: bool = True,
     progress: Callable[[int, int, int], None] | None = None,
     **options: Any,
@@ -349,11 +351,14 @@ def convergence_study(
         The beam.
     method : {"rmb", "fem"}
         The discrete method to study.
-    divisions : sequence of int
-        Divisions per segment (RMB ``divisions``) or elements per segment (FEM
-        ``elements``); sorted ascending, duplicates removed.
     n_modes : int
         Number of modes in each row.
+    divisions : sequence of int, optional
+        RMB: the divisions per segment of the rows (default 1, 2, 3: Table 1).
+    elements : sequence of int, optional
+        FEM: the elements per segment of the rows (default 1, 2, 4, 8).
+        Each list is sorted ascending, duplicates removed; a method is refined only by
+        its own option (``divisions`` for RMB, ``elements`` for FEM).
     reference : bool
         Compute the exact solution as the reference (default True).
     progress : callable, optional
@@ -374,7 +379,7 @@ def convergence_study(
     Examples
     --------
     >>> from stepbeam import paper_beam
-    >>> study = convergence_study(paper_beam(), "rmb", [1, 2, 3])
+    >>> study = convergence_study(paper_beam(), "rmb", 3, divisions=[1, 2, 3])
     >>> study.error_percent[0].round(3).tolist()
     [-0.054, -0.623, -1.126]
     """
@@ -383,11 +388,24 @@ def convergence_study(
             f"method must be one of 'rmb', 'fem' for a convergence study, got {method!r}"
         )
     key = _DISCRETIZATION[method]
-    if key in options:
-        raise BeamError(f"give the {key} as the list 'divisions', not as an option")
-    values = sorted({int(p) for p in divisions})
+    given = {"divisions": divisions, "elements": elements}
+    other = next(k for k in given if k != key)
+    if given[other] is not None:
+        raise BeamError(
+            f"{other} applies to method {'fem' if other == 'elements' else 'rmb'!r}; "
+            f"method {method!r} is refined by {key}"
+        )
+    steps = given[key]
+    if steps is None:
+        steps = DEFAULT_STEPS[method]
+    if isinstance(steps, int | np.integer) or isinstance(steps, str):
+        raise BeamError(f"{key} must be a list of integers >= 1, got {steps!r}")
+    try:
+        values = sorted({_whole(p) for p in steps})
+    except (TypeError, ValueError):
+        values = []
     if not values or values[0] < 1:
-        raise BeamError(f"divisions must be integers >= 1, got {list(divisions)!r}")
+        raise BeamError(f"{key} must be a list of integers >= 1, got {list(steps)!r}")
     _check_cost(beam, method, values, options)
     lam, dofs, times = [], [], []
     resolved: list[dict[str, Any]] = []
@@ -411,6 +429,16 @@ def convergence_study(
         options=options,
         row_options=tuple(resolved),
     )
+
+
+#: The rows of a study when none are given, per method (RMB: the paper's Table 1).
+DEFAULT_STEPS: dict[str, tuple[int, ...]] = {"rmb": (1, 2, 3), "fem": (1, 2, 4, 8)}
+
+
+def _whole(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise TypeError(value)
+    return int(value)
 
 
 def study_cost(beam: Beam, method: str, divisions: Sequence[int], **options: Any) -> int:
