@@ -3,8 +3,6 @@
 References: Table 1 of Salinic & Nikolic (2013) (RMB p = 3: errors -0.002 %, -0.02 %,
 -0.03 %; exact lambda 2.51010, 4.44542, 5.81961 from Naguleswaran 2002) and the FEM
 theory (10 elements per segment: omega^2 from above, within 1e-5).
-
-The tests that need the exact method skip while it is still a placeholder.
 """
 
 from __future__ import annotations
@@ -16,21 +14,13 @@ import json
 import numpy as np
 import pytest
 
-from stepbeam import BeamError, SolverError, modal_analysis, paper_beam
+from stepbeam import BeamError, modal_analysis, paper_beam
 from stepbeam.cli import main
 from stepbeam.study import Comparison, compare_methods
 
 
 @pytest.fixture(scope="module")
-def exact_available():
-    try:
-        modal_analysis(paper_beam(), "exact", 1)
-    except SolverError as err:
-        pytest.skip(f"the exact method is not available yet ({err})")
-
-
-@pytest.fixture(scope="module")
-def comparison(exact_available) -> Comparison:
+def comparison() -> Comparison:
     return compare_methods(paper_beam(), 3)
 
 
@@ -49,7 +39,7 @@ def test_table1(comparison):
     assert np.all(comparison.error_percent("exact") == 0)
 
 
-def test_defaults_and_routing(exact_available):
+def test_defaults_and_routing():
     c = compare_methods(paper_beam(), 2, divisions=1, elements=4, mass="lumped",
                         disposition="simpson", normalization="mass")
     rmb, fem = c.results["rmb"].info.options, c.results["fem"].info.options
@@ -71,7 +61,7 @@ def test_to_dict_is_json(comparison):
     assert first["rmb"]["error_percent"] == pytest.approx(comparison.error_percent("rmb")[0])
 
 
-def test_rigid_modes_have_no_error(exact_available):
+def test_rigid_modes_have_no_error():
     c = compare_methods(paper_beam().with_supports("free", "free"), 3)
     assert list(c.rigid) == [True, True, False]
     assert np.isnan(c.error_percent("fem")[:2]).all()
@@ -107,7 +97,7 @@ def test_cli_json(capsys, comparison):
     assert [round(m["exact"]["lambda"], 5) for m in data["modes"]] == [2.51010, 4.44542, 5.81961]
 
 
-def test_cli_options_reach_the_methods(capsys, exact_available):
+def test_cli_options_reach_the_methods(capsys):
     status, out, _ = run(capsys, "compare", "--modes", "2", "--divisions", "2", "--elements", "5",
                          "--mass", "lumped", "--format", "json")
     assert status == 0
@@ -119,7 +109,7 @@ def test_cli_options_reach_the_methods(capsys, exact_available):
     assert len(data["modes"]) == 2
 
 
-def test_cli_csv_and_table(capsys, exact_available):
+def test_cli_csv_and_table(capsys):
     status, out, _ = run(capsys, "compare", "--format", "csv")
     assert status == 0
     rows = list(csv.DictReader(io.StringIO(out)))
@@ -131,7 +121,7 @@ def test_cli_csv_and_table(capsys, exact_available):
     assert "error rmb [%]" in out and "lambda exact" in out and "divisions=3" in out
 
 
-def test_cli_beam_file(capsys, tmp_path, exact_available):
+def test_cli_beam_file(capsys, tmp_path):
     from stepbeam import beam_to_toml
 
     path = tmp_path / "pp.toml"

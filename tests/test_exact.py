@@ -6,16 +6,17 @@ Sources of the reference values:
   row of Table 1 of Salinic & Nikolic (2013), quoted from Naguleswaran, Int. J. Mech.
   Sci. 44 (2002) 2541-2555 (5 decimals).
 - Uniform beams: the classical frequency equations (Blevins, Formulas for Natural
-  Frequency and Mode Shape, 1979, table 8-1), each derived in `FREQUENCY_EQUATIONS`
-  from w = A cos + B sin + C cosh + D sinh and solved here with mpmath to 30 digits;
+  Frequency and Mode Shape, 1979, table 8-1), each derived in `reference.EQUATIONS`
+  from w = A cos + B sin + C cosh + D sinh and solved with mpmath to 30 digits
+  (tests/reference.py, pinned in tests/data/reference_lambdas.json);
   and Blevins's printed cantilever values 1.875104, 4.694091, 7.854757, 10.995541.
 - Cantilever with a tip mass M and rotary inertia J: the 2 x 2 determinant of its tip
   conditions E I w'' = omega^2 J w', E I w''' = -omega^2 M w (derived below; for J = 0
   it is 1 + cos cosh + mu lambda (cos sinh - sin cosh) = 0 with mu = M / (rho A L),
-  Laura, Pombo & Susemihl, J. Sound Vib. 37 (1974) 161-168), solved with mpmath.
+  Laura, Pombo & Susemihl, J. Sound Vib. 37 (1974) 161-168), solved with mpmath (pinned).
 - Stepped beams with springs and masses, and the high modes of a strongly stepped beam:
   an independent transfer-matrix determinant of (w, w', E I w'', E I w''') in mpmath at
-  up to hundreds of digits (`transfer_determinant`).
+  up to hundreds of digits (`reference.transfer_determinant`).
 - Two spans on a middle support: each span is a pinned-pinned (sin = 0) or
   pinned-clamped (tan = tanh) beam of half the length (symmetry).
 """
@@ -47,23 +48,21 @@ from stepbeam import (
     paper_beam,
 )
 
-from closed_form import EQUATIONS, sign_change_roots
-from closed_form import RIGID as RIGID_PAIRS
 from conftest import uniform_beam
+from reference import (
+    assert_roots_of_transfer_determinant,
+    mass_matrix,
+    rigid_count,
+    roots,
+    tip_mass_roots,
+)
 
 SUPPORTS = ("clamped", "pinned", "free", "sliding")
 
-#: f(lambda) whose positive roots are the frequency coefficients (tests/closed_form.py):
-#: clamped w = w' = 0, pinned w = w'' = 0, free w'' = w''' = 0, sliding w' = w''' = 0;
-#: e.g. sliding-free: w = A cos + C cosh (w' = w''' = 0 at 0), then w''(L) = w'''(L) = 0
-#: give cos sinh + sin cosh = 0.
-FREQUENCY_EQUATIONS = {frozenset(pair): f for pair, f in EQUATIONS.items()}
-RIGID = {frozenset(pair): count for pair, count in RIGID_PAIRS.items()}
-
-
-def mp_roots(f, n: int, start: float = 0.05, step: float = 0.05) -> list[float]:
-    """First n sign changes of f on a grid, refined to 30 digits."""
-    return sign_change_roots(f, n, start=start, step=step)
+# The frequency equations of the support pairs are `reference.EQUATIONS`: clamped
+# w = w' = 0, pinned w = w'' = 0, free w'' = w''' = 0, sliding w' = w''' = 0; e.g.
+# sliding-free: w = A cos + C cosh (w' = w''' = 0 at 0), then w''(L) = w'''(L) = 0 give
+# cos sinh + sin cosh = 0. Their roots are pinned in tests/data/reference_lambdas.json.
 
 
 # --------------------------------------------------------------------------- the paper
@@ -78,9 +77,8 @@ def test_paper_beam_table_1():
 @pytest.mark.parametrize("left", SUPPORTS)
 @pytest.mark.parametrize("right", SUPPORTS)
 def test_uniform_beam_every_support_pair(left, right):
-    key = frozenset({left, right})
-    n_rigid = RIGID.get(key, 0)
-    expected = mp_roots(FREQUENCY_EQUATIONS[key], 5)
+    n_rigid = rigid_count(left, right)
+    expected = roots(left, right, 5)
     result = modal_analysis(uniform_beam(left, right), "exact", n_rigid + 5)
     assert np.all(result.omega[:n_rigid] == 0.0) and result.rigid[:n_rigid].all()
     assert not result.rigid[n_rigid:].any()
@@ -108,16 +106,9 @@ def test_physical_units_of_a_steel_cantilever():
 def test_cantilever_with_tip_mass_and_rotary_inertia(mu, inertia):
     # E I = rho A = L = 1: w = a (cosh - cos) + b (sinh - sin) is clamped at 0; at x = 1
     # E I w'' - omega^2 J w' = 0 and E I w''' + omega^2 M w = 0 with omega^2 = lambda^4
-    def f(x):
-        c, s, ch, sh = mp.cos(x), mp.sin(x), mp.cosh(x), mp.sinh(x)
-        om2 = x**4
-        m = mp.matrix([[(ch + c) * x**2 - om2 * inertia * (sh + s) * x,
-                        (sh + s) * x**2 - om2 * inertia * (ch - c) * x],
-                       [(sh - s) * x**3 + om2 * mu * (ch - c),
-                        (ch + c) * x**3 + om2 * mu * (sh - s)]])
-        return mp.det(m) / mp.cosh(x) ** 2
-
-    expected = mp_roots(f, 5, step=0.01)
+    # (reference.tip_mass_equation; its roots scanned by mpmath at 30 digits, pinned)
+    expected = tip_mass_roots(mu, inertia)
+    mp.mp.dps = 30
     if inertia == 0.0:  # the classical equation has the same roots
         g = lambda x: 1 + mp.cos(x) * mp.cosh(x) + mu * x * (  # noqa: E731
             mp.cos(x) * mp.sinh(x) - mp.sin(x) * mp.cosh(x))
@@ -127,78 +118,6 @@ def test_cantilever_with_tip_mass_and_rotary_inertia(mu, inertia):
     )
     result = modal_analysis(beam, "exact", 5)
     assert result.lam == pytest.approx(expected, rel=1e-10)
-
-
-def transfer_determinant(beam: Beam, lam, dps: int):
-    """Frequency determinant of a stepped beam by transfer matrices in mpmath.
-
-    Supports and intermediate springs must be finite or inf at the ends only (no rigid
-    intermediate support); point masses and springs jump V and M at their positions.
-    """
-    mp.mp.dps = dps
-    omega = (mp.mpf(lam) / mp.mpf(beam.coefficient_scale)) ** 2
-    om2 = omega**2
-
-    def end_columns(support, mass, inertia):
-        # admissible states (w, theta, M, V) at the left end, two parameters
-        kt, kr = support.translational, support.rotational
-        nt = None if math.isinf(kt) else kt - om2 * mass
-        nr = None if math.isinf(kr) else kr - om2 * inertia
-        col1 = [0, 0, 0, 1] if nt is None else [1, 0, 0, -nt]  # V + n_t w = 0
-        col2 = [0, 0, 1, 0] if nr is None else [0, 1, nr, 0]  # -M + n_r theta = 0
-        return mp.matrix([[col1[i], col2[i]] for i in range(4)])
-
-    tol = 1e-12 * beam.length  # as Beam.split_at: closer attachments share a node
-
-    def attached(x):
-        kt = sum(s.translational for s in beam.springs if abs(s.position - x) <= tol)
-        kr = sum(s.rotational for s in beam.springs if abs(s.position - x) <= tol)
-        m = sum(p.mass for p in beam.masses if abs(p.position - x) <= tol)
-        j = sum(p.rotary_inertia for p in beam.masses if abs(p.position - x) <= tol)
-        return kt, kr, m, j
-
-    split = beam.split_at_attachments()
-    kt0, kr0, m0, j0 = attached(0.0)
-    state = end_columns(Support(beam.left.translational + kt0, beam.left.rotational + kr0), m0, j0)
-    for seg, x1 in zip(split.segments, split.boundaries[1:], strict=True):
-        ei = mp.mpf(seg.bending_stiffness)
-        beta = (om2 * mp.mpf(seg.mass_per_length) / ei) ** mp.mpf(0.25)
-        u = beta * mp.mpf(seg.length)
-        s1, s2 = (mp.cosh(u) + mp.cos(u)) / 2, (mp.sinh(u) + mp.sin(u)) / 2
-        s3, s4 = (mp.cosh(u) - mp.cos(u)) / 2, (mp.sinh(u) - mp.sin(u)) / 2
-        t = mp.matrix([
-            [s1, s2 / beta, s3 / (ei * beta**2), s4 / (ei * beta**3)],
-            [beta * s4, s1, s2 / (ei * beta), s3 / (ei * beta**2)],
-            [ei * beta**2 * s3, ei * beta * s4, s1, s2 / beta],
-            [ei * beta**3 * s2, ei * beta**2 * s3, beta * s4, s1],
-        ])
-        state = t * state
-        if x1 < split.length * (1 - 1e-12):
-            kt, kr, m, j = attached(float(x1))
-            for c in range(2):  # V+ = V- - n_t w, M+ = M- + n_r theta
-                state[3, c] -= (kt - om2 * m) * state[0, c]
-                state[2, c] += (kr - om2 * j) * state[1, c]
-    kt, kr, m, j = attached(split.length)
-    right = Support(beam.right.translational + kt, beam.right.rotational + kr)
-    rows = []
-    if math.isinf(right.translational):
-        rows.append([state[0, c] for c in range(2)])
-    else:
-        nt = right.translational - om2 * m
-        rows.append([-state[3, c] + nt * state[0, c] for c in range(2)])
-    if math.isinf(right.rotational):
-        rows.append([state[1, c] for c in range(2)])
-    else:
-        nr = right.rotational - om2 * j
-        rows.append([state[2, c] + nr * state[1, c] for c in range(2)])
-    return rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0]
-
-
-def assert_roots_of_transfer_determinant(beam: Beam, lam: np.ndarray, rel: float, dps: int = 40):
-    for value in lam:
-        below = transfer_determinant(beam, value * (1 - rel), dps)
-        above = transfer_determinant(beam, value * (1 + rel), dps)
-        assert below * above < 0, f"no root of the transfer determinant within {rel} of {value}"
 
 
 def test_stepped_beam_on_elastic_supports_with_masses_and_springs():
@@ -230,7 +149,7 @@ def test_two_spans_on_a_middle_support_give_interlaced_pairs():
     beam = Beam([one], left=PINNED, right=PINNED, springs=[Spring(0.5, math.inf, 0.0)])
     result = modal_analysis(beam, "exact", 6)
     antisymmetric = [math.pi * n for n in (1, 2, 3)]  # each span pinned-pinned
-    symmetric = mp_roots(FREQUENCY_EQUATIONS[frozenset({"clamped", "pinned"})], 3)
+    symmetric = roots("clamped", "pinned", 3)
     expected = sorted(antisymmetric + symmetric)
     assert result.lam / 2 == pytest.approx(expected, rel=1e-10)
     assert result.info.degrees_of_freedom == 3  # theta at 0, 0.5, 1
@@ -240,7 +159,7 @@ def test_two_spans_with_a_clamped_middle_give_exact_doubles():
     one = Segment(1.0, GenericSection(1.0, 1.0), Material(1.0, 1.0))
     beam = Beam([one], left=PINNED, right=PINNED, springs=[Spring(0.5, math.inf, math.inf)])
     result = modal_analysis(beam, "exact", 6, normalization="mass")
-    single = mp_roots(FREQUENCY_EQUATIONS[frozenset({"clamped", "pinned"})], 3)
+    single = roots("clamped", "pinned", 3)
     assert result.lam / 2 == pytest.approx(np.repeat(single, 2), rel=1e-10)
     assert result.info.details["repeated_roots"] == 6
     # the shapes of each pair are mass-orthonormal
@@ -253,7 +172,7 @@ def test_three_clamped_supports_have_no_unknowns():
     beam = Beam([one], left=CLAMPED, right=CLAMPED, springs=[Spring(0.5, math.inf, math.inf)])
     result = modal_analysis(beam, "exact", 4, normalization="mass")
     assert result.info.degrees_of_freedom == 0
-    single = mp_roots(FREQUENCY_EQUATIONS[frozenset({"clamped"})], 2)
+    single = roots("clamped", "clamped", 2)
     assert result.lam / 2 == pytest.approx(np.repeat(single, 2), rel=1e-10)
     assert mass_matrix(result, range(4)) == pytest.approx(np.eye(4), abs=1e-9)
 
@@ -296,26 +215,6 @@ def test_first_mode_of_100_short_segments_to_full_accuracy():
 
 
 # --------------------------------------------------------------------------- mode shapes
-def mass_matrix(result, modes) -> np.ndarray:
-    """int rho A w_i w_j dx + sum m w_i w_j + J w_i' w_j' by 40-point Gauss per 1/50 segment."""
-    beam = result.beam
-    g, gw = np.polynomial.legendre.leggauss(40)
-    xs, ws = [], []
-    for seg, x0 in zip(beam.segments, beam.boundaries[:-1], strict=True):
-        edges = x0 + seg.length * np.arange(51) / 50
-        for a, b in zip(edges[:-1], edges[1:], strict=True):
-            xs.append((a + b) / 2 + (b - a) / 2 * g)
-            ws.append(seg.mass_per_length * (b - a) / 2 * gw)
-    x, weight = np.concatenate(xs), np.concatenate(ws)
-    w = np.array([result.shapes[i].deflection(x) for i in modes])
-    gram = (w * weight) @ w.T
-    for p in beam.masses:
-        wp = np.array([result.shapes[i].deflection(p.position) for i in modes])
-        tp = np.array([result.shapes[i].slope(p.position) for i in modes])
-        gram += p.mass * np.outer(wp, wp) + p.rotary_inertia * np.outer(tp, tp)
-    return gram
-
-
 def test_shapes_satisfy_the_supports_and_the_beam_equation():
     beam = paper_beam()
     result = modal_analysis(beam, "exact", 4)
@@ -398,7 +297,7 @@ def test_a_spring_too_soft_to_count_gives_a_near_rigid_mode():
     result = modal_analysis(beam, "exact", 5, normalization="mass")
     assert result.rigid.tolist() == [True, False, False, False, False]
     assert result.omega[0] == 0.0 and result.omega[1] == pytest.approx(1e-10, rel=1e-9)
-    free_free = mp_roots(FREQUENCY_EQUATIONS[frozenset({"free"})], 3)
+    free_free = roots("free", "free", 3)
     assert result.lam[2:] == pytest.approx(free_free, rel=1e-10)
     assert result.info.details["soft_restraint_modes"] == 1
     assert mass_matrix(result, range(5)) == pytest.approx(np.eye(5), abs=1e-9)

@@ -4,7 +4,6 @@ and a count sweep whose cost grows linearly with the number of members."""
 from __future__ import annotations
 
 import re
-
 import time
 
 import numpy as np

@@ -9,7 +9,7 @@ frequencies must obey them to rounding (STYLE.md, Tests):
 - omega scales as sqrt(E / rho) r / L^2 (r = sqrt(I / A), here d / 4 for circles):
   E I w'''' = omega^2 rho A w with x = L xi;
 - every frequency is a root of the beam's transfer-matrix determinant, evaluated
-  independently in mpmath (`test_exact.transfer_determinant`);
+  independently in mpmath (`reference.transfer_determinant`);
 - modes are orthogonal in the kinetic-energy inner product
   int rho A w_i w_j dx + sum m w_i w_j + sum J w_i' w_j' (and have unit modal mass
   when ``normalization="mass"``).
@@ -34,7 +34,8 @@ from stepbeam import (
     Support,
     modal_analysis,
 )
-from test_exact import assert_roots_of_transfer_determinant, mass_matrix
+
+from reference import assert_roots_of_transfer_determinant, mass_matrix
 
 SETTINGS = settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 N_MODES = 6

@@ -1,13 +1,13 @@
 """The finite-element method: closed forms, orders of convergence, supports, attachments.
 
-References, all computed here or in tests/closed_form.py with mpmath (30 digits):
+References, all computed here or in tests/reference.py with mpmath (30 digits):
 
 - the frequency equations of uniform beams (Blevins 1979, Table 8-1), and those of a
   cantilever with a tip mass, 1 + cos l cosh l + a l (cos l sinh l - sin l cosh l) = 0
   (a = tip mass / beam mass), or a tip spring, the same with a l -> -K / l^3
   (K = k L^3 / E I) (Blevins 1979, Table 8-8);
 - the transfer matrix of a stepped beam (exact field matrices of uniform segments,
-  point matrices for masses and springs), solved for its roots: the exact frequencies
+  jumps at masses and springs, `reference.transfer_determinant`), solved for its roots: the exact frequencies
   of the paper's beam, 2.51010, 4.44542, 5.81961 to the six digits of Naguleswaran
   (2002) as quoted in Salinic & Nikolic (2013), Table 1;
 - the theory of the element: the eigenvalue error of a uniform Hermite mesh is
@@ -36,77 +36,18 @@ from stepbeam.methods._fem_flex import flexibility
 from stepbeam.methods._fem_mesh import assemble, build_mesh
 from stepbeam.results import RigidModeShape
 
-from closed_form import EQUATIONS, RIGID, roots
 from conftest import uniform_beam
+from reference import EQUATIONS, RIGID, refine_transfer_roots, roots
 
 PAIRS = sorted(EQUATIONS)
 
 
 # ------------------------------------------------------------------ exact references
-def _field(length: mp.mpf, ei: mp.mpf, mu: mp.mpf, omega2: mp.mpf) -> mp.matrix:
-    """Exact transfer matrix of a uniform segment for the state (w, w', E I w'', E I w''')."""
-    b = mp.root(mu * omega2 / ei, 4)
-    x = b * length
-    c0 = (mp.cosh(x) + mp.cos(x)) / 2
-    c1 = (mp.sinh(x) + mp.sin(x)) / 2
-    c2 = (mp.cosh(x) - mp.cos(x)) / 2
-    c3 = (mp.sinh(x) - mp.sin(x)) / 2
-    return mp.matrix(
-        [
-            [c0, c1 / b, c2 / (b**2 * ei), c3 / (b**3 * ei)],
-            [b * c3, c0, c1 / (b * ei), c2 / (b**2 * ei)],
-            [ei * b**2 * c2, ei * b * c3, c0, c1 / b],
-            [ei * b**3 * c1, ei * b**2 * c2, b * c3, c0],
-        ]
-    )
-
-
-def _point(omega2: mp.mpf, mass: float, inertia: float, k_t: float, k_r: float) -> mp.matrix:
-    """Jumps at a point: [V] = (m omega^2 - k_t) w, [M] = -(J omega^2 - k_r) w'."""
-    p = mp.eye(4)
-    p[3, 0] = mass * omega2 - k_t
-    p[2, 1] = -(inertia * omega2 - k_r)
-    return p
-
-
-_FREE_AT_LEFT = {"clamped": (2, 3), "pinned": (1, 3), "free": (0, 1), "sliding": (0, 2)}
-_ZERO_AT_RIGHT = {"clamped": (0, 1), "pinned": (0, 2), "free": (2, 3), "sliding": (1, 3)}
-
-
 def exact_omega2(beam: Beam, guesses: np.ndarray) -> np.ndarray:
-    """Roots omega^2 of the transfer-matrix determinant near ``guesses`` (classical ends,
-    finite springs and masses at segment boundaries)."""
-    left, right = beam.left.kind, beam.right.kind
-    attachments: dict[float, list[float]] = {}
-    for m in beam.masses:
-        attachments.setdefault(m.position, [0.0, 0.0, 0.0, 0.0])
-        attachments[m.position][0] += m.mass
-        attachments[m.position][1] += m.rotary_inertia
-    for s in beam.springs:
-        attachments.setdefault(s.position, [0.0, 0.0, 0.0, 0.0])
-        attachments[s.position][2] += s.translational
-        attachments[s.position][3] += s.rotational
-    split = beam.split_at_attachments()
-
-    def determinant(omega2: mp.mpf) -> mp.mpf:
-        t = mp.eye(4)
-        for x, seg in zip(split.boundaries[:-1], split.segments, strict=True):
-            for pos, (m, j, kt, kr) in attachments.items():
-                if abs(pos - x) < 1e-12:
-                    t = _point(omega2, m, j, kt, kr) * t
-            t = _field(mp.mpf(seg.length), mp.mpf(seg.bending_stiffness),
-                       mp.mpf(seg.mass_per_length), omega2) * t
-        for pos, (m, j, kt, kr) in attachments.items():
-            if abs(pos - beam.length) < 1e-12:
-                t = _point(omega2, m, j, kt, kr) * t
-        a = mp.matrix(2, 2)
-        for i, r in enumerate(_ZERO_AT_RIGHT[right]):
-            for k, c in enumerate(_FREE_AT_LEFT[left]):
-                a[i, k] = t[r, c]
-        return mp.det(a)
-
-    with mp.workdps(40):
-        return np.array([float(mp.findroot(determinant, mp.mpf(g))) for g in guesses])
+    """Roots omega^2 of the transfer-matrix determinant (tests/reference.py, 40 digits)
+    next to ``guesses`` [rad^2/s^2]."""
+    lam = refine_transfer_roots(beam, beam.frequency_coefficient(np.sqrt(guesses)), dps=40)
+    return beam.omega_from_coefficient(lam) ** 2
 
 
 def _omega2_error(result, reference_lam) -> np.ndarray:

@@ -16,21 +16,13 @@ import itertools
 import numpy as np
 import pytest
 
-from stepbeam import SolverError, modal_analysis, paper_beam
+from stepbeam import modal_analysis, paper_beam
 
 KINDS = ("clamped", "pinned", "free", "sliding")
 
 
-@pytest.fixture(scope="module")
-def exact_available():
-    try:
-        modal_analysis(paper_beam(), "exact", 1)
-    except SolverError as err:
-        pytest.skip(f"the exact method is not available yet ({err})")
-
-
 @pytest.mark.parametrize(("left", "right"), list(itertools.product(KINDS, KINDS)))
-def test_three_methods_agree(exact_available, left, right):
+def test_three_methods_agree(left, right):
     beam = paper_beam().with_supports(left, right)
     exact = modal_analysis(beam, "exact", 4)
     fem = modal_analysis(beam, "fem", 4, elements=10)

@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
 from stepbeam import (
     CLAMPED,
@@ -42,6 +41,8 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from stepbeam.post import beam_plot, convergence_plot, mode_shapes_plot  # noqa: E402
 from stepbeam.post._mpl import figure_format, save_figure, svg_text  # noqa: E402
+
+from reference import roots as cantilever_roots  # noqa: E402
 
 LENGTH = 2.0
 UNIFORM = Beam([Segment(LENGTH, Circle(0.03), STEEL)], CLAMPED, FREE, title="uniform cantilever")
@@ -83,8 +84,7 @@ class CantileverShape(ModeShape):
 
 def cantilever_result(method: str = "fem", n_modes: int = 3, *, flip: bool = False,
                       normalization: str = "max") -> ModalResult:
-    roots = [brentq(lambda z: math.cos(z) * math.cosh(z) + 1.0, a, a + 2.0)
-             for a in (1.0, 4.0, 7.0, 10.0)][:n_modes]
+    roots = cantilever_roots("clamped", "free", 4)[:n_modes]  # 1 + cos cosh = 0
     omega = np.array([UNIFORM.omega_from_coefficient(z) for z in roots])
     shapes = tuple(
         CantileverShape(number=k + 1, omega=float(w), beta=z / LENGTH, flip=flip and k == 0,

@@ -1,6 +1,6 @@
 """The rigid multibody method: structure, convergence, supports, attachments, formulations.
 
-References: closed-form frequency equations of uniform beams (tests/closed_form.py:
+References: closed-form frequency equations of uniform beams (tests/reference.py:
 Blevins 1979, Table 8-1); an extended-precision (long double) dense evaluation of the same
 discrete model written here; the exact method (dynamic stiffness) for attachments.
 """
@@ -18,8 +18,8 @@ from stepbeam.methods._rmb_chain import build_chain
 from stepbeam.methods._rmb_paper import extended_precision_omega2
 from stepbeam.methods.rmb import model
 
-from closed_form import EQUATIONS, RIGID, roots
 from conftest import uniform_beam
+from reference import EQUATIONS, RIGID, roots
 
 PAIRS = sorted(EQUATIONS)
 
