@@ -139,7 +139,7 @@ def test_formulations_agree_on_small_models(beam, right):
         assert fast == pytest.approx(paper, rel=1e-9)
 
 
-@pytest.mark.parametrize("p", [3, 10, 30])
+@pytest.mark.parametrize("p", [3, 10, pytest.param(30, marks=pytest.mark.slow)])
 def test_fast_formulation_is_exact_for_the_discrete_model(beam, p):
     """The fast formulation equals an extended-precision evaluation to ~1e-14, at any size;
     the literal one drifts (measured, docs/rmb.md) but stays within its own error bound."""
@@ -235,12 +235,15 @@ def test_bad_options(beam):
         modal_analysis(beam, "rmb", 13, divisions=1, formulation="paper")
 
 
-def test_hundred_thousand_divisions_agree_with_exact(beam):
-    """p = 10^5 (1.2 million particles): lambda_1..3 equal the exact solution to 1e-11."""
+@pytest.mark.parametrize("p", [20_000, pytest.param(100_000, marks=pytest.mark.slow)])
+def test_hundred_thousand_divisions_agree_with_exact(beam, p):
+    """p = 2 10^4 and 10^5 (0.24 and 1.2 million particles): lambda_1..3 equal the exact
+    solution to 1e-11 (the discretisation error, below 1e-9 at p = 2000 and of order 3, is
+    below 1e-12 there: what is left is rounding, which must not grow with p)."""
     exact = modal_analysis(beam, "exact", 3, tolerance=1e-14).lam
-    result = modal_analysis(beam, "rmb", 3, divisions=100_000)
+    result = modal_analysis(beam, "rmb", 3, divisions=p)
     assert result.info.details["formulation"] == "fast"
-    assert result.info.details["particles"] == 1_200_000
+    assert result.info.details["particles"] == 12 * p
     assert result.lam == pytest.approx(exact, rel=1e-11)
     assert result.lam[0] == pytest.approx(2.5100969394, abs=1e-10)
 
