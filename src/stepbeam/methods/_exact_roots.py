@@ -38,6 +38,10 @@ _JITTER = 0.3819660112501051  # keeps grid points off "round" frequencies of uni
 #: bracket, if wider), d from this (1e-10 on lambda) up to 1e-6 or a quarter of the gap
 #: to the next root
 VERIFY = 2e-10
+#: where the count does not confirm a root at d, it is taken again at these d (relative,
+#: at most a quarter of the gap to the neighbouring roots), where exactly the root's group
+#: must lie between
+RECHECK = (1e-5, 1e-4, 1e-3)
 
 
 @dataclass
@@ -268,14 +272,34 @@ def find_roots(chain: Chain, n_zero: int, first: int, last: int, tolerance: floa
     hi = np.maximum(omega * (1 + delta), upper_b)
     check = sweep(chain, np.concatenate([lo, hi])).count
     ok = (check[:n] <= k_first - 1) & (check[n:] >= k_last)
+    rechecks = [0, 0]  # trial frequencies, sweeps
+    # the count's own rounding can move its step off the root by more than d (a member
+    # whose condensed stiffness is a near-mechanism: 2 x 2 entries of size E I / l^3
+    # whose small eigenvalue, 1e-12 of them, the trial frequency's restoring stiffness,
+    # keeps only a few digits): further out, the count is clear of that rounding, and it
+    # confirms the number if exactly the group's roots lie between (J(lo) = first - 1,
+    # J(hi) = last), at most a quarter of the gap to the neighbouring roots found
+    for wider in RECHECK:
+        bad = np.flatnonzero(~ok & (np.minimum(wider, 0.25 * gap) > delta))
+        if not len(bad):
+            break
+        d = np.minimum(wider, 0.25 * gap[bad])
+        lo_b = np.minimum(omega[bad] * (1 - d), lower[bad])
+        hi_b = np.maximum(omega[bad] * (1 + d), upper_b[bad])
+        again = sweep(chain, np.concatenate([lo_b, hi_b])).count
+        m = len(bad)
+        rechecks[0] += 2 * m
+        rechecks[1] += 1
+        ok[bad] = (again[:m] == k_first[bad] - 1) & (again[m:] == k_last[bad])
+        delta[bad] = d
     return Roots(
         omega=omega,
         lower=lower,
         upper=upper_b,
         multiplicity=multiplicity,
         refined=refined,
-        evaluations=samples.evaluations + 2 * n,
+        evaluations=samples.evaluations + 2 * n + rechecks[0],
         determinants=determinants,
-        sweeps=samples.sweeps + 1,
+        sweeps=samples.sweeps + 1 + rechecks[1],
         unverified=[int(m) for m in k[~ok]],
     )

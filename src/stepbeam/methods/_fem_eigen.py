@@ -140,6 +140,16 @@ def _lanczos(
     mu, z = mu[order], z[:, order]
     if np.any(mu <= 0):
         raise SolverError("fem: the flexibility has fewer positive eigenvalues than modes asked")
-    x = flex.apply(factor @ z) / mu
+    # Rayleigh-Ritz on the Lanczos vectors with the product they need anyway: ARPACK's
+    # eigenvalues carry the rounding of the whole recurrence (4e-11 relative on a beam
+    # with a 1e-8 stiffness contrast), the Rayleigh quotients only that of one product
+    gl = flex.apply(factor @ z)
     count[0] += k
+    h = z.T @ (factor.T @ gl)
+    mu_r, rot = np.linalg.eigh((h + h.T) / 2.0)
+    order = np.argsort(mu_r)[::-1]
+    mu, rot = mu_r[order], rot[:, order]
+    if np.any(mu <= 0):
+        raise SolverError("fem: the flexibility has fewer positive eigenvalues than modes asked")
+    x = (gl @ rot) / mu
     return 1.0 / mu, x, count[0]

@@ -160,7 +160,16 @@ class Flexibility:
         fields[0::2] = self._fields_w @ self._sensitive
         fields[1::2] = (self._fields_t @ self._sensitive) * scale
         effect = np.abs(load.T @ fields[model.free])  # (k, n_directions)
-        return np.asarray(EPS * omega2 * size * np.max(effect, axis=1))
+        solve_error = EPS * omega2 * size * np.max(effect, axis=1)
+        # the rounding of y = (particular solution) + (fields of the unknowns), which
+        # cancel where a support's reactions form a near couple: eps times the sizes of
+        # the summands, weighted by |M x|
+        unknowns = -self._solve @ (b * self._row[:, None])
+        terms = np.zeros_like(full)
+        terms[0::2] = np.abs(w) + np.abs(self._fields_w) @ np.abs(unknowns)
+        terms[1::2] = (np.abs(theta) + np.abs(self._fields_t) @ np.abs(unknowns)) * scale
+        sum_error = EPS * omega2 * np.einsum("ik,ik->k", np.abs(load), terms[model.free])
+        return np.asarray(np.maximum(solve_error, sum_error))
 
     def _conditions(
         self, w: np.ndarray, theta: np.ndarray, m_end: np.ndarray, v_end: np.ndarray
@@ -252,12 +261,24 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
     row = np.concatenate(
         [np.where(dofs == 0, 1.0, 1.0 / length), [moment_size, force_size]]
     )
+    # A rigid support at the start node fixes w(0) or theta(0) to exactly 0 (its row is
+    # the unit row of that unknown): eliminate both, so that the sweep starts from the
+    # exact value instead of one solved with an absolute error of eps times the particular
+    # solution's size (which, behind a compliant region, can exceed the true deflection
+    # by 10^5 and more; a 1e-8 stiffness contrast then cost omega^2 1e-7 relative). The
+    # rows are equilibrated after the elimination (a support near the clamp keeps only
+    # its small reaction terms).
+    start = [i for i, key in enumerate(keys) if key[0] == 0 and math.isinf(springs[key])]
+    fixed = [int(dofs[i]) for i in start]  # column: 0 = w(0), 1 = theta(0)
+    keep_rows = np.setdiff1d(np.arange(len(row)), start)
+    keep_cols = np.setdiff1d(np.arange(len(col)), fixed)
     scaled = system * col[None, :] / row[:, None]
-    peak = np.max(np.abs(scaled), axis=1)
+    reduced = scaled[np.ix_(keep_rows, keep_cols)]
+    peak = np.ones(len(row))
+    peak[keep_rows] = np.max(np.abs(reduced), axis=1, initial=0.0)
     peak[peak == 0] = 1.0
-    scaled /= peak[:, None]
     row = row * peak
-    u, sing, vt = np.linalg.svd(scaled)
+    u, sing, vt = np.linalg.svd(reduced / peak[keep_rows, None])
     rigid = rigid_vectors(beam, model)
     n_rigid = rigid.shape[1]
     rank = len(sing) - n_rigid
@@ -275,10 +296,13 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
             f"fem: the supports and springs leave more rigid-body modes than the beam's "
             f"{n_rigid} (support system singular value {smallest:.1e}, numerically zero)"
         )
-    inverse = (vt[:rank].T / kept) @ u[:, :rank].T
+    inverse = np.zeros((len(col), len(row)))
+    inverse[np.ix_(keep_cols, keep_rows)] = (vt[:rank].T / kept) @ u[:, :rank].T
     solve = inverse * col[:, None] / row[None, :]
     # directions of the unknowns, in their units, divided by their singular value
-    sensitive = (vt[:rank].T * col[:, None]) / kept[None, :]
+    directions = np.zeros((len(col), rank))
+    directions[keep_cols] = vt[:rank].T
+    sensitive = (directions * col[:, None]) / kept[None, :]
     return Flexibility(
         model=model,
         rigid=rigid,
