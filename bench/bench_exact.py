@@ -49,8 +49,9 @@ from stepbeam import (
     modal_analysis,
     paper_beam,
 )
-from stepbeam.methods import _exact_member, _exact_sweep
-from stepbeam.methods._exact_sweep import build_chain, sweep
+from stepbeam.methods.exact import member as _exact_member
+from stepbeam.methods.exact import sweep as _exact_sweep
+from stepbeam.methods.exact.sweep import build_chain, sweep
 
 LAMBDA_1 = 1.8751040687119611664453082410782141625701117335310699882454
 

@@ -19,7 +19,7 @@ Table 2: the error of f_1 of this FEM and of the textbook solver at 256, 4096, 1
 10^5 elements in all, the counts at which other codes have been measured.
 
 Table 3: the dense ``eigh`` and the Lanczos ``eigsh`` paths for growing models (median
-times), which sets ``DENSE_LIMIT`` in stepbeam/methods/_fem_eigen.py.
+times), which sets ``DENSE_LIMIT`` in stepbeam/methods/fem/eigen.py.
 
 ``--rounding``: the rounding part of the error of omega_1..5^2 (error minus the
 discretization estimate) on seven beams, over the envelope of ``info.details
@@ -36,8 +36,8 @@ import numpy as np
 import scipy.sparse.linalg as sla
 
 from stepbeam import AccuracyWarning, SolverError, modal_analysis, paper_beam
-from stepbeam.methods._fem_eigen import DENSE_LIMIT
-from stepbeam.methods._fem_mesh import assemble, build_mesh
+from stepbeam.methods.fem.eigen import DENSE_LIMIT
+from stepbeam.methods.fem.mesh import assemble, build_mesh
 
 N_MODES = 3
 

@@ -56,8 +56,8 @@ def _run(formulation: str, divisions: int, n_modes: int, repeat: int) -> dict[st
 
 def _rounding_table() -> list[str]:
     from stepbeam import modal_analysis, paper_beam
-    from stepbeam.methods._rmb_paper import extended_precision_omega2
-    from stepbeam.methods.rmb import model
+    from stepbeam.methods.rmb import particle_chain as model
+    from stepbeam.methods.rmb.paper import extended_precision_omega2
 
     beam = paper_beam()
     lines = [

@@ -306,7 +306,7 @@ def test_a_spring_too_soft_to_count_gives_a_near_rigid_mode():
 def test_member_stiffness_is_static_stiffness_minus_omega2_consistent_mass():
     # Przemieniecki, Theory of Matrix Structural Analysis (1968): K(omega) = K0 - omega^2 M
     # + O(omega^4), M the consistent mass matrix of the cubic Hermite element
-    from stepbeam.methods._exact_member import stiffness_coefficients
+    from stepbeam.methods.exact.member import stiffness_coefficients
 
     length, ei, mu = 0.7, 3.0, 2.0
     k0 = ei / length**3 * np.array([[12, 6 * length, -12, 6 * length],

@@ -27,7 +27,7 @@ from stepbeam import (
     modal_analysis,
     paper_beam,
 )
-from stepbeam.methods._exact_sweep import build_chain, sweep
+from stepbeam.methods.exact.sweep import build_chain, sweep
 
 SUPPORTS = ("clamped", "pinned", "free", "sliding")
 N_MODES = 8

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from stepbeam import STEEL, Beam, BeamError, Circle, Segment, modal_analysis, paper_beam
-from stepbeam.methods import exact
-from stepbeam.methods._exact_sweep import build_chain, sweep
+from stepbeam.methods.exact import method as exact
+from stepbeam.methods.exact.sweep import build_chain, sweep
 
 
 @pytest.mark.parametrize("tolerance", [1e-3, 1e-4, 1e-5])

@@ -32,8 +32,8 @@ from stepbeam import (
     Support,
     modal_analysis,
 )
-from stepbeam.methods._fem_flex import flexibility
-from stepbeam.methods._fem_mesh import assemble, build_mesh
+from stepbeam.methods.fem.flex import flexibility
+from stepbeam.methods.fem.mesh import assemble, build_mesh
 from stepbeam.results import RigidModeShape
 
 from conftest import uniform_beam

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from stepbeam import BeamError, PointMass, Spring, Support, modal_analysis
-from stepbeam.methods._rmb_chain import build_chain
-from stepbeam.methods._rmb_paper import extended_precision_omega2
-from stepbeam.methods.rmb import model
+from stepbeam.methods.rmb import particle_chain as model
+from stepbeam.methods.rmb.chain import build_chain
+from stepbeam.methods.rmb.paper import extended_precision_omega2
 
 from conftest import uniform_beam
 from reference import EQUATIONS, RIGID, roots

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import stepbeam.methods._common as common
-import stepbeam.methods._rmb_paper as rmb_paper
+import stepbeam.methods.rmb.paper as rmb_paper
 from stepbeam import (
     AccuracyWarning,
     Beam,

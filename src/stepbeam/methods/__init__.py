@@ -1,4 +1,8 @@
-"""The methods, one file each, behind the registry `METHODS`.
+"""The methods, one package each, behind the registry `METHODS`.
+
+``rmb/``, ``exact/``, ``fem/``: each package's docstring maps its files; ``_common.py``
+holds what every method shares (rigid-body and soft-restraint modes, option and memory
+checks).
 
 Each entry is a function ``solve(beam, n_modes, *, ...options) -> ModalResult``;
 `stepbeam.modal_analysis` is the front door that checks the options and times the run.

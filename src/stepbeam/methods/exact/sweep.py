@@ -28,7 +28,7 @@ member cut in half (`halved`).
 
 The Wittrick-Williams count of natural frequencies below omega is the members'
 clamped-clamped counts J0 plus the negative eigenvalues of the pivots. Roots are refined
-on the determinant of `._exact_shoot` instead, which has no poles and no cancellation.
+on the determinant of `.shoot` instead, which has no poles and no cancellation.
 """
 
 from __future__ import annotations
@@ -38,10 +38,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model import Beam
-from ._exact_member import NU_TRANSFER, Member, clamped_count, stiffness_coefficients, transfer_phi
+from ...model import Beam
+from .member import NU_TRANSFER, Member, clamped_count, stiffness_coefficients, transfer_phi
 
-__all__ = ["Chain", "SweepResult", "build_chain", "halved", "pole_distance", "sweep"]
+__all__ = ["MemberChain", "SweepResult", "build_chain", "halved", "pole_distance", "sweep"]
 
 #: a 2 x 2 matrix as its entries (00, 01, 10, 11), each an array over trials or a number
 Entries = tuple[np.ndarray | float, np.ndarray | float, np.ndarray | float, np.ndarray | float]
@@ -54,7 +54,7 @@ _BLOCK = 2048
 
 
 @dataclass(frozen=True)
-class Chain:
+class MemberChain:
     """Members between nodes 0..N, with what every node holds.
 
     Attributes
@@ -93,9 +93,9 @@ class Chain:
         """Unknowns of the assembled dynamic stiffness."""
         return int(self.free.sum())
 
-    def mirrored(self) -> Chain:
+    def mirrored(self) -> MemberChain:
         """The chain seen from its right end (x -> L - x; theta changes sign)."""
-        return Chain(
+        return MemberChain(
             x=self.x[-1] - self.x[::-1],
             members=Member(
                 self.members.length[::-1], self.members.stiffness[::-1], self.members.mass[::-1]
@@ -110,7 +110,7 @@ class Chain:
         )
 
 
-def build_chain(beam: Beam) -> Chain:
+def build_chain(beam: Beam) -> MemberChain:
     """The chain of ``beam`` split at its attachments (every attachment on a node)."""
     split = beam.split_at_attachments()
     x = np.array(split.boundaries, dtype=float)
@@ -154,9 +154,9 @@ def _chain(
     k_r: np.ndarray,
     mass: np.ndarray,
     inertia: np.ndarray,
-) -> Chain:
+) -> MemberChain:
     unique, kinds = np.unique(props, axis=0, return_inverse=True)
-    return Chain(
+    return MemberChain(
         x=x,
         members=Member(props[:, 0], props[:, 1], props[:, 2]),
         free=free,
@@ -169,7 +169,7 @@ def _chain(
     )
 
 
-def halved(chain: Chain, kinds: frozenset[int]) -> Chain:
+def halved(chain: MemberChain, kinds: frozenset[int]) -> MemberChain:
     """The same beam with every member of the given kinds cut in two equal halves.
 
     The halves' clamped-clamped frequencies (nu = 9.46, 15.7, ... of the whole member)
@@ -226,7 +226,7 @@ class SweepResult:
 class _Values:
     """Per member kind and trial: stiffness blocks, transfer entries and J0."""
 
-    def __init__(self, chain: Chain, omega: np.ndarray) -> None:
+    def __init__(self, chain: MemberChain, omega: np.ndarray) -> None:
         kinds = chain.kind_members
         b4 = kinds.beta4(omega)
         nu = kinds.length[:, None] * np.sqrt(np.sqrt(b4))
@@ -268,7 +268,7 @@ class _Side:
     bad: np.ndarray  # (n_nodes, n) 1 / (how far the pivot is from singular), >= 1
 
 
-def _eliminate(chain: Chain, values: _Values, om2: np.ndarray) -> _Side:
+def _eliminate(chain: MemberChain, values: _Values, om2: np.ndarray) -> _Side:
     """The left-to-right elimination: O(N) per trial, one short step per node.
 
     The member terms of every step are gathered for a block of nodes at once; the loop
@@ -428,7 +428,7 @@ class _StepTerms:
         return out
 
 
-def _full_pivots(chain: Chain, values: _Values, side: _Side, nodes: np.ndarray) -> None:
+def _full_pivots(chain: MemberChain, values: _Values, side: _Side, nodes: np.ndarray) -> None:
     """Inertia and rounding factor of the 2 x 2 pivots of the fully free ``nodes``."""
     for start in range(0, len(nodes), _BLOCK):
         idx = nodes[start : start + _BLOCK]
@@ -506,7 +506,7 @@ class Twisted:
     path_bad: np.ndarray  # (n_nodes, n) worst pivot on the path of each twist k
 
 
-def twisted(chain: Chain, omega: np.ndarray, values: _Values | None = None) -> Twisted:
+def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None) -> Twisted:
     """Left and right eliminations and the twisted pivots gamma_k at ``omega``."""
     om2 = omega * omega
     if values is None:
@@ -541,7 +541,7 @@ def twisted(chain: Chain, omega: np.ndarray, values: _Values | None = None) -> T
 POLE_ZONE = 1e-5
 
 
-def pole_distance(chain: Chain, omega: np.ndarray) -> np.ndarray:
+def pole_distance(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     """|nu / nu_p - 1| to the nearest clamped-clamped frequency, per member kind and omega.
 
     nu_p are the roots of cos(nu) cosh(nu) = 1 (4.730, 7.853, ...), by Newton's method
@@ -558,7 +558,7 @@ def pole_distance(chain: Chain, omega: np.ndarray) -> np.ndarray:
     return np.abs(nu / pole - 1.0)
 
 
-def sweep(chain: Chain, omega: np.ndarray) -> SweepResult:
+def sweep(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     """The Wittrick-Williams count at every trial ``omega`` [rad/s] (with multiplicity).
 
     Near a member's pole the stiffness entries are huge and rounding spoils the count;
@@ -589,7 +589,7 @@ def sweep(chain: Chain, omega: np.ndarray) -> SweepResult:
     return result
 
 
-def _count(chain: Chain, omega: np.ndarray) -> SweepResult:
+def _count(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     n = len(omega)
     chunk = max(1, _CHUNK // len(chain.x))
     if n > chunk:

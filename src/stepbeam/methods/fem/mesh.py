@@ -20,7 +20,7 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from ..model import Beam
+from ...model import Beam
 
 __all__ = [
     "ELEMENT_MASS_CONSISTENT",

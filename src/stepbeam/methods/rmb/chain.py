@@ -37,11 +37,11 @@ from typing import Literal
 
 import numpy as np
 
-from ..errors import BeamError
-from ..model import Beam
-from ..results import ModeShape
+from ...errors import BeamError
+from ...model import Beam
+from ...results import ModeShape
 
-__all__ = ["Attachment", "Chain", "Disposition", "RmbModeShape", "Workspace", "build_chain"]
+__all__ = ["Attachment", "ParticleChain", "Disposition", "RmbModeShape", "Workspace", "build_chain"]
 
 Disposition = Literal["paper", "simpson"]
 
@@ -62,7 +62,7 @@ class Attachment:
 
 
 @dataclass(frozen=True, eq=False)
-class Chain:
+class ParticleChain:
     """Nodes, joints and attachments of the rigid multibody model.
 
     Attributes
@@ -221,7 +221,7 @@ class Workspace:
     theta: np.ndarray
 
 
-def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") -> Chain:
+def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") -> ParticleChain:
     """The RMB chain of ``beam`` with ``divisions`` equal divisions per segment.
 
     Segments are first split at point masses and springs, so that every attachment
@@ -282,7 +282,7 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     mid = x[:-1] + a / 2
     segment = beam.segment_index(mid)
     ei = np.array([s.bending_stiffness for s in beam.segments])[segment]
-    return Chain(
+    return ParticleChain(
         x=x,
         mass=mass,
         inertia=inertia,
@@ -306,7 +306,7 @@ class RmbModeShape(ModeShape):
     ``points`` are the particles (nodes with mass) and their deflections.
     """
 
-    chain: Chain
+    chain: ParticleChain
     q_t: np.ndarray
     q_r: np.ndarray
     w0: float = 0.0

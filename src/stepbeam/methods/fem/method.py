@@ -26,13 +26,13 @@ import math
 
 import numpy as np
 
-from ..errors import BeamError, SolverError
-from ..model import Beam
-from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
-from ._fem_eigen import DENSE_LIMIT, Eigensolver, solve_eigen
-from ._fem_flex import flexibility
-from ._fem_mesh import (
+from ...errors import BeamError, SolverError
+from ...model import Beam
+from ...results import ModalResult, ModeShape, Normalization, SolverInfo
+from .._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
+from .eigen import DENSE_LIMIT, Eigensolver, solve_eigen
+from .flex import flexibility
+from .mesh import (
     ELEMENT_MASS_CONSISTENT,
     MassKind,
     Mesh,
@@ -40,7 +40,7 @@ from ._fem_mesh import (
     assemble,
     build_mesh,
 )
-from ._fem_shape import FEMModeShape
+from .shape import FEMModeShape
 
 __all__ = ["FEMModeShape", "memory_estimate", "solve"]
 

@@ -6,8 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import BeamError
-from ..results import ModeShape
+from ...errors import BeamError
+from ...results import ModeShape
 
 __all__ = ["FEMModeShape"]
 

@@ -7,7 +7,7 @@ M = J^T m J, are solved in flexibility form: for particle displacements y,
     y = omega^2 G m y,     G = J K^{-1} J^T   (compliance at the particles),
 
 so 1/omega^2 are the largest eigenvalues of the symmetric operator m^{1/2} G m^{1/2}.
-G is never formed: `Chain.cantilever` applies the compliance of the chain clamped at
+G is never formed: `ParticleChain.cantilever` applies the compliance of the chain clamped at
 x = 0 by two running sums, and the real supports and springs enter through a small
 bordered system in the rigid motion (w0, theta0) of the first body and the reactions of
 the attachments (force method). Beams that no support holds get inertia relief: loads and
@@ -26,8 +26,8 @@ import numpy as np
 import scipy.linalg
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
-from ..errors import BeamError, SolverError
-from ._rmb_chain import Chain, Workspace
+from ...errors import BeamError, SolverError
+from .chain import ParticleChain, Workspace
 
 __all__ = ["DENSE_LIMIT", "FastSolution", "compliance_check", "solve_fast"]
 
@@ -52,7 +52,7 @@ class FastSolution:
 class _Supported:
     """Static compliance of the chain on its supports (force method with a bordered system)."""
 
-    def __init__(self, chain: Chain, rigid: np.ndarray) -> None:
+    def __init__(self, chain: ParticleChain, rigid: np.ndarray) -> None:
         self.chain = chain
         x = chain.x
         real = list(chain.attachments)
@@ -188,12 +188,12 @@ def _saddle_inverse(e_matrix: np.ndarray, flex: np.ndarray, length: float) -> np
     return out
 
 
-def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
+def solve_fast(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
     """Lowest ``n_elastic`` elastic modes of the chain.
 
     Parameters
     ----------
-    chain : Chain
+    chain : ParticleChain
         The RMB model.
     n_elastic : int
         Number of elastic modes wanted.
@@ -352,7 +352,7 @@ def solve_fast(chain: Chain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
 
 
 def compliance_check(
-    chain: Chain, rigid: np.ndarray, deflections: np.ndarray
+    chain: ParticleChain, rigid: np.ndarray, deflections: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rayleigh quotients and residuals of trial modes in the chain's flexibility form.
 

@@ -1,7 +1,7 @@
 """Mode shapes of the exact method: member-local exact solutions, evaluable at any x.
 
 Each member keeps the four coefficients of its solution in the basis of
-`._exact_shoot`: for nu <= `NU_TRANSFER` its scaled left-end state (w0, theta0 s,
+`.shoot`: for nu <= `NU_TRANSFER` its scaled left-end state (w0, theta0 s,
 M0 s^2/EI, V0 s^3/EI) with s = min(1 / beta, L), carried to any x by the Krylov-Duncan
 series; above it the coefficients of cos(beta x), sin(beta x), exp(-beta x),
 exp(-beta (l - x)). Both are free of overflow and cancellation at any nu. The modal
@@ -16,9 +16,9 @@ from functools import cached_property
 
 import numpy as np
 
-from ..results import ModeShape
-from ._exact_member import transfer_phi
-from ._exact_sweep import Chain
+from ...results import ModeShape
+from .member import transfer_phi
+from .sweep import MemberChain
 
 __all__ = ["ExactModeShape", "mass_gram"]
 
@@ -36,7 +36,7 @@ class ExactModeShape(ModeShape):
     attachment points) and their deflections.
     """
 
-    chain: Chain = field(repr=False, compare=False)
+    chain: MemberChain = field(repr=False, compare=False)
     coefficients: np.ndarray = field(repr=False, compare=False)  # (N, 4)
     short: np.ndarray = field(repr=False, compare=False)  # (N,) bool: transfer basis
     reference: np.ndarray = field(repr=False, compare=False)  # (N,) its scale s [m]
@@ -162,7 +162,7 @@ def _spread(
     return (left[:, None] + h[:, None] * unit[None, :]).ravel()
 
 
-def _quadrature(chain: Chain, omega: float) -> tuple[np.ndarray, np.ndarray]:
+def _quadrature(chain: MemberChain, omega: float) -> tuple[np.ndarray, np.ndarray]:
     """Composite Gauss-Legendre points [m] and weights [kg] for int rho A f dx."""
     members = chain.members
     nu = members.length * (members.mass / members.stiffness * omega**2) ** 0.25

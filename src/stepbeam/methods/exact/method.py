@@ -1,15 +1,15 @@
 """The exact method: dynamic stiffness, the Wittrick-Williams count, exact mode shapes.
 
 Every uniform segment (after splitting the beam at its point masses and springs) is one
-member whose exact dynamic stiffness is known in closed form (`._exact_member`). The
+member whose exact dynamic stiffness is known in closed form (`.member`). The
 Wittrick-Williams algorithm counts the natural frequencies below any trial frequency
 from the members' clamped-clamped counts and the negative pivots of the assembled,
-block-tridiagonal dynamic stiffness (`._exact_sweep`), which brackets every requested
+block-tridiagonal dynamic stiffness (`.sweep`), which brackets every requested
 mode, repeated ones included, with certainty. Each bracket holding one root is then
 refined on the determinant of the beam's banded multiple-shooting system
-(`._exact_shoot`), which has no poles, overflow or cancellation at any frequency, and
+(`.shoot`), which has no poles, overflow or cancellation at any frequency, and
 whose null vector gives the mode shape as exact member-local solutions
-(`._exact_shape`). docs/exact.md explains the formulas and their numerics.
+(`.shape`). docs/exact.md explains the formulas and their numerics.
 
 References
 ----------
@@ -28,15 +28,15 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import BeamError, SolverError
-from ..model import Beam
-from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
-from ._exact_member import NU_SERIES, NU_TRANSFER
-from ._exact_roots import Roots, find_roots
-from ._exact_shape import ExactModeShape, mass_gram
-from ._exact_shoot import null_vectors, reference_length, short_mask
-from ._exact_sweep import Chain, build_chain
+from ...errors import BeamError, SolverError
+from ...model import Beam
+from ...results import ModalResult, ModeShape, Normalization, SolverInfo
+from .._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
+from .member import NU_SERIES, NU_TRANSFER
+from .roots import Roots, find_roots
+from .shape import ExactModeShape, mass_gram
+from .shoot import null_vectors, reference_length, short_mask
+from .sweep import MemberChain, build_chain
 
 __all__ = ["MAX_SECONDS", "estimate_bytes", "estimate_seconds", "solve"]
 
@@ -186,7 +186,7 @@ def estimate_bytes(n_modes: int, members: int) -> float:
 
 
 def _sweep_chunk() -> int:
-    from ._exact_sweep import _CHUNK
+    from .sweep import _CHUNK
 
     return _CHUNK
 
@@ -242,7 +242,7 @@ def _groups(roots: Roots) -> list[list[int]]:
 
 
 def _shapes(
-    chain: Chain, roots: Roots, n_rigid: int, normalization: Normalization
+    chain: MemberChain, roots: Roots, n_rigid: int, normalization: Normalization
 ) -> list[ModeShape]:
     out: list[ModeShape] = []
     groups = _groups(roots)
@@ -289,7 +289,7 @@ def _shapes(
     return out
 
 
-def _warnings(chain: Chain, roots: Roots, n_rigid: int, tolerance: float) -> list[str]:
+def _warnings(chain: MemberChain, roots: Roots, n_rigid: int, tolerance: float) -> list[str]:
     out = []
     for mode in roots.unverified:
         out.append(

@@ -25,9 +25,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator, eigsh
 
-from ..errors import SolverError
-from ._fem_flex import Flexibility
-from ._fem_mesh import Model
+from ...errors import SolverError
+from .flex import Flexibility
+from .mesh import Model
 
 __all__ = ["DENSE_LIMIT", "Eigen", "Eigensolver", "mass_factor", "solve_eigen"]
 

@@ -2,23 +2,23 @@
 
 Each segment of the beam is cut into ``divisions`` parts; each part becomes three of
 Routh's equimomental particles on massless rigid beams joined by spring-loaded prismatic
-and revolute joints (see `stepbeam.methods._rmb_chain`). Two formulations of the same
+and revolute joints (see `stepbeam.methods.rmb.chain`). Two formulations of the same
 discrete model give the same frequencies:
 
 ``"paper"``
-    the dense eqs. (9)-(15) of the paper, literally (`._rmb_paper`): the reference for
+    the dense eqs. (9)-(15) of the paper, literally (`.paper`): the reference for
     the paper's cantilever and the clamped-left beams it extends to;
 ``"fast"``
-    compliance sweeps along the chain and a Lanczos eigensolver (`._rmb_fast`): no
+    compliance sweeps along the chain and a Lanczos eigensolver (`.fast`): no
     large matrix, no loss of digits with size, every support and attachment;
 ``"auto"``
     ``"fast"``: it is as fast as the literal one at every size (measured, `PAPER_LIMIT`)
     and its rounding does not depend on the model.
 
 The literal formulation is checked: before solving, its rounding is estimated from the
-condition of M11 and the spread of the joint stiffnesses (`_rmb_paper.stiffness_spread`);
+condition of M11 and the spread of the joint stiffnesses (`paper.stiffness_spread`);
 after, every eigenpair is checked in the flexibility form of the same discrete model
-(`_rmb_fast.compliance_check`). An estimate above 1 % refuses (`SolverError`), above
+(`fast.compliance_check`). An estimate above 1 % refuses (`SolverError`), above
 1e-9 warns. Springs softer than `SOFT` E I / L^3 are left out, and their modes are the
 rigid motions they restrain (`_common.soft_restraints`, the policy of every method).
 
@@ -37,15 +37,15 @@ from typing import Literal
 
 import numpy as np
 
-from ..errors import BeamError, SolverError
-from ..model import Beam
-from ..results import ModalResult, ModeShape, Normalization, SolverInfo
-from ._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
-from ._rmb_chain import Chain, Disposition, RmbModeShape, build_chain
-from ._rmb_fast import DENSE_LIMIT, compliance_check, solve_fast
-from ._rmb_paper import TRUST_LIMIT, solve_paper
+from ...errors import BeamError, SolverError
+from ...model import Beam
+from ...results import ModalResult, ModeShape, Normalization, SolverInfo
+from .._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
+from .chain import Disposition, ParticleChain, RmbModeShape, build_chain
+from .fast import DENSE_LIMIT, compliance_check, solve_fast
+from .paper import TRUST_LIMIT, solve_paper
 
-__all__ = ["PAPER_LIMIT", "Formulation", "solve"]
+__all__ = ["PAPER_LIMIT", "Formulation", "particle_chain", "solve"]
 
 Formulation = Literal["paper", "fast", "auto"]
 
@@ -251,7 +251,7 @@ def _require_memory(
     require_memory(estimate, what)
 
 
-def _check_finite(chain: Chain) -> None:
+def _check_finite(chain: ParticleChain) -> None:
     """A `SolverError` rather than LAPACK noise when the sizes overflow double precision."""
     arrays = (chain.x, chain.mass, chain.inertia, chain.c_t, chain.c_r, chain.half)
     with np.errstate(all="ignore"):
@@ -265,7 +265,11 @@ def _check_finite(chain: Chain) -> None:
 
 
 def _paper_check(
-    chain: Chain, omega2: np.ndarray, q_t: np.ndarray, q_r: np.ndarray, all_omega2: np.ndarray
+    chain: ParticleChain,
+    omega2: np.ndarray,
+    q_t: np.ndarray,
+    q_r: np.ndarray,
+    all_omega2: np.ndarray,
 ) -> np.ndarray:
     """Relative error of each omega^2 of the paper's formulation, measured a posteriori.
 
@@ -296,8 +300,10 @@ def _paper_check(
     return out
 
 
-def model(beam: Beam, divisions: int = 3, disposition: Disposition = "paper") -> Chain:
-    """The RMB chain of ``beam`` (nodes, joints, springs), for inspection."""
+def particle_chain(
+    beam: Beam, divisions: int = 3, disposition: Disposition = "paper"
+) -> ParticleChain:
+    """The discrete RMB model of ``beam`` (particles, joints, springs), for inspection."""
     if not isinstance(beam, Beam):
         raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
     return build_chain(beam, check_count("divisions", divisions), disposition)

@@ -5,7 +5,7 @@ natural frequencies below omega, with multiplicity). All brackets are bisected t
 one vectorised sweep per round, every evaluated omega tightening every bracket it falls
 into. A bracket holding exactly one root (J(lo) = k - 1, J(hi) = k) goes to Brent's
 method (inverse quadratic interpolation safeguarded by bisection) on the determinant of
-the multiple-shooting system (`._exact_shoot`), which is continuous, pole-free and
+the multiple-shooting system (`.shoot`), which is continuous, pole-free and
 changes sign there; all such modes are refined at once. A bracket that shrinks to the
 tolerance still holding several roots is a repeated root (or roots closer than the
 tolerance): every mode in it gets its midpoint. Finally the count is checked on both
@@ -24,9 +24,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import SolverError
-from ._exact_shoot import log_det, short_mask
-from ._exact_sweep import Chain, sweep
+from ...errors import SolverError
+from .shoot import log_det, short_mask
+from .sweep import MemberChain, sweep
 
 __all__ = ["Roots", "find_roots"]
 
@@ -62,7 +62,7 @@ class Roots:
 class _Samples:
     """Evaluated trial frequencies, kept sorted, with their counts."""
 
-    def __init__(self, chain: Chain, n_zero: int) -> None:
+    def __init__(self, chain: MemberChain, n_zero: int) -> None:
         self.chain = chain
         self.x = np.zeros(1)
         self.count = np.array([n_zero], dtype=np.int64)
@@ -134,7 +134,7 @@ def _groups(
     return first, last, gap
 
 
-def _weyl_upper(chain: Chain, n: int) -> float:
+def _weyl_upper(chain: MemberChain, n: int) -> float:
     """omega with about n + a few natural frequencies below it (Weyl: sum nu / pi ~ n)."""
     m = chain.members
     per_sqrt_omega = float(np.sum(m.length * (m.mass / m.stiffness) ** 0.25))
@@ -142,7 +142,7 @@ def _weyl_upper(chain: Chain, n: int) -> float:
     return float((target / per_sqrt_omega) ** 2)
 
 
-def find_roots(chain: Chain, n_zero: int, first: int, last: int, tolerance: float) -> Roots:
+def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance: float) -> Roots:
     """Natural frequencies number ``first..last`` of the count (1-based, rigid modes count).
 
     ``n_zero`` is the number of zero-frequency (rigid-body) modes, the count just above 0;

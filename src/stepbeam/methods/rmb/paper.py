@@ -41,8 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ..errors import BeamError, SolverError
-from ._rmb_chain import Chain
+from ...errors import BeamError, SolverError
+from .chain import ParticleChain
 
 __all__ = [
     "TRUST_LIMIT",
@@ -72,7 +72,7 @@ class PaperSolution:
 TRUST_LIMIT = 1e-2
 
 
-def stiffness_spread(chain: Chain) -> float:
+def stiffness_spread(chain: ParticleChain) -> float:
     """How many decades the springs of the chain span, as a ratio (>= 1).
 
     The largest of max/min of the prismatic joint springs, of the revolute ones, and of
@@ -88,7 +88,7 @@ def stiffness_spread(chain: Chain) -> float:
     return float(max(ratios))
 
 
-def paper_applicable(chain: Chain) -> str | None:
+def paper_applicable(chain: ParticleChain) -> str | None:
     """Why the paper's formulation cannot take this chain, or None if it can."""
     if not chain.clamped_left:
         return (
@@ -103,7 +103,7 @@ def paper_applicable(chain: Chain) -> str | None:
     return None
 
 
-def jacobians(chain: Chain, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def jacobians(chain: ParticleChain, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Dense d(w_k)/dq and d(theta_k)/dq for the given nodes, columns q_1..q_N of the paper.
 
     Column 2j is the prismatic joint j, column 2j+1 its revolute joint: a particle at x
@@ -121,7 +121,7 @@ def jacobians(chain: Chain, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return jw, jt
 
 
-def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
+def solve_paper(chain: ParticleChain, n_modes: int) -> PaperSolution:
     """Lowest ``n_modes`` modes from the paper's dense reduction (left end clamped)."""
     reason = paper_applicable(chain)
     if reason:
@@ -240,7 +240,7 @@ def solve_paper(chain: Chain, n_modes: int) -> PaperSolution:
     )
 
 
-def extended_precision_omega2(chain: Chain, n_modes: int) -> np.ndarray:
+def extended_precision_omega2(chain: ParticleChain, n_modes: int) -> np.ndarray:
     """Lowest omega^2 of a clamped-left chain with no attachments, in long double.
 
     A third, independent evaluation of the same discrete model, for measuring the other

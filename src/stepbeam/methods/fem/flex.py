@@ -33,9 +33,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import SolverError
-from ..model import Beam
-from ._fem_mesh import Mesh, Model
+from ...errors import SolverError
+from ...model import Beam
+from .mesh import Mesh, Model
 
 __all__ = ["Flexibility", "flexibility", "rigid_vectors"]
 

@@ -21,8 +21,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import lapack
 
-from ._exact_member import NU_TRANSFER, transfer_phi
-from ._exact_sweep import Chain
+from .member import NU_TRANSFER, transfer_phi
+from .sweep import MemberChain
 
 __all__ = ["KL", "KU", "Basis", "log_det", "null_vectors", "reference_length", "short_mask"]
 
@@ -31,7 +31,7 @@ _ROWS = 2 * KL + KU + 1
 _CHUNK = 2_000_000  # banded entries built at once
 
 
-def short_mask(chain: Chain, omega: np.ndarray) -> np.ndarray:
+def short_mask(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     """Which member kinds use the transfer (short) basis at ``omega``, shape (kinds, n)."""
     return chain.kind_members.nu(np.asarray(omega, dtype=float)) <= NU_TRANSFER
 
@@ -44,7 +44,7 @@ class Basis:
     (kinds, n) says which basis each member kind uses.
     """
 
-    def __init__(self, chain: Chain, omega: np.ndarray, short: np.ndarray) -> None:
+    def __init__(self, chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> None:
         kinds = chain.kind_members
         omega = np.asarray(omega, dtype=float)
         length = kinds.length[None, :]
@@ -73,7 +73,7 @@ class Basis:
             self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
 
 
-def reference_length(chain: Chain, omega: np.ndarray) -> np.ndarray:
+def reference_length(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     """s = min(1 / beta, L) per member kind and omega, (kinds, n) [m].
 
     The scale of the short basis ``(w0, theta0 s, M0 s^2/EI, V0 s^3/EI)`` and of the
@@ -147,7 +147,7 @@ def _transfer(
     ]
 
 
-def _node_scales(chain: Chain, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _node_scales(chain: MemberChain, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Reference length [m], (n, N + 1), and bending stiffness [N m^2], (N + 1,), of each
     node's equations (geometric means of the two members' `reference_length` and E I)."""
     s = reference_length(chain, omega)[chain.kinds].T  # (n, N)
@@ -157,7 +157,7 @@ def _node_scales(chain: Chain, omega: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return ls, es
 
 
-def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
+def _assemble(chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
     """A(omega) in LAPACK band storage, shape (n, 2 KL + KU + 1, 4 N)."""
     omega = np.asarray(omega, dtype=float)
     n = len(omega)
@@ -223,7 +223,9 @@ def _assemble(chain: Chain, omega: np.ndarray, short: np.ndarray) -> np.ndarray:
     return ab.reshape(n, _ROWS, 4 * n_members)
 
 
-def log_det(chain: Chain, omega: np.ndarray, short: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def log_det(
+    chain: MemberChain, omega: np.ndarray, short: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """log |det A(omega)| and its sign for every trial (``short``: the basis, (N, n))."""
     omega = np.asarray(omega, dtype=float)
     n = len(omega)
@@ -245,7 +247,7 @@ def log_det(chain: Chain, omega: np.ndarray, short: np.ndarray) -> tuple[np.ndar
 
 
 def null_vectors(
-    chain: Chain, omega: np.ndarray, short: np.ndarray, counts: list[int], seed: int = 0
+    chain: MemberChain, omega: np.ndarray, short: np.ndarray, counts: list[int], seed: int = 0
 ) -> list[np.ndarray]:
     """``counts[t]`` orthonormal (near-)null vectors of A(omega[t]), each (count, N, 4)."""
     omega = np.asarray(omega, dtype=float)

@@ -1,0 +1,26 @@
+"""The exact method: dynamic stiffness and the Wittrick-Williams count, ``method="exact"``.
+
+Files
+-----
+``method.py``
+    `solve`: the front of the method (options, cost and memory checks, rigid and soft
+    modes, warnings).
+``member.py``
+    Exact member dynamic stiffness of a uniform segment (scaled hyperbolic terms, series
+    for short members) and its clamped-clamped count J0.
+``sweep.py``
+    `MemberChain`: the beam as a chain of members; the block-tridiagonal count sweep.
+``roots.py``
+    Brackets from the count, refinement on the determinant.
+``shoot.py``
+    The pole-free multiple-shooting determinant and its null vectors.
+``shape.py``
+    Exact mode shapes from the null vectors, at any x.
+
+See docs/exact.md for the formulas and their numerics.
+"""
+
+from .method import MAX_SECONDS, estimate_bytes, estimate_seconds, solve
+from .sweep import MemberChain
+
+__all__ = ["MAX_SECONDS", "MemberChain", "estimate_bytes", "estimate_seconds", "solve"]

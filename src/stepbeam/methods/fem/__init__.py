@@ -1,0 +1,23 @@
+"""Finite elements: cubic Hermite Euler-Bernoulli elements, ``method="fem"``.
+
+Files
+-----
+``method.py``
+    `solve`: the front of the method (options, memory, error estimates, warnings).
+``mesh.py``
+    The mesh (segments cut at attachments and into elements), element matrices, the
+    assembled K and M as diagonals.
+``flex.py``
+    K^-1 applied by an exact static sweep (no factorization of K), supports and springs
+    by a small bordered system.
+``eigen.py``
+    The lowest modes of G M: dense below a measured size, Lanczos above.
+``shape.py``
+    Mode shapes between the nodes (Hermite interpolation).
+
+See docs/fem.md for the element matrices, the solver and the measured errors.
+"""
+
+from .method import FEMModeShape, memory_estimate, solve
+
+__all__ = ["FEMModeShape", "memory_estimate", "solve"]

@@ -1,0 +1,23 @@
+"""The rigid multibody (RMB) method of Salinic & Nikolic (2013), ``method="rmb"``.
+
+Files
+-----
+``method.py``
+    `solve`: the front of the method (options, soft restraints, rigid modes, checks).
+``chain.py``
+    `ParticleChain`: the discrete model, Routh's equimomental particles on massless rigid
+    beams with spring-loaded prismatic and revolute joints (both dispositions).
+``paper.py``
+    The paper's eqs. (9)-(15), literally: the singular mass matrix, its partition and
+    the reduced eigenproblem of B~, with a-priori rounding estimates.
+``fast.py``
+    The flexibility form of the same model: compliance sweeps along the chain and
+    Lanczos, exact at any size; also the a-posteriori check of the literal formulation.
+
+See docs/rmb.md for the derivation and the measurements.
+"""
+
+from .chain import Disposition, ParticleChain
+from .method import PAPER_LIMIT, Formulation, particle_chain, solve
+
+__all__ = ["PAPER_LIMIT", "Disposition", "Formulation", "ParticleChain", "particle_chain", "solve"]
