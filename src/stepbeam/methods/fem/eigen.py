@@ -18,20 +18,17 @@ Small models use dense ``scipy.linalg.eigh`` on C; large ones ARPACK's Lanczos
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
-from scipy.sparse.linalg import ArpackError, ArpackNoConvergence, LinearOperator, eigsh
 
 from ...errors import SolverError
+from .._eigen import Eigensolver, largest_eigenpairs
 from .flex import Flexibility
 from .mesh import Model
 
 __all__ = ["DENSE_LIMIT", "Eigen", "Eigensolver", "mass_factor", "solve_eigen"]
-
-Eigensolver = Literal["auto", "dense", "sparse"]
 
 #: Largest number of mass-carrying unknowns solved densely by ``"auto"``
 #: (measured crossover of dense eigh and Lanczos, bench/bench_fem.py).
@@ -86,70 +83,20 @@ def mass_factor(model: Model) -> sp.csr_array:
 def solve_eigen(flex: Flexibility, k: int, eigensolver: Eigensolver) -> Eigen:
     """The ``k`` lowest elastic modes of the model behind ``flex``."""
     factor = mass_factor(flex.model)
-    n_massive = factor.shape[1]
-    dense = eigensolver == "dense" or (
-        eigensolver == "auto" and (n_massive <= DENSE_LIMIT or k >= n_massive - 1)
-    )
-    if eigensolver == "sparse" and k >= n_massive - 1:
-        dense = True  # ARPACK needs k < n - 1
-    if dense:
-        omega2, vectors = _dense(flex, factor, k)
-        solver, applications = "scipy.linalg.eigh (dense, L^T K^-1 L)", None
-    else:
-        omega2, vectors, applications = _lanczos(flex, factor, k)
-        solver = "scipy.sparse.linalg.eigsh (Lanczos, shift-invert about 0 by sweeps)"
-    if np.any(~np.isfinite(omega2)) or np.any(omega2 <= 0):
-        raise SolverError("fem: the eigensolver returned a non-positive elastic eigenvalue")
-    # Unit modal mass, sign: largest deflection positive (the shapes renormalize anyway).
-    vectors = vectors / np.sqrt(np.einsum("ik,ik->k", vectors, flex.model.mass @ vectors))
-    return Eigen(omega2, vectors, solver, applications)
 
-
-def _dense(flex: Flexibility, factor: sp.csr_array, k: int) -> tuple[np.ndarray, np.ndarray]:
-    n_massive = factor.shape[1]
-    gl = flex.apply(factor.toarray())
-    c = factor.T @ gl
-    c = (c + c.T) / 2.0
-    mu, z = sla.eigh(c, subset_by_index=[n_massive - k, n_massive - 1])
-    mu, z = mu[::-1], z[:, ::-1]
-    if np.any(mu <= 0):
-        raise SolverError("fem: the flexibility has fewer positive eigenvalues than modes asked")
-    return 1.0 / mu, (gl @ z) / mu
-
-
-def _lanczos(
-    flex: Flexibility, factor: sp.csr_array, k: int
-) -> tuple[np.ndarray, np.ndarray, int]:
-    n_massive = factor.shape[1]
-    count = [0]
-
-    def matmat(v: np.ndarray) -> np.ndarray:
-        v = v.reshape(n_massive, -1)
-        count[0] += v.shape[1]
+    def apply(v: np.ndarray) -> np.ndarray:
         return np.asarray(factor.T @ flex.apply(factor @ v))
 
-    operator = LinearOperator(
-        (n_massive, n_massive), matvec=matmat, matmat=matmat, dtype=float
+    pairs = largest_eigenpairs(
+        apply, factor.shape[1], k, method="fem", dense_limit=DENSE_LIMIT, eigensolver=eigensolver
     )
-    start = np.random.default_rng(0).standard_normal(n_massive)
-    try:
-        mu, z = eigsh(operator, k=k, which="LA", v0=start)
-    except (ArpackNoConvergence, ArpackError) as err:
-        raise SolverError(f"fem: Lanczos did not converge ({err})") from None
-    order = np.argsort(mu)[::-1]
-    mu, z = mu[order], z[:, order]
-    if np.any(mu <= 0):
-        raise SolverError("fem: the flexibility has fewer positive eigenvalues than modes asked")
-    # Rayleigh-Ritz on the Lanczos vectors with the product they need anyway: ARPACK's
-    # eigenvalues carry the rounding of the whole recurrence (4e-11 relative on a beam
-    # with a 1e-8 stiffness contrast), the Rayleigh quotients only that of one product
-    gl = flex.apply(factor @ z)
-    count[0] += k
-    h = z.T @ (factor.T @ gl)
-    mu_r, rot = np.linalg.eigh((h + h.T) / 2.0)
-    order = np.argsort(mu_r)[::-1]
-    mu, rot = mu_r[order], rot[:, order]
-    if np.any(mu <= 0):
-        raise SolverError("fem: the flexibility has fewer positive eigenvalues than modes asked")
-    x = (gl @ rot) / mu
-    return 1.0 / mu, x, count[0]
+    # x = G L z / mu: the deflections and slopes, the massless unknowns included
+    vectors = flex.apply(factor @ pairs.vectors) / pairs.mu
+    omega2 = 1.0 / pairs.mu
+    # Unit modal mass, sign: largest deflection positive (the shapes renormalize anyway).
+    vectors = vectors / np.sqrt(np.einsum("ik,ik->k", vectors, flex.model.mass @ vectors))
+    solver = (
+        "scipy.linalg.eigh (dense, L^T K^-1 L)" if pairs.dense
+        else "scipy.sparse.linalg.eigsh (Lanczos, shift-invert about 0 by sweeps)"
+    )
+    return Eigen(omega2, vectors, solver, None if pairs.dense else pairs.applications + k)
