@@ -17,6 +17,7 @@ from ..results import ModeShape, Normalization, RigidModeShape
 __all__ = [
     "SOFT",
     "available_memory",
+    "mass_orthonormal",
     "check_choice",
     "check_count",
     "require_memory",
@@ -60,20 +61,12 @@ def rigid_modes(beam: Beam, normalization: Normalization) -> list[RigidModeShape
     if len(basis) == 0:
         return []
     mass = rigid_mass_matrix(beam)
-    # Euclidean projector onto the span, in coordinates (a, b L) of equal weight.
+    # Euclidean projector onto the span, in coordinates (a, b L) of equal weight; the unit
+    # vectors projected on it, translation first, then made mass-orthonormal
     scale = np.array([1.0, beam.length])
-    span = basis * scale
-    q, _ = np.linalg.qr(span.T)
-    vectors: list[np.ndarray] = []
-    for candidate in np.eye(2):
-        v = q @ (q.T @ candidate) / scale
-        for u in vectors:
-            v = v - (u @ mass @ v) * u
-        norm = math.sqrt(max(float(v @ mass @ v), 0.0))
-        if norm > 1e-9 * math.sqrt(float(np.trace(mass))) * max(1.0, float(np.abs(v).max())):
-            vectors.append(v / norm)
-        if len(vectors) == len(basis):
-            break
+    q, _ = np.linalg.qr((basis * scale).T)
+    candidates = (q @ q.T) / scale[:, None]
+    vectors = list(mass_orthonormal(candidates, mass, keep=len(basis)).T)
     frozen = tuple(tuple(float(x) for x in row) for row in mass)
     shapes = [
         RigidModeShape(
@@ -87,6 +80,40 @@ def rigid_modes(beam: Beam, normalization: Normalization) -> list[RigidModeShape
         for k, v in enumerate(vectors)
     ]
     return shapes  # type: ignore[return-value]
+
+
+def mass_orthonormal(vectors: np.ndarray, mass: Any, *, keep: int | None = None) -> np.ndarray:
+    """The columns of ``vectors`` made orthonormal in the inner product of ``mass``.
+
+    The one Gram-Schmidt of the methods, for their rigid-body modes (modified, with a
+    second pass: the columns come out orthonormal to rounding). A column that depends on
+    the ones before it (norm below 1e-9 of its own) is dropped; at most ``keep`` are kept.
+
+    Parameters
+    ----------
+    vectors : ndarray, shape (n, r)
+        Columns to orthonormalize, in order of priority.
+    mass : matrix or operator, shape (n, n)
+        Symmetric positive (semi-)definite; anything with ``mass @ v``.
+
+    Returns
+    -------
+    ndarray, shape (n, r_kept)
+        Q with Q^T M Q = I.
+    """
+    out: list[np.ndarray] = []
+    for column in np.asarray(vectors, dtype=float).T:
+        v = column.copy()
+        size = math.sqrt(max(float(v @ (mass @ v)), 0.0))
+        for _ in range(2):
+            for u in out:
+                v = v - float(u @ (mass @ v)) * u
+        norm = math.sqrt(max(float(v @ (mass @ v)), 0.0))
+        if norm > 1e-9 * size and norm > 0.0:
+            out.append(v / norm)
+        if keep is not None and len(out) == keep:
+            break
+    return np.array(out).T if out else np.zeros((np.shape(vectors)[0], 0))
 
 
 def check_count(name: str, value: Any, *, minimum: int = 1) -> int:

@@ -35,6 +35,7 @@ import numpy as np
 
 from ...errors import SolverError
 from ...model import Beam
+from .._common import mass_orthonormal
 from .mesh import Mesh, Model
 
 __all__ = ["Flexibility", "flexibility", "rigid_vectors"]
@@ -90,12 +91,7 @@ def rigid_vectors(beam: Beam, model: Model) -> np.ndarray:
         vectors.append(full[model.free])
     if not vectors:
         return np.zeros((model.size, 0))
-    r = np.array(vectors).T
-    for k in range(r.shape[1]):  # Gram-Schmidt in the M inner product
-        for j in range(k):
-            r[:, k] -= (r[:, j] @ (model.mass @ r[:, k])) * r[:, j]
-        r[:, k] /= math.sqrt(float(r[:, k] @ (model.mass @ r[:, k])))
-    return r
+    return mass_orthonormal(np.array(vectors).T, model.mass)
 
 
 @dataclass(frozen=True, eq=False)
