@@ -527,13 +527,55 @@ def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None
         at = np.flatnonzero((chain.free[:, 0] == fw) & (chain.free[:, 1] == ft))
         if len(at):
             gamma_neg[at] = _pivot_count(fw, ft, gamma[0, at], gamma[1, at], gamma[2, at])
-    # the worst pivot on the path of twist k: left pivots < k, right pivots > k
-    worst_left = np.maximum.accumulate(left.bad, axis=0)
-    worst_right = np.maximum.accumulate(right.bad[::-1], axis=0)[::-1]
-    path_bad = np.ones_like(left.bad)
-    path_bad[1:] = worst_left[:-1]
+    # the worst pivot on the path of twist k: left pivots < k, right pivots > k, and
+    # gamma_k itself (a NaN factor, from an overflowed pivot, counts as the worst)
+    worst_left = np.maximum.accumulate(_finite_bad(left.bad), axis=0)
+    worst_right = np.maximum.accumulate(_finite_bad(right.bad)[::-1], axis=0)[::-1]
+    path_bad = _finite_bad(_gamma_bad(chain, left.s, right.s, np.stack([nt, nr])))
+    path_bad[1:] = np.maximum(path_bad[1:], worst_left[:-1])
     path_bad[:-1] = np.maximum(path_bad[:-1], worst_right[1:])
     return Twisted(left, right, gamma_neg, path_bad)
+
+
+def _finite_bad(bad: np.ndarray) -> np.ndarray:
+    """Rounding factors with NaN (an overflowed pivot) as +inf, so it is never chosen."""
+    return np.where(np.isnan(bad), np.inf, bad)
+
+
+def _gamma_bad(
+    chain: MemberChain, sl: np.ndarray, sr: np.ndarray, attach: np.ndarray
+) -> np.ndarray:
+    """How much rounding of its summands can change the inertia of gamma_k, (n_nodes, n).
+
+    ``gamma = S^L + S^R - N``: an entry's rounding is about eps times the sum of its
+    summands' sizes (``A``), so the determinant's is about ``A_a |c| + |a| A_c + 2 |b|
+    A_b`` and the factor is that over ``|det|`` (and ``A_a / |a|`` for the sign of ``a``
+    that decides the count when det > 0). It is invariant under a diagonal scaling of
+    (w, theta), and large exactly where a huge, nearly singular S^R or S^L (a very stiff
+    member held beyond this node: a near-mechanism of size E I / l^3) meets the small
+    stiffness of a flexible neighbour, whose digits the sum loses.
+    """
+    ga = sl[0] + sr[0] - attach[0]
+    gb = sl[1] + sr[1]
+    gc = sl[2] + sr[2] - attach[1]
+    size_a = np.abs(sl[0]) + np.abs(sr[0]) + np.abs(attach[0])
+    size_b = np.abs(sl[1]) + np.abs(sr[1])
+    size_c = np.abs(sl[2]) + np.abs(sr[2]) + np.abs(attach[1])
+    bad = np.ones_like(ga)
+    fw, ft = chain.free[:, 0], chain.free[:, 1]
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        only_w = fw & ~ft
+        bad[only_w] = size_a[only_w] / np.abs(ga[only_w])
+        only_t = ft & ~fw
+        bad[only_t] = size_c[only_t] / np.abs(gc[only_t])
+        both = fw & ft
+        a, b, c = ga[both], gb[both], gc[both]
+        det = a * c - b * b
+        error = size_a[both] * np.abs(c) + np.abs(a) * size_c[both]
+        error = error + 2.0 * np.abs(b) * size_b[both]
+        sign_a = np.where(det > 0.0, size_a[both] / np.abs(a), 1.0)
+        bad[both] = np.maximum(error / np.abs(det), sign_a)
+    return np.maximum(bad, 1.0)
 
 
 #: trials with nu within this relative distance of a member's clamped-clamped frequency
