@@ -42,6 +42,9 @@ VERIFY = 2e-10
 #: at most a quarter of the gap to the neighbouring roots), where exactly the root's group
 #: must lie between
 RECHECK = (1e-5, 1e-4, 1e-3)
+#: a count whose best twisted path amplifies rounding by more than this over eps (no
+#: path keeps a digit of the pivots' inertia) does not confirm the mode number
+UNRESOLVED = 0.1
 
 
 @dataclass
@@ -270,7 +273,13 @@ def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance
     delta = np.clip(0.25 * gap, VERIFY, 1e-6)
     lo = np.minimum(omega * (1 - delta), lower)
     hi = np.maximum(omega * (1 + delta), upper_b)
-    check = sweep(chain, np.concatenate([lo, hi])).count
+    checked = sweep(chain, np.concatenate([lo, hi]))
+    check = checked.count
+    if checked.rating is not None:
+        worst = np.maximum(checked.rating[:n], checked.rating[n:])
+        ill = worst * _EPS > UNRESOLVED
+    else:
+        ill = np.zeros(n, dtype=bool)
     ok = (check[:n] <= k_first - 1) & (check[n:] >= k_last)
     rechecks = [0, 0]  # trial frequencies, sweeps
     # the count's own rounding can move its step off the root by more than d (a member
@@ -301,5 +310,5 @@ def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance
         evaluations=samples.evaluations + 2 * n + rechecks[0],
         determinants=determinants,
         sweeps=samples.sweeps + 1 + rechecks[1],
-        unverified=[int(m) for m in k[~ok]],
+        unverified=[int(m) for m in k[~ok | ill]],
     )

@@ -220,6 +220,7 @@ class SweepResult:
     count: np.ndarray  # int: natural frequencies below omega, with multiplicity
     j0: np.ndarray  # int: the members' clamped-clamped counts (part of ``count``)
     twist: np.ndarray  # int: the node k of the twisted factorisation used
+    rating: np.ndarray | None = None  # rounding amplification of the path used (>= 1)
 
 
 # --------------------------------------------------------------------------- member values
@@ -640,6 +641,7 @@ def _count(chain: MemberChain, omega: np.ndarray) -> SweepResult:
             count=np.concatenate([p.count for p in parts]),
             j0=np.concatenate([p.j0 for p in parts]),
             twist=np.concatenate([p.twist for p in parts]),
+            rating=np.concatenate([_rating(p) for p in parts]),
         )
     # near-singular pivots give huge (even infinite) intermediate values by design; the
     # inertia they carry is still right, and the path choice avoids relying on them
@@ -655,4 +657,8 @@ def _count(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     k = np.argmin(tw.path_bad, axis=0)
     cols = np.arange(n)
     neg = before[k, cols] + after[k, cols] + tw.gamma_neg[k, cols]
-    return SweepResult(count=j0 + neg, j0=j0, twist=k)
+    return SweepResult(count=j0 + neg, j0=j0, twist=k, rating=tw.path_bad[k, cols])
+
+
+def _rating(result: SweepResult) -> np.ndarray:
+    return np.ones(len(result.count)) if result.rating is None else result.rating
