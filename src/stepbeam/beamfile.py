@@ -24,18 +24,46 @@ The layout (every length in m, stiffness in Pa, density in kg/m^3)::
 Sections: ``{shape = "circle", diameter}``, ``{shape = "tube", outer_diameter,
 inner_diameter}``, ``{shape = "rectangle", width, height}`` or ``{area,
 second_moment}``. A segment may override ``youngs_modulus`` and ``density``.
+
+Units
+-----
+A file may declare the units of its plain numbers (default SI)::
+
+    [units]
+    system = "N-mm-t"              # or "SI", "US"; and/or any of:
+    length = "mm"                  # m, mm, cm, in, ft
+    force = "N"                    # N, kN, lbf
+    mass = "t"                     # kg, t, lb
+
+Every number is then read in the units its kind takes from them (E in N/mm^2,
+density in t/mm^3, rotary inertia in t*mm^2, springs in N/mm and N*mm/rad, ...;
+see `stepbeam.units`) and converted to SI once, here: the `Beam` is SI. A value may
+also carry its own unit, ``length = "200 mm"``, ``youngs_modulus = "210 GPa"``
+(this needs `pint`: ``pip install 'stepbeam[units]'``). `load_beam_file` returns the
+declared units with the beam; `load_beam` the beam alone.
+
+A disc on a shaft: ``[[masses]] position = .., disc = {outer_diameter = ..,
+thickness = .., inner_diameter = 0, density = ..}`` gives the mass and the rotary
+inertia about a diameter (`PointMass.disc`); the density defaults to the
+``[material]`` table's.
+
+Reading a file also checks its plausibility (`stepbeam.model.plausibility`): a
+material or a section that looks like a unit mistake, a stubby segment, gives a
+`PlausibilityWarning`, not an error.
 """
 
 from __future__ import annotations
 
 import math
+import re
 import tomllib
+import warnings
 from collections.abc import Callable, Mapping
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from .errors import BeamError
+from .errors import BeamError, PlausibilityWarning
 from .model import (
     Beam,
     Circle,
@@ -49,16 +77,54 @@ from .model import (
     Support,
     Tube,
 )
+from .model._checks import to_float
+from .model.plausibility import beam_warnings, unit_hint
+from .units import UnitSystem, parse_quantity
 
-__all__ = ["beam_from_dict", "beam_to_dict", "beam_to_toml", "load_beam", "paper_beam"]
+__all__ = [
+    "beam_and_units_from_dict",
+    "beam_from_dict",
+    "beam_to_dict",
+    "beam_to_toml",
+    "load_beam",
+    "load_beam_file",
+    "paper_beam",
+]
 
-_TOP_KEYS = {"title", "material", "supports", "segments", "masses", "springs"}
+_TOP_KEYS = {"title", "units", "material", "supports", "segments", "masses", "springs"}
 _SHAPES: dict[str, tuple[type, tuple[str, ...]]] = {
     "circle": (Circle, ("diameter",)),
     "tube": (Tube, ("outer_diameter", "inner_diameter")),
     "rectangle": (Rectangle, ("width", "height")),
     "generic": (GenericSection, ("area", "second_moment")),
 }
+#: the kind of quantity (`stepbeam.units.KINDS`) of every number a beam file holds,
+#: by key; the physics to come has its entries ready (shear modulus, axial force,
+#: foundation modulus)
+FIELD_KINDS: dict[str, str] = {
+    "length": "length",
+    "position": "length",
+    "diameter": "length",
+    "outer_diameter": "length",
+    "inner_diameter": "length",
+    "width": "length",
+    "height": "length",
+    "thickness": "length",
+    "area": "area",
+    "second_moment": "second_moment",
+    "youngs_modulus": "stress",
+    "shear_modulus": "stress",
+    "density": "density",
+    "mass": "mass",
+    "rotary_inertia": "rotary_inertia",
+    "translational": "translational_stiffness",
+    "rotational": "rotational_stiffness",
+    "axial_force": "force",
+    "foundation": "foundation_modulus",
+}
+_UNIT_KEYS = {"system", "length", "force", "mass"}
+#: a string that starts like a number is a value with a unit
+_QUANTITY = re.compile(r"^\s*[-+]?(\d|\.\d|inf)", re.IGNORECASE)
 _SUPPORT_HELP = "clamped | pinned | free | sliding | {translational = N/m, rotational = N*m/rad}"
 
 
@@ -66,6 +132,54 @@ def _relabel(error: BeamError, where: str) -> BeamError:
     """Replace the generic owner of a model message ("segment: ...") by ``where``."""
     _, sep, rest = str(error).partition(": ")
     return BeamError(f"{where}: {rest if sep else error}")
+
+
+class _Reader:
+    """Converts the file's numbers to SI, remembering what was written for messages."""
+
+    def __init__(self, units: UnitSystem) -> None:
+        self.units = units
+        self.written: dict[str, str] = {}
+        self.values: dict[str, Any] = {}
+
+    def convert(self, value: Any, key: str, field: str) -> Any:
+        """``value`` of field ``key`` in SI; a non-number is left for the model to refuse."""
+        kind = FIELD_KINDS[key]
+        if isinstance(value, str) and _QUANTITY.match(value):
+            self.written[key] = repr(value)
+            out: Any = parse_quantity(value, kind, field)
+        elif (number := to_float(value)) is None or self.units.is_si:
+            out = value
+        else:
+            self.written[key] = f"{number!r} {self.units.unit_name(kind)}"
+            out = self.units.to_si(number, kind)
+        self.values[key] = out if to_float(out) is None else float(out)
+        return out
+
+    def relabel(self, error: BeamError, where: str) -> BeamError:
+        """The model's message, relabelled, with the value as written in the file."""
+        text = str(_relabel(error, where))
+        for key, written in self.written.items():
+            if re.search(rf"\b{key} must\b", text):
+                text = f"{text} (the file's {written})"
+                break
+        for key, kind in (("youngs_modulus", "stress"), ("density", "density")):
+            value = self.values.get(key)
+            if re.search(rf"\b{key} must lie\b", text) and isinstance(value, float):
+                text += unit_hint(kind, value, self.units)
+        return BeamError(text)
+
+    def start(self) -> _Reader:
+        self.written = {}
+        self.values = {}
+        return self
+
+
+def _units(value: Any) -> UnitSystem:
+    """The ``[units]`` table: a named system and/or base units."""
+    table = _table(value, "units")
+    _check_keys(table, "units", _UNIT_KEYS, ())
+    return UnitSystem.from_names(**{key: table[key] for key in _UNIT_KEYS if key in table})
 
 
 def _table(value: Any, where: str) -> Mapping[str, Any]:
@@ -87,21 +201,23 @@ def _check_keys(
             raise BeamError(f"{where}: missing key {key!r}")
 
 
-def _section(value: Any, where: str) -> Section:
+def _section(value: Any, where: str, read: _Reader) -> Section:
     table = dict(_table(value, where))
     shape = table.pop("shape", "generic")
     if not isinstance(shape, str) or shape not in _SHAPES:
         raise BeamError(f"{where}.shape: must be one of {', '.join(_SHAPES)}, got {shape!r}")
     cls, keys = _SHAPES[shape]
     _check_keys(table, where, set(keys) | {"shape"}, keys)
+    read.start()
+    values = {k: read.convert(table[k], k, f"{where}: {k}") for k in keys}
     try:
-        section: Section = cls(**{k: table[k] for k in keys})
+        section: Section = cls(**values)
     except BeamError as err:
-        raise _relabel(err, where) from None
+        raise read.relabel(err, where) from None
     return section
 
 
-def _support(value: Any, where: str) -> Support:
+def _support(value: Any, where: str, read: _Reader) -> Support:
     if isinstance(value, str):
         try:
             return Support.from_name(value)
@@ -114,10 +230,15 @@ def _support(value: Any, where: str) -> Support:
                 f"{where}: give 'translational' and/or 'rotational' stiffness "
                 f"(or a name: {_SUPPORT_HELP}), got an empty table"
             )
+        read.start()
+        k_t, k_r = (
+            read.convert(value.get(k, 0.0), k, f"{where}: {k}")
+            for k in ("translational", "rotational")
+        )
         try:
-            return Support(value.get("translational", 0.0), value.get("rotational", 0.0))
+            return Support(k_t, k_r)
         except BeamError as err:
-            raise _relabel(err, where) from None
+            raise read.relabel(err, where) from None
     raise BeamError(f"{where}: must be {_SUPPORT_HELP}, got {value!r}")
 
 
@@ -129,7 +250,25 @@ def _list_of_tables(data: Mapping[str, Any], key: str) -> list[Mapping[str, Any]
 
 
 def beam_from_dict(data: Mapping[str, Any]) -> Beam:
-    """Build a `Beam` from the parsed contents of a beam file.
+    """Build a `Beam` from the parsed contents of a beam file (see `beam_and_units_from_dict`).
+
+    Raises
+    ------
+    BeamError
+        With a message naming the field and its value.
+    """
+    return beam_and_units_from_dict(data)[0]
+
+
+def beam_and_units_from_dict(data: Mapping[str, Any]) -> tuple[Beam, UnitSystem]:
+    """Build a `Beam` (SI) and the units its data was written in.
+
+    Returns
+    -------
+    beam : Beam
+        Every value converted to SI.
+    units : UnitSystem
+        The file's ``[units]`` (SI when it declares none).
 
     Raises
     ------
@@ -141,14 +280,16 @@ def beam_from_dict(data: Mapping[str, Any]) -> Beam:
     title = data.get("title", "")
     if not isinstance(title, str):
         raise BeamError(f"title: must be a string, got {title!r}")
+    units = _units(data.get("units", {}))
+    read = _Reader(units)
 
     default = dict(_table(data.get("material", {}), "material"))
     _check_keys(default, "material", {"youngs_modulus", "density"}, ())
 
     supports = _table(data["supports"], "supports")
     _check_keys(supports, "supports", {"left", "right"}, ("left", "right"))
-    left = _support(supports["left"], "supports.left")
-    right = _support(supports["right"], "supports.right")
+    left = _support(supports["left"], "supports.left", read)
+    right = _support(supports["right"], "supports.right", read)
 
     segments = []
     seg_tables = _list_of_tables(data, "segments")
@@ -163,26 +304,23 @@ def beam_from_dict(data: Mapping[str, Any]) -> Beam:
         for key in ("youngs_modulus", "density"):
             if key not in props:
                 raise BeamError(f"{where}: missing key {key!r} (and no [material] default)")
+        read.start()
+        values = {k: read.convert(props[k], k, f"{where}: {k}") for k in props}
         try:
-            material = Material(props["youngs_modulus"], props["density"])
+            material = Material(values["youngs_modulus"], values["density"])
         except BeamError as err:
-            raise _relabel(err, where) from None
-        section = _section(table["section"], f"{where}: section")
+            raise read.relabel(err, where) from None
+        section = _section(table["section"], f"{where}: section", read)
+        read.start()
+        length = read.convert(table["length"], "length", f"{where}: length")
         try:
-            segments.append(Segment(table["length"], section, material))
+            segments.append(Segment(length, section, material))
         except BeamError as err:
-            raise _relabel(err, where) from None
+            raise read.relabel(err, where) from None
 
     masses = []
     for number, table in enumerate(_list_of_tables(data, "masses"), start=1):
-        where = f"mass {number}"
-        _check_keys(table, where, {"position", "mass", "rotary_inertia"}, ("position", "mass"))
-        try:
-            masses.append(
-                PointMass(table["position"], table["mass"], table.get("rotary_inertia", 0.0))
-            )
-        except BeamError as err:
-            raise _relabel(err, where) from None
+        masses.append(_mass(table, f"mass {number}", read, default))
 
     springs = []
     for number, table in enumerate(_list_of_tables(data, "springs"), start=1):
@@ -190,42 +328,126 @@ def beam_from_dict(data: Mapping[str, Any]) -> Beam:
         _check_keys(table, where, {"position", "translational", "rotational"}, ("position",))
         if "translational" not in table and "rotational" not in table:
             raise BeamError(f"{where}: give 'translational' and/or 'rotational' stiffness")
+        read.start()
+        values = {
+            k: read.convert(table.get(k, 0.0), k, f"{where}: {k}")
+            for k in ("position", "translational", "rotational")
+        }
         try:
-            springs.append(
-                Spring(
-                    table["position"], table.get("translational", 0.0), table.get("rotational", 0.0)
-                )
-            )
+            springs.append(Spring(**values))
         except BeamError as err:
-            raise _relabel(err, where) from None
+            raise read.relabel(err, where) from None
 
-    return Beam(tuple(segments), left, right, tuple(masses), tuple(springs), title)
+    return Beam(tuple(segments), left, right, tuple(masses), tuple(springs), title), units
 
 
-def load_beam(path: str | Path) -> Beam:
-    """Read a beam file (TOML).
+_DISC_KEYS = ("outer_diameter", "thickness", "inner_diameter", "density")
+
+
+def _mass(
+    table: Mapping[str, Any], where: str, read: _Reader, default: Mapping[str, Any]
+) -> PointMass:
+    """A ``[[masses]]`` table: ``mass`` (and ``rotary_inertia``), or a ``disc``."""
+    _check_keys(table, where, {"position", "mass", "rotary_inertia", "disc"}, ("position",))
+    if "disc" in table:
+        for key in ("mass", "rotary_inertia"):
+            if key in table:
+                raise BeamError(
+                    f"{where}: give either 'disc' or '{key}', not both (a disc gives both the "
+                    "mass and the rotary inertia)"
+                )
+        disc = dict(_table(table["disc"], f"{where}: disc"))
+        _check_keys(disc, f"{where}: disc", set(_DISC_KEYS), ("outer_diameter", "thickness"))
+        if "density" not in disc:
+            if "density" not in default:
+                raise BeamError(f"{where}: disc: missing key 'density' (and no [material] default)")
+            disc["density"] = default["density"]
+        disc.setdefault("inner_diameter", 0.0)
+        read.start()
+        values = {k: read.convert(disc[k], k, f"{where}: disc: {k}") for k in _DISC_KEYS}
+        position = read.convert(table["position"], "position", f"{where}: position")
+        try:
+            return PointMass.disc(**values, position=position)
+        except BeamError as err:
+            raise read.relabel(err, where) from None
+    if "mass" not in table:
+        raise BeamError(f"{where}: missing key 'mass' (or a 'disc' table)")
+    read.start()
+    values = {
+        k: read.convert(table.get(k, 0.0), k, f"{where}: {k}")
+        for k in ("position", "mass", "rotary_inertia")
+    }
+    try:
+        return PointMass(**values)
+    except BeamError as err:
+        raise read.relabel(err, where) from None
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_bytes()
+    except OSError as err:
+        raise BeamError(f"{path}: cannot read beam file ({err.strerror or err})") from None
+    try:
+        return tomllib.loads(text.decode("utf-8-sig"))  # a leading BOM is not TOML's
+    except UnicodeDecodeError:
+        raise BeamError(f"{path}: not a TOML beam file (not UTF-8 text)") from None
+    except tomllib.TOMLDecodeError as err:
+        raise BeamError(f"{path}: not valid TOML: {err}") from None
+
+
+def load_beam_file(path: str | Path, *, check: bool = True) -> tuple[Beam, UnitSystem]:
+    """Read a beam file (TOML): the beam (SI) and the units the file declares.
+
+    The units are returned beside the beam, not kept in it, so that two equal beams
+    compare equal whatever units they were written in.
+
+    Parameters
+    ----------
+    path : str or Path
+        The beam file.
+    check : bool
+        Warn (`PlausibilityWarning`) about values that look like unit mistakes or lie
+        outside Euler-Bernoulli theory (`stepbeam.model.plausibility.beam_warnings`).
 
     Raises
     ------
     BeamError
         If the file cannot be read, is not TOML, or describes an invalid beam;
         the message starts with the file name.
+
+    Warns
+    -----
+    PlausibilityWarning
+        One per finding, starting with the file name.
     """
     path = Path(path)
+    data = _read_toml(path)
     try:
-        text = path.read_bytes()
-    except OSError as err:
-        raise BeamError(f"{path}: cannot read beam file ({err.strerror or err})") from None
-    try:
-        data = tomllib.loads(text.decode("utf-8-sig"))  # a leading BOM is not TOML's
-    except UnicodeDecodeError:
-        raise BeamError(f"{path}: not a TOML beam file (not UTF-8 text)") from None
-    except tomllib.TOMLDecodeError as err:
-        raise BeamError(f"{path}: not valid TOML: {err}") from None
-    try:
-        return beam_from_dict(data)
+        beam, units = beam_and_units_from_dict(data)
     except BeamError as err:
         raise BeamError(f"{path}: {err}") from None
+    if check:
+        for text in beam_warnings(beam, units):
+            warnings.warn(f"{path}: {text}", PlausibilityWarning, stacklevel=2)
+    return beam, units
+
+
+def load_beam(path: str | Path) -> Beam:
+    """Read a beam file (TOML); the beam in SI units (see `load_beam_file` for its units).
+
+    Raises
+    ------
+    BeamError
+        If the file cannot be read, is not TOML, or describes an invalid beam;
+        the message starts with the file name.
+
+    Warns
+    -----
+    PlausibilityWarning
+        For values that look like unit mistakes (see `load_beam_file`).
+    """
+    return load_beam_file(path)[0]
 
 
 def paper_beam() -> Beam:
@@ -293,9 +515,13 @@ def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
 def beam_to_toml(beam: Beam) -> str:
     """The beam as a beam file that `load_beam` reads back to an equal beam.
 
-    Written by `tomli_w`, so any title (quotes, backslashes, ``"inf"``, non-ASCII) and
-    infinite springs (TOML's ``inf``) read back exactly.
+    Always in SI units (m, N, kg; E in Pa, density in kg/m^3), whatever units the beam
+    was read in, with no ``[units]`` table: the exact values, so that the file reads back
+    to an equal beam. Written by `tomli_w`, so any title (quotes, backslashes, ``"inf"``,
+    non-ASCII) and infinite springs (TOML's ``inf``) read back exactly.
     """
     import tomli_w
 
-    return tomli_w.dumps(_beam_data(beam, float))
+    return "# units: SI (m, N, kg; E in Pa, density in kg/m^3)\n" + tomli_w.dumps(
+        _beam_data(beam, float)
+    )

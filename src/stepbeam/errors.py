@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["AccuracyWarning", "BeamError", "SolverError"]
+__all__ = ["AccuracyWarning", "BeamError", "PlausibilityWarning", "SolverError"]
 
 
 class BeamError(ValueError):
@@ -21,4 +21,15 @@ class AccuracyWarning(UserWarning):
     """A method delivered a result, but not to the accuracy that was asked for.
 
     The same text is kept in ``ModalResult.info.warnings``.
+    """
+
+
+class PlausibilityWarning(UserWarning):
+    """A valid input that is unlikely to be what was meant, or outside the theory.
+
+    A Young's modulus or density outside the range of engineering materials (most
+    often a unit mistake), a section deeper than the beam is long, a stubby segment
+    or a mode shorter than a section is deep (Euler-Bernoulli theory no longer
+    holds). The input is used as given; the text names the field, the value and
+    the likely mistake.
     """

@@ -2,6 +2,7 @@
 
 from .beam import Beam, PointMass, Segment, Spring
 from .material import STEEL, Material
+from .plausibility import beam_warnings, mode_warnings
 from .section import Circle, GenericSection, Rectangle, Section, Tube
 from .support import CLAMPED, FREE, PINNED, SLIDING, Support, SupportKind, SupportName
 
@@ -24,4 +25,6 @@ __all__ = [
     "SupportKind",
     "SupportName",
     "Tube",
+    "beam_warnings",
+    "mode_warnings",
 ]

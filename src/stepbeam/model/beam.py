@@ -105,6 +105,64 @@ class PointMass:
             non_negative("mass", "rotary_inertia", self.rotary_inertia, "kg*m^2"),
         )
 
+    @classmethod
+    def disc(
+        cls,
+        outer_diameter: float,
+        thickness: float,
+        density: float,
+        inner_diameter: float = 0.0,
+        *,
+        position: float,
+    ) -> PointMass:
+        """A disc (or a ring) on a shaft: its mass and its rotary inertia about a diameter.
+
+        Parameters
+        ----------
+        outer_diameter : float
+            Outer diameter D [m], > 0.
+        thickness : float
+            Axial thickness t [m], > 0.
+        density : float
+            Density rho [kg/m^3], > 0.
+        inner_diameter : float
+            Bore d [m], 0 <= d < D (default 0: a solid disc).
+        position : float
+            Distance of the disc's mid-plane from the left end [m].
+
+        Returns
+        -------
+        PointMass
+            m = rho pi (D^2 - d^2) / 4 t [kg] and the rotary inertia about a diameter
+            through its centre (the axis of bending),
+            J = m (3 (R^2 + r^2) + t^2) / 12 = m ((D^2 + d^2) / 16 + t^2 / 12) [kg*m^2].
+
+        Notes
+        -----
+        J is that of a hollow cylinder about a transverse axis through its centre: the
+        solid cylinder's m (3 R^2 + t^2) / 12 for the outer radius minus the same for the
+        bore. The disc is lumped at one point: its thickness should be small against the
+        wavelengths of the modes of interest.
+
+        Examples
+        --------
+        >>> disc = PointMass.disc(0.2, 0.02, 7850.0, position=0.5)
+        >>> round(disc.mass, 4), round(disc.rotary_inertia, 7)
+        (4.9323, 0.0124952)
+        """
+        outer = positive("mass", "disc outer_diameter", outer_diameter, "m")
+        thick = positive("mass", "disc thickness", thickness, "m")
+        rho = positive("mass", "disc density", density, "kg/m^3")
+        inner = to_float(inner_diameter)
+        if inner is None or not (math.isfinite(inner) and 0.0 <= inner < outer):
+            raise BeamError(
+                f"mass: disc inner_diameter must be a finite number >= 0 and < outer_diameter "
+                f"({outer!r}) [m], got {shown(inner_diameter)}"
+            )
+        mass = rho * math.pi / 4.0 * (outer - inner) * (outer + inner) * thick
+        inertia = mass * ((outer * outer + inner * inner) / 16.0 + thick * thick / 12.0)
+        return cls(position, mass, inertia)
+
 
 @dataclass(frozen=True)
 class Spring:
@@ -440,12 +498,30 @@ class Beam:
         return basis * np.array([1.0, 1.0 / length])
 
     def describe(self) -> str:
-        """One line per segment, for tables and reports."""
-        lines = []
+        """The beam in words: its segments, supports, masses and springs (SI units).
+
+        Examples
+        --------
+        >>> from stepbeam import paper_beam
+        >>> print(paper_beam().describe().splitlines()[-1])
+        supports: left clamped, right free
+        """
+        lines = [f"title: {self.title}"] if self.title else []
         for number, (seg, x0) in enumerate(zip(self.segments, self._boundaries, strict=False), 1):
             lines.append(
                 f"segment {number}: x = {x0:g}..{x0 + seg.length:g} m, "
                 f"A = {seg.section.area:.6g} m^2, I = {seg.section.second_moment:.6g} m^4, "
                 f"E = {seg.material.youngs_modulus:.6g} Pa, rho = {seg.material.density:.6g} kg/m^3"
             )
+        for number, m in enumerate(self.masses, 1):
+            lines.append(
+                f"mass {number}: x = {m.position:g} m, m = {m.mass:.6g} kg, "
+                f"J = {m.rotary_inertia:.6g} kg*m^2"
+            )
+        for number, s in enumerate(self.springs, 1):
+            lines.append(
+                f"spring {number}: x = {s.position:g} m, k_t = {s.translational:.6g} N/m, "
+                f"k_r = {s.rotational:.6g} N*m/rad"
+            )
+        lines.append(f"supports: left {self.left}, right {self.right}")
         return "\n".join(lines)
