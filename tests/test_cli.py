@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 import subprocess
 import sys
 
@@ -30,8 +31,22 @@ def test_help(capsys, command):
     assert "usage: stepbeam" in capsys.readouterr().out
 
 
-def test_solve_json(capsys):
+def test_solve_default_is_exact(capsys):
+    """The default method is the exact one: Naguleswaran's (2002) row of Table 1."""
+    status, out, _ = run(capsys, "solve")
+    assert status == 0 and "method exact" in out
+    body = out.split("\n----", 1)[1].splitlines()[1:]
+    assert [float(line.split()[1]) for line in body] == pytest.approx([2.51010, 4.44542, 5.81961], abs=0.5e-5)
     status, out, _ = run(capsys, "solve", "--format", "json")
+    data = json.loads(out)
+    assert data["method"] == "exact"
+    assert [m["lambda"] for m in data["modes"]] == pytest.approx([2.51010, 4.44542, 5.81961], abs=0.5e-5)
+    assert data["units"] == {"omega": "rad/s", "frequency": "Hz", "lambda": "1", "time": "s",
+                             "length": "m"}
+
+
+def test_solve_json(capsys):
+    status, out, _ = run(capsys, "solve", "--method", "rmb", "--format", "json")
     assert status == 0
     data = json.loads(out)
     assert data["method"] == "rmb"
@@ -52,10 +67,13 @@ def test_solve_exact_json_gives_the_exact_row(capsys):
 
 
 def test_solve_csv_and_table(capsys):
-    status, out, _ = run(capsys, "solve", "--format", "csv", "--divisions", "1")
+    status, out, _ = run(capsys, "solve", "--method", "rmb", "--format", "csv", "--divisions", "1")
     rows = list(csv.DictReader(io.StringIO(out)))
     assert status == 0 and [round(float(r["lambda"]), 5) for r in rows] == [2.50875, 4.41772, 5.75408]
-    status, out, _ = run(capsys, "solve", "--divisions", "2")
+    assert list(rows[0]) == ["number", "omega_rad_s", "frequency_hz", "lambda", "rigid"]
+    for row in rows:
+        assert float(row["frequency_hz"]) == pytest.approx(float(row["omega_rad_s"]) / (2 * math.pi), rel=1e-15)
+    status, out, _ = run(capsys, "solve", "--method", "rmb", "--divisions", "2")
     assert status == 0 and "2.5099392958" in out and "48 degrees of freedom" in out
 
 
@@ -86,9 +104,13 @@ def test_modes_csv(capsys):
     status, out, _ = run(capsys, "modes", "--method", "rmb", "--points", "11", "--format", "csv")
     assert status == 0
     rows = list(csv.DictReader(io.StringIO(out)))
-    assert len(rows) == 11 and float(rows[-1]["x"]) == 2.0
-    assert float(rows[-1]["mode1_deflection"]) == pytest.approx(1.0)
-    assert float(rows[0]["mode1_deflection"]) == 0.0
+    assert list(rows[0]) == ["mode", "frequency_hz", "x_m", "deflection", "slope",
+                             "bending_moment_N_m", "shear_force_N"]
+    assert len(rows) == 3 * 11 and [r["mode"] for r in rows[::11]] == ["1", "2", "3"]
+    first = rows[:11]
+    assert float(first[-1]["x_m"]) == 2.0
+    assert float(first[-1]["deflection"]) == pytest.approx(1.0)
+    assert float(first[0]["deflection"]) == 0.0
 
 
 @pytest.mark.parametrize(
@@ -99,7 +121,7 @@ def test_modes_csv(capsys):
         (["convergence", "--divisions", "1,x"], "expected comma-separated integers"),
         (["solve", "--method", "magic"], "invalid choice: 'magic'"),
         (["solve", "--method", "exact", "--divisions", "3"], "--divisions applies to --method rmb"),
-        (["solve", "--formulation", "paper", "--divisions", "1", "--modes", "20"],
+        (["solve", "--method", "rmb", "--formulation", "paper", "--divisions", "1", "--modes", "20"],
          "n_modes: this RMB model has 12 modes"),
     ],
 )

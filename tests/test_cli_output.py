@@ -141,7 +141,7 @@ def test_memory_refusal_from_a_method_is_one_line_exit_2(monkeypatch, capsys):
         raise BeamError("rmb: divisions=10000000 needs about 14 GB; 2 GB are available")
 
     monkeypatch.setattr("stepbeam.cli.solve.modal_analysis", too_big)
-    assert main(["solve", "--divisions", "10000000"]) == 2
+    assert main(["solve", "--method", "rmb", "--divisions", "10000000"]) == 2
     assert capsys.readouterr().err == (
         "stepbeam: error: rmb: divisions=10000000 needs about 14 GB; 2 GB are available\n")
 

@@ -133,7 +133,7 @@ def test_without_matplotlib_plot_commands_say_what_to_install(figure: str, tmp_p
 
 
 def test_without_matplotlib_the_other_commands_work(tmp_path: Path) -> None:
-    run = without_matplotlib("solve", "--modes", "2", "--divisions", "2", cwd=tmp_path)
+    run = without_matplotlib("solve", "--method", "rmb", "--modes", "2", "--divisions", "2", cwd=tmp_path)
     assert run.returncode == 0, run.stderr
     first = next(line.split() for line in run.stdout.splitlines() if line.split()[:1] == ["1"])
     assert float(first[1]) == pytest.approx(2.50994, abs=0.5e-5)  # the paper's Table 1, p = 2

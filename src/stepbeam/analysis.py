@@ -20,6 +20,7 @@ from .model import Beam
 from .results import ModalResult
 
 __all__ = [
+    "DEFAULT_METHOD",
     "DEFAULT_MODES",
     "METHODS",
     "OptionSpec",
@@ -31,6 +32,10 @@ __all__ = [
 #: Number of modes when none is asked for: the API's ``n_modes`` and the CLI's
 #: ``--modes`` everywhere (the paper's Table 1 has three).
 DEFAULT_MODES = 3
+
+#: The method when none is asked for (`modal_analysis`, ``stepbeam solve``): the exact
+#: solution, the accurate one. ``stepbeam convergence`` keeps the paper's RMB table.
+DEFAULT_METHOD = "exact"
 
 
 @dataclass(frozen=True)
@@ -136,7 +141,7 @@ def _solver(method: str) -> Any:
 
 
 def modal_analysis(
-    beam: Beam, method: str = "rmb", n_modes: int = DEFAULT_MODES, **options: Any
+    beam: Beam, method: str = DEFAULT_METHOD, n_modes: int = DEFAULT_MODES, **options: Any
 ) -> ModalResult:
     """Natural frequencies and mode shapes of a stepped beam.
 
@@ -144,8 +149,8 @@ def modal_analysis(
     ----------
     beam : Beam
         The beam (see `stepbeam.load_beam`, `stepbeam.paper_beam`).
-    method : {"rmb", "exact", "fem"}
-        ``"rmb"``: the rigid multibody method of Salinic & Nikolic (2013);
+    method : {"exact", "rmb", "fem"}
+        Default ``"exact"``. ``"rmb"``: the rigid multibody method of Salinic & Nikolic (2013);
         ``"exact"``: the transcendental solution (dynamic stiffness with the
         Wittrick-Williams count); ``"fem"``: cubic Hermite finite elements.
     n_modes : int
@@ -186,6 +191,8 @@ def modal_analysis(
     >>> result = modal_analysis(paper_beam(), method="exact", n_modes=3)
     >>> result.lam.round(5).tolist()
     [2.5101, 4.44542, 5.81961]
+    >>> modal_analysis(paper_beam()).method
+    'exact'
     """
     solver = _solver(method)
     if not isinstance(beam, Beam):

@@ -111,7 +111,7 @@ def check_output(out: str, form: str) -> None:
         omega = [float(m["omega"]) for m in data["modes"]]
     elif form == "csv":
         rows = [line.split(",") for line in out.strip().splitlines()]
-        assert rows[0][:2] == ["number", "omega"], rows[0]
+        assert rows[0][:2] == ["number", "omega_rad_s"], rows[0]
         omega = [float(r[1]) for r in rows[1:]]
     else:
         body = out.split("\n----", 1)[1].splitlines()[1:]

@@ -238,7 +238,7 @@ def solve_options(draw: Any, *, bad: bool = True) -> list[str]:
     """
     method = draw(st.sampled_from(["rmb", "exact", "fem", None]))
     args: list[str] = [] if method is None else ["--method", method]
-    own = _OWN[method or "rmb"]
+    own = _OWN[method or "exact"]  # solve's default method
     for flag, good, _ in _OPTIONS[1:]:
         applies = flag in own or flag in ("--modes", "--format")
         if (applies or (bad and not draw(st.integers(0, 9)))) and draw(st.booleans()):

@@ -67,6 +67,8 @@ def cantilever_hz(length: float, diameter: float, k: int = 0) -> float:
 
 
 def solve_json(capfd, path: str, *options: str) -> tuple[list[float], list[str]]:
+    if "--method" not in options:  # these cases are of the rmb method (once the default)
+        options = ("--method", "rmb", *options)
     status, out, err = run_main(["solve", path, "--format", "json", *options], capfd)
     lines = check_clean(status, err)
     assert status == 0, err
@@ -98,7 +100,7 @@ def test_repro_item1_short_segment_default(tmp_path, capfd):
 def test_repro_item1_short_segment_paper(tmp_path, capfd):
     path = write(tmp_path, ITEM1_TOML)
     fast, _ = solve_json(capfd, path, "--formulation", "fast")
-    status, out, err = run_main(["solve", path, "--format", "json", "--formulation", "paper"], capfd)
+    status, out, err = run_main(["solve", path, "--format", "json", "--method", "rmb", "--formulation", "paper"], capfd)
     lines = check_clean(status, err)
     assert status in (0, 2)
     if status == 0 and not warnings_of(lines):
@@ -200,7 +202,7 @@ def test_repro_item3_support_near_clamp_fast(divisions):
 def test_repro_item4_paper_where_fast_works(tmp_path, capfd, extra):
     path = write(tmp_path, PAPER_TOML + "\n" + extra)
     fast, _ = solve_json(capfd, path, "--formulation", "fast")
-    status, out, err = run_main(["solve", path, "--format", "json", "--formulation", "paper"], capfd)
+    status, out, err = run_main(["solve", path, "--format", "json", "--method", "rmb", "--formulation", "paper"], capfd)
     lines = check_clean(status, err)
     assert status in (0, 2), "valid beam: solved, or the formulation refused with a reason"
     if status == 0 and not warnings_of(lines):
@@ -354,10 +356,10 @@ def _refused_fast(args, *, what: str = "") -> None:
 @pytest.mark.parametrize(
     "args",
     [
-        ["solve", "--divisions", "10000000"],
+        ["solve", "--method", "rmb", "--divisions", "10000000"],
         ["solve", "--method", "fem", "--elements", "100000000"],
-        ["solve", "--formulation", "paper", "--divisions", "1000"],
-        ["solve", "--formulation", "paper", "--divisions", "5000"],
+        ["solve", "--method", "rmb", "--formulation", "paper", "--divisions", "1000"],
+        ["solve", "--method", "rmb", "--formulation", "paper", "--divisions", "5000"],
     ],
     ids=["rmb_divisions_1e7", "fem_elements_1e8", "paper_divisions_1000", "paper_divisions_5000"],
 )

@@ -14,7 +14,7 @@ import warnings
 from collections.abc import Sequence
 
 from .. import __version__
-from ..errors import AccuracyWarning, BeamError, SolverError
+from ..errors import AccuracyWarning, BeamError, PlausibilityWarning, SolverError
 from ._common import OutputError
 
 __all__ = ["main"]
@@ -88,6 +88,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", AccuracyWarning)
+        warnings.simplefilter("always", PlausibilityWarning)
         try:
             status = int(args.run(args) or 0)
         except BeamError as err:
@@ -110,7 +111,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             seen: set[str] = set()
             for w in caught:
                 text = str(w.message)
-                if issubclass(w.category, AccuracyWarning) and text not in seen:
+                wanted = issubclass(w.category, AccuracyWarning | PlausibilityWarning)
+                if wanted and text not in seen:
                     seen.add(text)
                     _say(f"stepbeam: warning: {text}")
     return status

@@ -19,10 +19,11 @@ from typing import Any
 
 from .._plain import plain
 from ..analysis import DEFAULT_MODES, option_specs
-from ..beamfile import load_beam, paper_beam
+from ..beamfile import load_beam, load_beam_file, paper_beam
 from ..errors import BeamError
 from ..model import Beam
 from ..study.convergence import DEFAULT_STEPS
+from ..units import LENGTH_UNITS, SYSTEMS, UnitSystem
 
 FORMATS = ("table", "json", "csv")
 
@@ -52,6 +53,44 @@ def add_format_argument(parser: argparse.ArgumentParser) -> None:
 def beam_from_argument(path: str | None) -> Beam:
     """The beam named on the command line, or the built-in paper beam."""
     return paper_beam() if path is None else load_beam(path)
+
+
+#: what ``--units`` takes: a length unit, or a named system (its length unit)
+UNIT_CHOICES = (*LENGTH_UNITS, *SYSTEMS)
+
+
+def add_units_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--units", choices=UNIT_CHOICES, default=None, metavar="UNIT",
+        help="length unit of printed positions: " + ", ".join(LENGTH_UNITS)
+        + " (or a system: " + ", ".join(SYSTEMS) + "); default: the beam file's [units], "
+        "else m. Frequencies are always in Hz and rad/s",
+    )
+
+
+def beam_and_units(path: str | None, units: str | None = None) -> tuple[Beam, UnitSystem]:
+    """The beam named on the command line (or the paper beam) and the units to print in.
+
+    ``units`` (``--units``) overrides the beam file's declared units; either way only the
+    length unit is used for output (positions, abscissae).
+    """
+    if path is None:
+        beam, declared = paper_beam(), UnitSystem()
+    else:
+        beam, declared = load_beam_file(path)
+    if units is None:
+        return beam, declared
+    if units in SYSTEMS:
+        return beam, UnitSystem.named(units)
+    return beam, UnitSystem(units, declared.force, declared.mass)
+
+
+def units_object(units: UnitSystem, **extra: str) -> dict[str, str]:
+    """The ``units`` object of JSON output: the unit of each quantity printed."""
+    return {
+        "omega": "rad/s", "frequency": "Hz", "lambda": "1", "time": "s",
+        "length": units.length, **extra,
+    }
 
 
 # Only ASCII digits: int() and float() also take other scripts' digits ("٣" is 3),
@@ -295,6 +334,15 @@ def options_by_method(
 
 def describe_options(options: dict[str, Any]) -> str:
     return ", ".join(f"{k}={v}" for k, v in options.items())
+
+
+def fixed(value: float, decimals: int, sign: str = "") -> str:
+    """``value`` with ``decimals`` decimals, never ``-0.000``: a value that rounds to zero
+    is printed as zero."""
+    text = f"{value:{sign}.{decimals}f}"
+    if math.isfinite(value) and float(text) == 0.0:
+        text = f"{0.0:{sign}.{decimals}f}"
+    return text
 
 
 def fmt(value: float, digits: int) -> str:

@@ -44,13 +44,16 @@ def _error(value: float) -> str:
 def format_comparison(comparison: Comparison, form: str) -> str:
     """The comparison as a table, JSON or CSV (one row per mode and method)."""
     if form == "json":
-        return to_json(comparison.to_dict())
+        data = comparison.to_dict()
+        data["units"] = {"omega": "rad/s", "frequency": "Hz", "lambda": "1",
+                         "error_percent": "%", "time": "s"}
+        return to_json(data)
     methods = comparison.methods
     errors = {m: comparison.error_percent(m) for m in methods}
     results = comparison.results
     if form == "csv":
-        columns = ("number", "method", "lambda", "omega", "frequency", "error_percent", "rigid",
-                   "degrees_of_freedom", "time")
+        columns = ("number", "method", "lambda", "omega_rad_s", "frequency_hz", "error_percent",
+                   "rigid", "degrees_of_freedom", "time_s")
         rows = [
             (k + 1, m, float(results[m].lam[k]), float(results[m].omega[k]),
              float(results[m].frequency[k]),

@@ -57,13 +57,15 @@ def _err(value: float) -> str:
 
 def format_study(study: ConvergenceStudy, form: str, digits: int) -> str:
     if form == "json":
-        return to_json(study.to_dict())
+        data = study.to_dict()
+        data["units"] = {"lambda": "1", "error_percent": "%", "time": "s"}
+        return to_json(data)
     n = study.n_modes
     errors = study.error_percent
     rich = study.richardson
     rich_err = study.richardson_error_percent
     if form == "csv":
-        header = ["divisions", "degrees_of_freedom", "time"]
+        header = ["divisions", "degrees_of_freedom", "time_s"]
         header += [f"lambda_{k + 1}" for k in range(n)] + [
             f"error_percent_{k + 1}" for k in range(n)
         ]

@@ -9,22 +9,34 @@ import numpy as np
 
 from ..analysis import METHODS, modal_analysis
 from ..results import ModalResult
+from ..units import UnitSystem
 from ._common import (
     add_beam_argument,
     add_format_argument,
     add_method_arguments,
     add_modes_argument,
-    beam_from_argument,
+    add_units_argument,
+    beam_and_units,
     fail,
+    fixed,
     method_options,
     positive_int,
     to_csv,
     to_json,
     to_table,
+    units_object,
     write,
 )
+from .solve import warn_short_modes
 
 _QUANTITIES = ("deflection", "slope", "bending_moment", "shear_force")
+#: the unit of each sampled quantity of a mode scaled to a peak deflection of 1 m
+#: (``normalization="max"``); with ``"mass"`` each is per sqrt(kg) of modal mass
+_SHAPE_UNITS = {"deflection": "m", "slope": "rad", "bending_moment": "N*m", "shear_force": "N"}
+_CSV_NAMES = {
+    "deflection": "deflection", "slope": "slope", "bending_moment": "bending_moment_N_m",
+    "shear_force": "shear_force_N",
+}
 
 
 def register(sub: Any) -> None:
@@ -33,7 +45,12 @@ def register(sub: Any) -> None:
         help="mode shapes sampled along the beam",
         description="Mode shapes sampled at equally spaced points from x = 0 to L: deflection w, "
         "slope w', bending moment M = E I w'' and shear force V = dM/dx of each mode, scaled to "
-        "unit maximum deflection (or unit modal mass with --normalization mass).",
+        "unit maximum deflection (or unit modal mass with --normalization mass). Positions x "
+        "are printed in the beam file's length unit or --units; the shapes are in SI: with the "
+        "default normalization the mode is scaled to a peak deflection of 1 (m), so the "
+        "deflection is relative to the peak, the slope in rad, M in N*m and V in N for that "
+        "motion; with --normalization mass they are per sqrt(kg) of modal mass. --format csv "
+        "writes one row per mode and x.",
     )
     add_beam_argument(parser)
     parser.add_argument(
@@ -43,6 +60,7 @@ def register(sub: Any) -> None:
         help="default: exact (continuous shapes)",
     )
     add_modes_argument(parser)
+    add_units_argument(parser)
     parser.add_argument(
         "--points",
         type=positive_int,
@@ -60,35 +78,50 @@ def sample(result: ModalResult, points: int) -> tuple[np.ndarray, list[dict[str,
     return x, shapes
 
 
+def format_modes(
+    result: ModalResult, points: int, form: str, units: UnitSystem | None = None
+) -> str:
+    """The sampled mode shapes as a table (deflections), JSON or CSV (one row per mode and
+    x); positions in ``units`` (default m), the shapes in SI."""
+    units = units or UnitSystem()
+    x, shapes = sample(result, points)
+    xs = [units.from_si(float(v), "length") for v in x]
+    if form == "json":
+        data = result.to_dict()
+        data["units"] = units_object(units, x=units.length, **_SHAPE_UNITS)
+        data["x"] = xs
+        for mode, values in zip(data["modes"], shapes, strict=True):
+            mode.update({q: v.tolist() for q, v in values.items()})
+        return to_json(data)
+    if form == "csv":
+        header = ["mode", "frequency_hz", f"x_{units.length}"]
+        header += [_CSV_NAMES[q] for q in _QUANTITIES]
+        rows = [
+            [k + 1, float(result.frequency[k]), xi] + [float(s[q][i]) for q in _QUANTITIES]
+            for k, s in enumerate(shapes)
+            for i, xi in enumerate(xs)
+        ]
+        return to_csv(header, rows)
+    beam = result.beam
+    freq = ", ".join(f"{v:.6g}" for v in result.frequency)
+    header = [f"x [{units.length}]"] + [f"w_{k + 1}" for k in range(len(shapes))]
+    body = [
+        [f"{xi:.6g}"] + [fixed(float(s["deflection"][i]), 6, " ") for s in shapes]
+        for i, xi in enumerate(xs)
+    ]
+    return (
+        f"{beam.title or 'beam'}\nmethod {result.method}: deflection of modes 1..{len(shapes)} "
+        f"(f = {freq} Hz), normalization {result.info.options['normalization']}\n\n"
+        + to_table(header, body)
+    )
+
+
 def run(args: argparse.Namespace) -> int:
     if args.points < 2:
         raise fail(f"--points must be at least 2, got {args.points}")
-    beam = beam_from_argument(args.beam)
+    beam, units = beam_and_units(args.beam, args.units)
     options = method_options(args, args.method)
     result = modal_analysis(beam, args.method, args.modes, **options)
-    x, shapes = sample(result, args.points)
-    if args.format == "json":
-        data = result.to_dict()
-        data["x"] = x.tolist()
-        for mode, values in zip(data["modes"], shapes, strict=True):
-            mode.update({q: v.tolist() for q, v in values.items()})
-        write(to_json(data))
-    elif args.format == "csv":
-        header = ["x"] + [f"mode{k + 1}_{q}" for k in range(len(shapes)) for q in _QUANTITIES]
-        rows = [
-            [float(xi)] + [float(s[q][i]) for s in shapes for q in _QUANTITIES]
-            for i, xi in enumerate(x)
-        ]
-        write(to_csv(header, rows))
-    else:
-        lam = ", ".join(f"{v:.6f}" for v in result.lam)
-        header = ["x [m]"] + [f"w_{k + 1}" for k in range(len(shapes))]
-        body = [
-            [f"{xi:.6g}"] + [f"{s['deflection'][i]: .6f}" for s in shapes] for i, xi in enumerate(x)
-        ]
-        write(
-            f"{beam.title or 'beam'}\nmethod {result.method}: deflection of modes 1..{len(shapes)} "
-            f"(lambda = {lam}), normalization {result.info.options['normalization']}\n\n"
-            + to_table(header, body)
-        )
+    warn_short_modes(result, units)
+    write(format_modes(result, args.points, args.format, units))
     return 0
