@@ -13,8 +13,15 @@ Three methods behind one front door, `modal_analysis`:
 """
 
 from .analysis import METHODS, method_options, modal_analysis
-from .beamfile import beam_from_dict, beam_to_dict, beam_to_toml, load_beam, paper_beam
-from .errors import AccuracyWarning, BeamError, SolverError
+from .beamfile import (
+    beam_from_dict,
+    beam_to_dict,
+    beam_to_toml,
+    load_beam,
+    load_beam_file,
+    paper_beam,
+)
+from .errors import AccuracyWarning, BeamError, PlausibilityWarning, SolverError
 from .model import (
     CLAMPED,
     FREE,
@@ -46,6 +53,7 @@ __all__ = [
     "AccuracyWarning",
     "Beam",
     "BeamError",
+    "PlausibilityWarning",
     "Circle",
     "GenericSection",
     "Material",
@@ -63,6 +71,7 @@ __all__ = [
     "beam_from_dict",
     "beam_to_dict",
     "beam_to_toml",
+    "load_beam_file",
     "load_beam",
     "method_options",
     "modal_analysis",
