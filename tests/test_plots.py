@@ -160,12 +160,23 @@ def test_beam_plot_draws_on_a_given_axes_and_checks_the_depth_scale() -> None:
 
 
 # ---------------------------------------------------------------------------- mode shapes
+def cantilever_hz(lam: float) -> float:
+    """f = lambda^2 / (2 pi L^2) sqrt(EI / rho A) [Hz] of the uniform cantilever (closed form)."""
+    seg = UNIFORM.segments[0]
+    return lam**2 / (2 * math.pi * LENGTH**2) * math.sqrt(seg.bending_stiffness
+                                                         / seg.mass_per_length)
+
+
 def test_mode_shapes_plot_draws_one_curve_per_mode_with_lambda_in_the_legend() -> None:
     result = cantilever_result()
-    fig = mode_shapes_plot(result, reference="self")
+    fig = mode_shapes_plot(result, reference="self", lam=True)
     ax = fig.axes[0]
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels[:3] == ["mode 1: λ = 1.87510", "mode 2: λ = 4.69409", "mode 3: λ = 7.85476"]
+    assert labels[:3] == [
+        f"mode {k}: {cantilever_hz(lam):.5g} Hz, λ = {lam:.5f}"
+        for k, lam in ((1, 1.8751040687), (2, 4.6940911330), (3, 7.8547574382))
+    ]
+    assert labels[0].startswith("mode 1: ") and "λ = 1.87510" in labels[0]
     assert labels[3] == "fem (10 el./segment) nodes"
     curves = [line for line in ax.get_lines() if line.get_label().startswith("mode")]
     assert len(curves) == 3
@@ -178,7 +189,7 @@ def test_points_of_another_result_are_put_on_the_curves() -> None:
     curves = cantilever_result("exact")
     flipped = cantilever_result("fem", flip=True)
     by_mass = cantilever_result("rmb", normalization="mass")
-    fig = mode_shapes_plot(curves, modes=(1, 2), others=[flipped, by_mass])
+    fig = mode_shapes_plot(curves, modes=(1, 2), others=[flipped, by_mass], lam=True)
     ax = fig.axes[0]
     lines = [ln for ln in ax.get_lines() if len(ln.get_xdata()) and ln.get_zorder() > 1]
     # Per mode: the curve, then the points of each other result, in the colour of the curve.
@@ -190,7 +201,8 @@ def test_points_of_another_result_are_put_on_the_curves() -> None:
             x, w = line.get_data()
             np.testing.assert_allclose(w, curves.shapes[number - 1].deflection(x), atol=1e-12)
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "rmb particles: λ = 1.87510, 4.69409" in labels
+    hz = f"{cantilever_hz(1.8751040687):.5g}, {cantilever_hz(4.6940911330):.5g} Hz"
+    assert f"rmb particles: {hz}; λ = 1.87510, 4.69409" in labels
     assert "curves: exact solution" in ax.get_title(loc="left")
 
 
@@ -203,7 +215,8 @@ def test_mode_shapes_plot_checks_the_mode_numbers_and_modal_result_plot_delegate
     exact = cantilever_result("exact")
     ax = Figure().add_subplot()
     assert exact.plot(modes=[2], ax=ax) is ax.figure
-    assert [t.get_text() for t in ax.get_legend().get_texts()][0] == "mode 2: λ = 4.69409"
+    assert [t.get_text() for t in ax.get_legend().get_texts()][0] == (
+        f"mode 2: {cantilever_hz(4.6940911330):.5g} Hz")  # Hz by default, lambda on request
 
 
 # ---------------------------------------------------------------------------- convergence

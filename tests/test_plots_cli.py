@@ -84,7 +84,7 @@ def test_options_that_no_chosen_method_takes_are_an_error(
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["plot", "modes", "-o", "m.png", "--methods", "exact"], "expected a comma-separated"),
+        (["plot", "modes", "-o", "m.png", "--methods", "exakt"], "expected a comma-separated"),
         (["plot", "beam", "-o", "b.png", "--size", "big"], "expected WxH"),
         (["plot", "beam"], "required: -o/--output"),
         (["plot"], "required: FIGURE"),

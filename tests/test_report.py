@@ -21,7 +21,7 @@ from stepbeam.post.report import write_report
 
 pytest.importorskip("matplotlib")
 
-OPTIONS = {"study_divisions": (1, 2, 3), "study_elements": (1, 2, 4)}
+OPTIONS = {"kind": "study", "study_divisions": (1, 2, 3), "study_elements": (1, 2, 4)}
 TABLE1_EXACT = (2.51010, 4.44542, 5.81961)
 TABLE1_RMB = {1: (2.50875, 4.41772, 5.75408), 2: (2.50994, 4.44279, 5.81369),
               3: (2.51005, 4.44468, 5.81793)}
@@ -196,7 +196,7 @@ def test_without_figures_and_with_a_failing_method_the_report_still_tells_its_st
 
 def test_the_report_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "r.md"
-    argv = ["report", "-o", str(out), "--modes", "2", "--study-divisions", "1,2",
+    argv = ["report", "--kind", "study", "-o", str(out), "--modes", "2", "--study-divisions", "1,2",
             "--study-elements", "1,2"]
     assert main(argv) == 0
     assert capsys.readouterr().out.strip() == f"wrote {out} and 3 figure file(s)"

@@ -17,6 +17,7 @@ from .model import Beam
 from .model.beam import NODE_TOLERANCE
 
 if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
     from matplotlib.figure import Figure
 
 __all__ = ["ModalResult", "ModeShape", "Normalization", "RigidModeShape", "SolverInfo"]
@@ -316,15 +317,43 @@ class ModalResult:
             "info": self.info.to_dict(),
         }
 
-    def plot(self, modes: Sequence[int] | None = None, ax: Any = None) -> Figure:
-        """Plot the mode shapes (needs matplotlib); see `stepbeam.post.plots.mode_shapes_plot`."""
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per mode (index ``mode``, from 1), units in the column names.
+
+        Columns ``frequency_hz`` [Hz], ``omega_rad_s`` [rad/s], ``lambda`` [-],
+        ``rigid``; ``frame.attrs`` holds the units, the method, the beam's title and
+        the options. Needs pandas (``pip install 'stepbeam[dataframe]'``).
+
+        Raises
+        ------
+        ImportError
+            Without pandas, with the line to install it.
+        """
+        from .post.frames import result_frame
+
+        return result_frame(self)
+
+    def _repr_html_(self) -> str:
+        """A notebook's view: the frequencies in Hz first, then omega and lambda."""
+        from .post.notebook import result_html
+
+        return result_html(self)
+
+    def plot(
+        self, modes: Sequence[int] | None = None, ax: Any = None, **options: Any
+    ) -> Figure:
+        """Plot the mode shapes (needs matplotlib); see `stepbeam.post.plots.mode_shapes_plot`.
+
+        ``options`` are those of `mode_shapes_plot` (``panels``, ``lam``, ``markers`` ...).
+        """
         from .post.plots import mode_shapes_plot
 
-        return mode_shapes_plot(self, modes=modes, ax=ax)
+        return mode_shapes_plot(self, modes=modes, ax=ax, **options)
 
     def __repr__(self) -> str:
-        lam = ", ".join(f"{v:.6g}" for v in self.lam)
+        hz = ", ".join(f"{v:.6g}" for v in self.frequency)
         return (
-            f"ModalResult(method={self.method!r}, n_modes={self.n_modes}, lambda=[{lam}], "
-            f"dofs={self.info.degrees_of_freedom}, time={self.info.time:.3g} s)"
+            f"ModalResult(method={self.method!r}, n_modes={self.n_modes}, "
+            f"frequency_hz=[{hz}], dofs={self.info.degrees_of_freedom}, "
+            f"time={self.info.time:.3g} s)"
         )

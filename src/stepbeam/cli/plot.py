@@ -48,8 +48,13 @@ def register(sub: Any) -> None:
     )
     _common_arguments(modes)
     add_modes_argument(modes)
-    modes.add_argument("--methods", type=_method_list, default=list(_APPROXIMATE),
-                       help=f"methods whose points are drawn (default {','.join(_APPROXIMATE)})")
+    modes.add_argument("--methods", type=_modes_method_list, default=list(_APPROXIMATE),
+                       help="methods whose points are drawn on the exact curves (default "
+                       f"{','.join(_APPROXIMATE)}); 'exact' alone draws the curves only")
+    modes.add_argument("--panels", action="store_true", help="one panel per mode")
+    modes.add_argument("--lambda", dest="lam", action="store_true",
+                       help="also give the frequency coefficient lambda in the legend "
+                       "(frequencies in Hz are always given)")
     add_method_arguments(modes)
     modes.set_defaults(run=_run_modes)
 
@@ -83,6 +88,16 @@ def _method_list(text: str) -> list[str]:
     if not names or bad:
         raise argparse.ArgumentTypeError(
             f"expected a comma-separated list of {', '.join(_APPROXIMATE)}, got {text!r}"
+        )
+    return list(dict.fromkeys(names))
+
+
+def _modes_method_list(text: str) -> list[str]:
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    bad = [n for n in names if n not in METHODS]
+    if not names or bad:
+        raise argparse.ArgumentTypeError(
+            f"expected a comma-separated list of {', '.join(METHODS)}, got {text!r}"
         )
     return list(dict.fromkeys(names))
 
@@ -161,8 +176,15 @@ def _run_modes(args: argparse.Namespace) -> int:
     from ..post.plots import mode_shapes_plot
 
     options = options_by_method(args, args.methods)
-    results = [modal_analysis(beam, m, args.modes, **options[m]) for m in args.methods]
-    fig = mode_shapes_plot(results[0], others=results[1:], reference="exact")
+    results = {m: modal_analysis(beam, m, args.modes, **options[m]) for m in args.methods}
+    marked = [results[m] for m in args.methods if m != "exact"]
+    if marked:
+        fig = mode_shapes_plot(marked[0], others=marked[1:],
+                               reference=results.get("exact", "exact"),
+                               panels=args.panels, lam=args.lam)
+    else:  # the exact curves only
+        fig = mode_shapes_plot(results["exact"], panels=args.panels, lam=args.lam,
+                               markers=False)
     return _finish(fig, path, args)
 
 

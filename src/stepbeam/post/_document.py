@@ -97,6 +97,16 @@ figure svg { max-width: 100%; height: auto; }
 figcaption { font-size: 0.9em; color: #4a5563; margin-top: 0.3em; }
 .note { background: #fff6e5; border-left: 4px solid #e0a030; padding: 0.4em 0.8em; }
 footer { font-size: 0.85em; color: #6b7480; margin-top: 3em; }
+@page { size: A4; margin: 18mm 15mm 18mm 15mm; }
+@media print {
+  body { background: white; font-size: 10pt; }
+  main { max-width: none; padding: 0; }
+  table, figure, .note { break-inside: avoid; page-break-inside: avoid; }
+  thead { display: table-header-group; }
+  tr { break-inside: avoid; }
+  h1, h2, h3 { break-after: avoid; page-break-after: avoid; }
+  figure svg { max-height: 24cm; }
+}
 """
 
 

@@ -22,6 +22,7 @@ __all__ = [
     "MISSING_MATPLOTLIB",
     "figure_format",
     "new_axes",
+    "new_figure",
     "require_matplotlib",
     "root_figure",
     "save_figure",
@@ -52,6 +53,17 @@ def new_axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, Axe
 
     fig = Figure(figsize=figsize, layout="constrained")
     return fig, fig.add_subplot()
+
+
+def new_figure(ax: Any, figsize: tuple[float, float]) -> Figure:
+    """The figure to draw on: that of ``ax`` (an Axes or a sequence of them), or a new one."""
+    require_matplotlib()
+    if ax is not None:
+        first = ax if hasattr(ax, "plot") else next(iter(getattr(ax, "flat", ax)))
+        return root_figure(first)
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=figsize, layout="constrained")
 
 
 def root_figure(ax: Axes) -> Figure:

@@ -26,14 +26,14 @@ from .._plain import error_percent
 from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult, ModeShape
-from ._mpl import new_axes
+from ._mpl import new_axes, new_figure, root_figure
 from ._symbols import INK, STEEL_FILL, Drawing, support_label
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["beam_plot", "convergence_plot", "mode_shapes_plot"]
+__all__ = ["beam_plot", "convergence_plot", "fit_title", "mode_shapes_plot"]
 
 #: Marker of each method's discrete points on the mode shapes and convergence lines.
 MARKERS = {"rmb": "o", "fem": "s", "exact": "D"}
@@ -146,11 +146,16 @@ def beam_plot(beam: Beam, ax: Axes | None = None, *, depth_scale: float | None =
     if created:  # a figure as tall as the drawing, plus room for the title
         width = fig.get_figwidth()
         fig.set_figheight(width * (ymax - ymin) / (length + 2 * pad) + 0.3)
-    ax.set_title(figure_title(beam.title), fontsize=10, loc="left")
     supports = (f"left: {support_label(beam.left.translational, beam.left.rotational)}, "
                 f"right: {support_label(beam.right.translational, beam.right.rotational)}")
-    ax.text(1.0, 1.0, f"{supports}\nsection depth drawn ×{scale:.3g}", transform=ax.transAxes,
-            ha="right", va="bottom", fontsize=7, color="0.35")
+    note = f"{supports}\nsection depth drawn ×{scale:.3g}"
+    if created:
+        ax.set_title(figure_title(beam.title), fontsize=10, loc="left")
+        ax.text(1.0, 1.0, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7,
+                color="0.35")
+    else:  # the user's grid: title and note wrapped to the axes, one above the other
+        ax.set_title(fit_title(ax, figure_title(beam.title) + "\n" + note, 9.0), fontsize=9,
+                     loc="left")
     return fig
 
 
@@ -200,14 +205,76 @@ def _describe(result: ModalResult) -> str:
     return result.method
 
 
+def _hz_text(value: float) -> str:
+    return f"{value:.5g} Hz" if math.isfinite(value) else "n/a"
+
+
+def _mode_label(curves: ModalResult, number: int, lam: bool) -> str:
+    shape = curves.shapes[number - 1]
+    text = f"mode {number}: {_hz_text(float(curves.frequency[number - 1]))}"
+    if lam:
+        text += f", λ = {float(curves.lam[number - 1]):.5f}"
+    return text + (" (rigid)" if shape.rigid else "")
+
+
+def _points_label(other: ModalResult, curves: ModalResult, numbers: Sequence[int],
+                  lam: bool) -> str:
+    label = f"{_describe(other)} {POINT_NAMES.get(other.method, 'points')}"
+    if other is curves:
+        return label
+    shown = [n for n in numbers if n <= other.n_modes]
+    label += ": " + ", ".join(f"{float(other.frequency[n - 1]):.5g}" for n in shown) + " Hz"
+    if lam:
+        label += "; λ = " + ", ".join(f"{float(other.lam[n - 1]):.5f}" for n in shown)
+    return label
+
+
+def _panel_axes(fig: Figure, ax: Axes | Sequence[Axes] | None, count: int) -> list[Axes]:
+    """``count`` stacked axes: new ones, the given ones, or ``ax``'s slot split in rows."""
+    if ax is None:
+        first = fig.add_subplot(count, 1, 1)
+        return [first] + [fig.add_subplot(count, 1, k + 1, sharex=first)
+                          for k in range(1, count)]
+    if isinstance(ax, Sequence | np.ndarray):
+        axes = list(np.ravel(np.asarray(ax, dtype=object)))
+        if len(axes) != count:
+            raise ValueError(f"panels: {count} modes need {count} axes, got {len(axes)}")
+        return axes
+    spec = ax.get_subplotspec()
+    if spec is None:
+        raise ValueError("panels: ax must be a subplot (from add_subplot or plt.subplots), "
+                         "or give one axes per mode")
+    grid = spec.subgridspec(count, 1, hspace=0.08)
+    parent = ax.figure
+    ax.remove()
+    first = parent.add_subplot(grid[0])
+    return [first] + [parent.add_subplot(grid[k], sharex=first) for k in range(1, count)]
+
+
+def fit_title(ax: Axes, text: str, fontsize: float = 10.0) -> str:
+    """``text`` wrapped to the width of ``ax`` (at about 0.55 em per character)."""
+    import textwrap
+
+    fig = root_figure(ax)
+    width_in = ax.get_position().width * fig.get_figwidth()
+    chars = max(20, int(width_in * 72.0 / (0.55 * fontsize)))
+    return "\n".join(
+        "\n".join(textwrap.wrap(line, chars, break_long_words=True) or [""])
+        for line in text.split("\n")
+    )
+
+
 def mode_shapes_plot(
     result: ModalResult,
     modes: Sequence[int] | None = None,
-    ax: Axes | None = None,
+    ax: Axes | Sequence[Axes] | None = None,
     *,
     others: Sequence[ModalResult] = (),
     reference: ModalResult | Literal["exact", "self"] = "exact",
     samples: int = 401,
+    panels: bool = False,
+    lam: bool = False,
+    markers: bool = True,
 ) -> Figure:
     """Draw mode shapes: continuous curves, with the methods' discrete points on them.
 
@@ -218,8 +285,11 @@ def mode_shapes_plot(
         drawn as markers.
     modes : sequence of int, optional
         Mode numbers, from 1 (rigid-body modes count); default all of ``result``.
-    ax : matplotlib Axes, optional
-        Where to draw; a new figure when None.
+    ax : matplotlib Axes, or a sequence of them with ``panels``, optional
+        Where to draw; a new figure when None. Drawn into a given axes, the
+        legend goes inside it and the title is wrapped to its width, so the
+        figure composes in the user's own grid of subplots. With ``panels``, a
+        single given subplot is split into one row per mode.
     others : sequence of ModalResult
         More results of the same beam whose discrete points are drawn too
         (e.g. the FEM nodes next to the RMB particles).
@@ -230,6 +300,14 @@ def mode_shapes_plot(
         ``result``'s own shapes.
     samples : int
         Points per curve.
+    panels : bool
+        One panel per mode, stacked, sharing x (default: all modes on one axes).
+    lam : bool
+        Also give the frequency coefficient lambda [-] in the legend (the
+        frequencies f [Hz] are always given).
+    markers : bool
+        Draw the discrete points of the approximate methods (default True);
+        False draws the curves only.
 
     Returns
     -------
@@ -239,15 +317,19 @@ def mode_shapes_plot(
     -----
     Points are matched to the curves by mode number and scaled onto them by
     least squares (sign included): the figure compares shapes, whatever the
-    normalization of each result. The legend gives
-    each mode's frequency coefficient lambda = (omega^2 rho1 A1 L^4/(E1 I1))^(1/4)
-    from the curves' method, and the discrete points' own lambda.
+    normalization of each result. The legend gives each mode's frequency
+    f = omega / (2 pi) [Hz] from the curves' method (and, with ``lam``, the
+    coefficient lambda = (omega^2 rho1 A1 L^4/(E1 I1))^(1/4)), and the discrete
+    points' own frequencies.
 
     Examples
     --------
     >>> from stepbeam import modal_analysis, paper_beam
     >>> rmb = modal_analysis(paper_beam(), "rmb", n_modes=3, divisions=2)
     >>> fig = mode_shapes_plot(rmb)
+    >>> fig = mode_shapes_plot(rmb, panels=True, markers=False)
+    >>> len(fig.axes)
+    3
     """
     if modes is None:
         numbers = list(range(1, result.n_modes + 1))
@@ -256,54 +338,96 @@ def mode_shapes_plot(
         bad = [k for k in numbers if not 1 <= k <= result.n_modes]
         if bad:
             raise ValueError(f"modes must lie in 1..{result.n_modes}, got {bad[0]}")
+    if not numbers:
+        raise ValueError("modes must name at least one mode")
     curves = _reference(result, reference)
     created = ax is None
-    fig, ax = new_axes(ax, (8.0, 4.2))
     beam = result.beam
     x = np.linspace(0.0, beam.length, samples)
-    for xb in beam.boundaries[1:-1]:
-        ax.axvline(xb, color="0.85", lw=0.8, zorder=0)
-    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
-
     # Discrete points of the approximate methods (the exact method's nodes say nothing).
-    marked = [r for r in (result, *others) if r.method != "exact"]
-    for k, number in enumerate(numbers):
+    marked = [r for r in (result, *others) if r.method != "exact"] if markers else []
+    norm = _normalization(curves)
+    ylabel = "w / max|w|  [-]" if norm == "max" else "w  [m/√kg]  (unit modal mass)"
+    source = (
+        "exact solution" if curves.method == "exact" else f"{_describe(curves)} shape functions"
+    )
+
+    def draw(axes: Axes, k: int, number: int, label: bool) -> None:
         color = _color(k)
-        lam = curves.lam[number - 1] if number <= curves.n_modes else math.nan
         shape = curves.shapes[number - 1]
-        label = f"mode {number}: λ = {lam:.5f}" + (" (rigid)" if shape.rigid else "")
-        ax.plot(x, shape.deflection(x), color=color, lw=1.6, label=label, zorder=2)
+        axes.plot(x, shape.deflection(x), color=color, lw=1.6, zorder=2,
+                  label=_mode_label(curves, number, lam) if label else "_nolegend_")
         for other in marked:
             if number > other.n_modes:
                 continue
-            own = other.shapes[number - 1]
-            pts = own.points
+            pts = other.shapes[number - 1].points
             if pts is None:
                 continue
             xp, wp = np.asarray(pts[0], dtype=float), np.asarray(pts[1], dtype=float)
             wp = _fitted(shape, xp, wp) if other is not curves else wp
-            ax.plot(xp, wp, ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5,
-                    mfc="white", mec=color, mew=1.1, zorder=3)
+            axes.plot(xp, wp, ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5,
+                      mfc="white", mec=color, mew=1.1, zorder=3)
 
-    for other in marked:
-        if all(s.points is None for s in other.shapes):
-            continue
-        label = f"{_describe(other)} {POINT_NAMES.get(other.method, 'points')}"
-        if other is not curves:
-            lams = ", ".join(f"{other.lam[n - 1]:.5f}" for n in numbers if n <= other.n_modes)
-            label += f": λ = {lams}"
-        ax.plot([], [], ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5, mfc="white",
-                mec="0.3", mew=1.1, label=label)
+    def frame(axes: Axes) -> None:
+        for xb in beam.boundaries[1:-1]:
+            axes.axvline(xb, color="0.85", lw=0.8, zorder=0)
+        axes.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+        axes.set_xlim(0.0, beam.length)
+        axes.grid(True, lw=0.4, color="0.92")
 
-    ax.set_xlim(0.0, beam.length)
+    def point_handles(axes: Axes) -> None:
+        for other in marked:
+            if all(s.points is None for s in other.shapes):
+                continue
+            axes.plot([], [], ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5,
+                      mfc="white", mec="0.3", mew=1.1,
+                      label=_points_label(other, curves, numbers, lam))
+
+    heading = f"{figure_title(beam.title)}\nmode shapes; curves: {source}"
+    if panels:
+        fig = new_figure(ax, (8.0, 0.4 + 1.55 * len(numbers)))
+        axes_list = _panel_axes(fig, ax, len(numbers))
+        for k, (axes, number) in enumerate(zip(axes_list, numbers, strict=True)):
+            frame(axes)
+            draw(axes, k, number, label=False)
+            axes.set_title(_mode_label(curves, number, lam), fontsize=9, loc="left",
+                           color=_color(k))
+            axes.set_ylabel("w [-]" if norm == "max" else "w [m/√kg]", fontsize=8)
+            axes.tick_params(labelsize=8)
+            if axes is not axes_list[-1]:
+                axes.tick_params(labelbottom=False)
+        axes_list[-1].set_xlabel("x [m]")
+        for axes, number in zip(axes_list, numbers, strict=True):  # each panel its points
+            shown = [o for o in marked if number <= o.n_modes
+                     and o.shapes[number - 1].points is not None]
+            for other in shown:
+                own = "" if other is curves else (
+                    f": {_hz_text(float(other.frequency[number - 1]))}")
+                axes.plot([], [], ls="none", marker=MARKERS.get(other.method, "^"), ms=4.5,
+                          mfc="white", mec="0.3", mew=1.1, label=f"{_describe(other)}{own}")
+            if shown and created:  # above the panel, right of its title
+                axes.legend(fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                            ncols=len(shown), frameon=False, borderaxespad=0.1)
+            elif shown:
+                axes.legend(fontsize=6.5, loc="best", framealpha=0.85)
+        if created:
+            fig.suptitle(heading, fontsize=10, x=0.01, ha="left")
+        return fig
+
+    if ax is not None and not hasattr(ax, "plot"):  # a list of axes without panels
+        raise ValueError("ax must be one matplotlib Axes (a sequence of them needs panels)")
+    fig, ax = new_axes(ax, (8.0, 4.2))  # type: ignore[arg-type]
+    frame(ax)
+    for k, number in enumerate(numbers):
+        draw(ax, k, number, label=True)
+    point_handles(ax)
     ax.set_xlabel("x [m]")
-    norm = _normalization(curves)
-    ax.set_ylabel("w / max|w|  [-]" if norm == "max" else "w  [m/√kg]  (unit modal mass)")
-    source = (
-        "exact solution" if curves.method == "exact" else f"{_describe(curves)} shape functions"
-    )
-    ax.set_title(f"{figure_title(beam.title)}\nmode shapes; curves: {source}", fontsize=10,
-                 loc="left")
+    ax.set_ylabel(ylabel)
+    if not created:  # the user's grid: a title as wide as the axes, the legend inside
+        ax.set_title(fit_title(ax, heading, 9.0), fontsize=9, loc="left")
+        ax.legend(fontsize=7, loc="best", framealpha=0.85)
+        return fig
+    ax.set_title(heading, fontsize=10, loc="left")
     # Below the axes, modes in the first column and the methods' points in the second:
     # inside, it would hide the shapes.
     handles, labels = ax.get_legend_handles_labels()
@@ -321,9 +445,7 @@ def mode_shapes_plot(
     ax.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.13),
               ncols=2 if len(handles) > len(numbers) else 1, frameon=False,
               handlelength=2.2, columnspacing=2.5)
-    ax.grid(True, lw=0.4, color="0.92")
-    if created:  # room for the legend rows
-        fig.set_figheight(fig.get_figheight() + 0.18 * n_rows)
+    fig.set_figheight(fig.get_figheight() + 0.18 * n_rows)  # room for the legend rows
     return fig
 
 
@@ -395,6 +517,7 @@ def convergence_plot(
     )
     if not items:
         raise ValueError("convergence_plot needs at least one study")
+    created = ax is None
     fig, ax = new_axes(ax, (7.0, 4.8))
     styles = ("-", "--", ":", "-.")
     references = set()
@@ -424,8 +547,11 @@ def convergence_plot(
     ax.set_xlabel("degrees of freedom")
     ax.set_ylabel("|error of λ|  [%]")
     against = " and ".join(sorted(references))
-    ax.set_title(f"Convergence of λ (error against the {against} value)", fontsize=10,
-                 loc="left")
+    heading = f"Convergence of λ (error against the {against} value)"
+    if created:
+        ax.set_title(heading, fontsize=10, loc="left")
+    else:  # the user's grid: wrapped to the axes
+        ax.set_title(fit_title(ax, heading, 9.0), fontsize=9, loc="left")
     ax.grid(True, which="both", lw=0.4, color="0.9")
-    ax.legend(fontsize=8, loc="best", framealpha=0.9)
+    ax.legend(fontsize=8 if created else 7, loc="best", framealpha=0.9)
     return fig

@@ -1,15 +1,23 @@
-"""The report: one beam, every method, in a self-contained HTML page or a Markdown file.
+"""Reports: a design note on one result, or a study of every method, in HTML or Markdown.
 
-`write_report` runs the three methods side by side (`stepbeam.study.compare`)
-and the convergence studies (`stepbeam.study.convergence`), then writes what a reader needs
-without the README: the beam's data, the frequencies from every method side
-by side with their errors, the paper's Table-1-style convergence study, and
-the figures (beam, mode shapes, convergence), with short explanations, units
-and citations.
+Nothing here runs an analysis but `write_report`, the thin front door of the
+``stepbeam report`` command, which computes what its ``kind`` needs and delegates:
 
-The HTML page holds its figures as inline SVG and its style sheet inline: it
-needs no network and no other file. The Markdown report writes its figures as
-SVG files beside the ``.md`` file.
+- `write_design_note` takes one `ModalResult` (the exact method's, as a rule) and
+  writes what an engineer files with a design: a header (title, input file and its
+  SHA-256, date, stepbeam version), the beam's figure and data, the frequencies in
+  Hz with the method and its accuracy, the assumptions and limits (Euler–Bernoulli
+  theory, each segment's slenderness, what is not modelled) and the mode shapes,
+  one panel per mode;
+- `write_study_report` takes a `Comparison` (or the methods' results and failures)
+  and convergence studies and writes the methods side by side, the paper's
+  Table-1-style convergence study (with each untrusted Richardson value flagged and
+  the reason given) and the figures, with short explanations, units and citations.
+
+The HTML page holds its figures as inline SVG and its style sheet inline (with a
+print style: tables and figures are not split across pages): it needs no network
+and no other file. The Markdown report writes its figures as SVG files beside the
+``.md`` file.
 
 References
 ----------
@@ -22,8 +30,10 @@ and with up to three step changes in cross-section, Int. J. Mech. Sci. 44
 
 from __future__ import annotations
 
+import datetime
+import hashlib
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -32,12 +42,12 @@ import numpy as np
 
 from .. import __version__
 from .._plain import error_percent
-from ..analysis import modal_analysis
+from ..analysis import DEFAULT_MODES, modal_analysis
 from ..errors import BeamError, SolverError
 from ..model import Beam
 from ..results import ModalResult
-from ..study.compare import Comparison, compare_methods
-from ..study.convergence import convergence_study
+from ..study.compare import METHOD_ORDER, Comparison, compare_methods
+from ..study.convergence import ConvergenceStudy, convergence_study
 from ._document import (
     Block,
     Figure,
@@ -52,7 +62,21 @@ from ._document import (
 from ._mpl import format_by_suffix
 from ._symbols import section_label, support_label
 
-__all__ = ["REPORT_FORMATS", "write_report"]
+__all__ = [
+    "REPORT_KINDS",
+    "SLENDERNESS_LIMIT",
+    "REPORT_FORMATS",
+    "write_design_note",
+    "write_report",
+    "write_study_report",
+]
+
+#: The kinds of report `write_report` writes; the first is the default.
+REPORT_KINDS = ("design", "study")
+
+#: Below this length/depth a segment's shear and rotary inertia change the frequencies
+#: by more than about 1 % (Timoshenko theory), which Euler–Bernoulli theory leaves out.
+SLENDERNESS_LIMIT = 10.0
 
 #: Report file extensions and the format each one gives.
 REPORT_FORMATS: dict[str, Literal["html", "markdown"]] = {
@@ -119,50 +143,73 @@ class _Run:
         return name
 
 
-def _run(beam: Beam, method: str, n_modes: int, **options: Any) -> _Run:
-    try:
-        return _Run(method, options, modal_analysis(beam, method, n_modes, **options))
-    except (SolverError, BeamError) as err:
-        return _Run(method, options, None, f"{type(err).__name__}: {err}")
+def _failure(err: BaseException) -> str:
+    return f"{type(err).__name__}: {err}"
 
 
-def _runs(beam: Beam, n_modes: int, divisions: int, elements: int
-          ) -> tuple[list[_Run], Comparison | None]:
-    """The three methods side by side; if one fails, each on its own to say which."""
-    try:
-        comparison = compare_methods(beam, n_modes, divisions=divisions, elements=elements)
-    except (SolverError, BeamError):
-        runs = [
-            _run(beam, "exact", n_modes),
-            _run(beam, "rmb", n_modes, divisions=divisions),
-            _run(beam, "fem", n_modes, elements=elements),
-        ]
-        return runs, None
-    return [_Run(m, {}, comparison.results[m]) for m in comparison.methods], comparison
+def _runs_of(results: Comparison | Mapping[str, ModalResult | BaseException]
+             ) -> tuple[list[_Run], Comparison | None]:
+    """The methods' runs, in `METHOD_ORDER`, from a Comparison or from results and failures."""
+    if isinstance(results, Comparison):
+        return [_Run(m, {}, results.results[m]) for m in results.methods], results
+    order = [m for m in METHOD_ORDER if m in results] + [m for m in results
+                                                         if m not in METHOD_ORDER]
+    runs = []
+    for m in order:
+        value = results[m]
+        if isinstance(value, ModalResult):
+            runs.append(_Run(m, {}, value))
+        else:
+            runs.append(_Run(m, {}, None, _failure(value)))
+    return runs, None
 
 
 @dataclass(frozen=True)
 class _Study:
     method: str
-    study: Any  # stepbeam.study.convergence.ConvergenceStudy, or None
+    study: ConvergenceStudy | None
     failure: str = ""
 
 
+def _studies_of(studies: Sequence[ConvergenceStudy]
+                | Mapping[str, ConvergenceStudy | BaseException]) -> list[_Study]:
+    if isinstance(studies, Mapping):
+        return [_Study(m, v, "") if isinstance(v, ConvergenceStudy)
+                else _Study(m, None, _failure(v)) for m, v in studies.items()]
+    return [_Study(s.method, s) for s in studies]
+
+
 def _study(beam: Beam, method: str, steps: Sequence[int], n_modes: int, reference: bool
-           ) -> _Study:
+           ) -> ConvergenceStudy | BaseException:
     try:
         rows: dict[str, Any] = {"divisions" if method == "rmb" else "elements": tuple(steps)}
-        return _Study(method, convergence_study(beam, method, n_modes, reference=reference,
-                                                **rows))
+        return convergence_study(beam, method, n_modes, reference=reference, **rows)
     except (SolverError, BeamError) as err:
-        return _Study(method, None, f"{type(err).__name__}: {err}")
+        return err
+
+
+def _compute_comparison(beam: Beam, n_modes: int, divisions: int, elements: int
+                        ) -> Comparison | dict[str, ModalResult | BaseException]:
+    """The three methods side by side; if one fails, each on its own to say which."""
+    try:
+        return compare_methods(beam, n_modes, divisions=divisions, elements=elements)
+    except (SolverError, BeamError):
+        pass
+    out: dict[str, ModalResult | BaseException] = {}
+    for method, options in (("exact", {}), ("rmb", {"divisions": divisions}),
+                            ("fem", {"elements": elements})):
+        try:
+            out[method] = modal_analysis(beam, method, n_modes, **options)
+        except (SolverError, BeamError) as err:
+            out[method] = err
+    return out
 
 
 # ---------------------------------------------------------------------------- sections
-def _beam_section(beam: Beam, figures: bool) -> list[Block]:
+def _beam_section(beam: Beam, figures: bool, number: int = 1) -> list[Block]:
     first = beam.segments[0]
     blocks: list[Block] = [
-        Heading("1  The beam"),
+        Heading(f"{number}  The beam"),
         Paragraph(
             f"An Euler–Bernoulli beam of length L = {beam.length:.6g} m made of "
             f"{beam.n_segments} uniform segment{'s' if beam.n_segments > 1 else ''}, numbered "
@@ -172,9 +219,9 @@ def _beam_section(beam: Beam, figures: bool) -> list[Block]:
         ),
     ]
     rows = []
-    for number, (seg, x0) in enumerate(zip(beam.segments, beam.boundaries, strict=False), 1):
+    for n, (seg, x0) in enumerate(zip(beam.segments, beam.boundaries, strict=False), 1):
         rows.append([
-            str(number), f"{x0:.6g} – {x0 + seg.length:.6g}", f"{seg.length:.6g}",
+            str(n), f"{x0:.6g} – {x0 + seg.length:.6g}", f"{seg.length:.6g}",
             section_label(seg.section), f"{seg.section.area:.5g}",
             f"{seg.section.second_moment:.5g}", f"{seg.material.youngs_modulus / 1e9:.5g}",
             f"{seg.material.density:.5g}", f"{seg.bending_stiffness:.5g}",
@@ -183,7 +230,7 @@ def _beam_section(beam: Beam, figures: bool) -> list[Block]:
     blocks.append(Table(
         ["segment", "x [m]", "length [m]", "section", "A [m²]", "I [m⁴]", "E [GPa]",
          "ρ [kg/m³]", "EI [N·m²]", "ρA [kg/m]", "mass [kg]"],
-        rows, caption="Table 1.1  Segments (from the left end)", align="<<><",
+        rows, caption=f"Table {number}.1  Segments (from the left end)", align="<<><",
     ))
     supports = [
         [side, f"{x:.6g}", support_label(s.translational, s.rotational).split(" (")[0],
@@ -192,7 +239,7 @@ def _beam_section(beam: Beam, figures: bool) -> list[Block]:
     ]
     blocks.append(Table(
         ["end", "x [m]", "support", "k_t [N/m]", "k_r [N·m/rad]"], supports,
-        caption="Table 1.2  End supports: translational and rotational spring stiffness "
+        caption=f"Table {number}.2  End supports: translational and rotational spring stiffness "
         "(0 = free, ∞ = rigid)", align="<><",
     ))
     if beam.masses:
@@ -200,14 +247,15 @@ def _beam_section(beam: Beam, figures: bool) -> list[Block]:
             ["mass", "x [m]", "m [kg]", "J [kg·m²]"],
             [[str(n), f"{m.position:.6g}", f"{m.mass:.5g}", f"{m.rotary_inertia:.5g}"]
              for n, m in enumerate(beam.masses, 1)],
-            caption="Table 1.3  Point masses (J: rotary inertia about the bending axis)",
+            caption=f"Table {number}.3  Point masses (J: rotary inertia about the bending axis)",
         ))
     if beam.springs:
         blocks.append(Table(
             ["spring", "x [m]", "k_t [N/m]", "k_r [N·m/rad]"],
             [[str(n), f"{s.position:.6g}", _g(s.translational), _g(s.rotational)]
              for n, s in enumerate(beam.springs, 1)],
-            caption="Table 1.4  Intermediate springs and supports to the ground (∞ = rigid)",
+            caption=f"Table {number}.4  Intermediate springs and supports to the ground "
+            "(∞ = rigid)",
         ))
     if not beam.masses and not beam.springs:
         blocks.append(Paragraph("No point masses and no intermediate springs or supports."))
@@ -222,10 +270,10 @@ def _beam_section(beam: Beam, figures: bool) -> list[Block]:
         from .plots import beam_plot
 
         blocks.append(Figure(
-            "beam", "Figure 1  The beam to scale along x; the section depth is magnified (factor "
-            "in the corner). Supports: hatched wall = clamped, triangle = pinned, plate on "
-            "rollers = sliding, zig-zag = translational spring, spiral = rotational spring; "
-            "blocks are point masses.",
+            "beam", f"Figure {number}  The beam to scale along x; the section depth is "
+            "magnified (factor in the corner). Supports: hatched wall = clamped, triangle = "
+            "pinned, plate on rollers = sliding, zig-zag = translational spring, spiral = "
+            "rotational spring; blocks are point masses.",
             lambda: beam_plot(beam),
         ))
     return blocks
@@ -366,12 +414,27 @@ def _study_table(item: _Study, number: int) -> list[Block]:
         rows.append(cells)
     if exact is not None:
         rows.append(["exact"] + [_lam(v) for v in exact] + [DASH, DASH])
+    flags = s.richardson_flags or ()
+    notes: list[Block] = []
     if s.richardson is not None:
-        rows.append(["Richardson"] + [_lam(float(v)) for v in s.richardson] + [DASH, DASH])
+        cells = ["Richardson"]
+        rich_err = s.richardson_error_percent
+        for k, v in enumerate(s.richardson):
+            flag = flags[k] if k < len(flags) else None
+            text = _lam(float(v))
+            if rich_err is not None:
+                text += f" ({_err(float(rich_err[k]))})"
+            cells.append(text + (" †" if flag else ""))
+            if flag:
+                notes.append(Note(f"† {name}, Richardson value of λ{k + 1} not to be trusted: "
+                                  f"{flag}."))
+        rows.append(cells + [DASH, DASH])
     rows.append(["observed order"] + [f"{float(v):.2f}" if math.isfinite(v) else DASH
                                       for v in s.observed_order] + [DASH, DASH])
-    return [Table(header, rows, caption=f"Table 4.{number}  {name}: λ and its error against "
-                  "the exact value as the model is refined")]
+    order = s.richardson_order
+    caption = (f"Table 4.{number}  {name}: λ and its error against the exact value as the "
+               "model is refined" + (f"; Richardson with order {order}" if order else ""))
+    return [Table(header, rows, caption=caption), *notes]
 
 
 def _convergence_section(studies: Sequence[_Study], figures: bool) -> list[Block]:
@@ -400,9 +463,9 @@ def _convergence_section(studies: Sequence[_Study], figures: bool) -> list[Block
     return blocks
 
 
-def _document(
-    beam: Beam, *, n_modes: int, divisions: int, elements: int,
-    study_divisions: Sequence[int], study_elements: Sequence[int], figures: bool,
+def _study_document(
+    beam: Beam, runs: Sequence[_Run], comparison: Comparison | None,
+    studies: Sequence[_Study], figures: bool,
 ) -> tuple[str, list[Block]]:
     title = beam.title or "Stepped beam"
     blocks: list[Block] = [Heading(f"Modal analysis: {title}", 1)]
@@ -413,18 +476,10 @@ def _document(
         "its frequencies by every method, section 3 its mode shapes and section 4 how the "
         "approximate methods converge. SI units throughout."
     ))
-    if figures:
-        from ._mpl import require_matplotlib
-
-        try:
-            require_matplotlib()
-        except ImportError as err:
-            figures = False
-            blocks.append(Note(f"The figures are left out: {err}."))
-    runs, comparison = _runs(beam, n_modes, divisions, elements)
-    exact = runs[0].result is not None  # the studies' reference, when it can be had
-    studies = [_study(beam, "rmb", study_divisions, n_modes, exact),
-               _study(beam, "fem", study_elements, n_modes, exact)]
+    figures = _figures_available(figures, blocks)
+    done = [r.result for r in runs if r.result is not None]
+    done += [item.study for item in studies if item.study is not None]  # type: ignore[misc]
+    n_modes = max((d.n_modes for d in done), default=0)
     blocks += _beam_section(beam, figures)
     blocks += _frequency_section(runs, n_modes, comparison)
     blocks += _modes_section(runs, figures)
@@ -433,69 +488,23 @@ def _document(
     return title, blocks
 
 
-def write_report(
-    beam: Beam,
-    path: str | Path,
-    *,
-    n_modes: int = 3,
-    divisions: int = 3,
-    elements: int = 10,
-    study_divisions: Sequence[int] = (1, 2, 3),
-    study_elements: Sequence[int] = (1, 2, 4, 8),
-    figures: bool = True,
-) -> list[Path]:
-    """Write a report on ``beam``: HTML (``.html``) or Markdown (``.md``), by the extension.
+def _figures_available(figures: bool, blocks: list[Block]) -> bool:
+    if not figures:
+        return False
+    from ._mpl import require_matplotlib
 
-    Parameters
-    ----------
-    beam : Beam
-        The beam.
-    path : str or Path
-        The report file. A Markdown report writes its figures beside it as
-        ``<stem>-beam.svg``, ``<stem>-modes.svg``, ``<stem>-convergence.svg``.
-    n_modes : int
-        Number of modes, lowest first (rigid-body modes count).
-    divisions : int
-        RMB divisions p per segment for the frequency table and mode shapes.
-    elements : int
-        FEM elements per segment for the frequency table and mode shapes.
-    study_divisions, study_elements : sequence of int
-        The refinements of the RMB and FEM convergence studies (per segment).
-    figures : bool
-        Draw the figures (needs matplotlib; without it the report says they are
-        left out).
+    try:
+        require_matplotlib()
+    except ImportError as err:
+        blocks.append(Note(f"The figures are left out: {err}."))
+        return False
+    return True
 
-    Returns
-    -------
-    list of Path
-        The files written, the report first.
 
-    Raises
-    ------
-    ValueError
-        If the extension is not .html, .htm, .md or .markdown.
-    OSError
-        If a file cannot be written.
-
-    Notes
-    -----
-    A method that fails on the beam (SolverError or BeamError) is reported as
-    such in the report, and the rest goes on.
-
-    Examples
-    --------
-    >>> import tempfile, pathlib
-    >>> from stepbeam import paper_beam
-    >>> out = pathlib.Path(tempfile.mkdtemp()) / "report.html"
-    >>> [p.name for p in write_report(paper_beam(), out, figures=False)]
-    ['report.html']
-    """
+def _write(path: str | Path, title: str, blocks: Sequence[Block]) -> list[Path]:
+    """Render ``blocks`` to ``path`` (HTML or Markdown by its extension); the files written."""
     path = Path(path)
     form = report_format(path)
-    title, blocks = _document(
-        beam, n_modes=n_modes, divisions=divisions, elements=elements,
-        study_divisions=study_divisions, study_elements=study_elements, figures=figures,
-    )
     footer = f"Written by stepbeam {__version__}."
     written = [path]
     if form == "html":
@@ -515,6 +524,311 @@ def write_report(
         written.append(target)
         return Path(target.name)
 
-    text = render_markdown(title, blocks, image, footer)
-    path.write_text(text, encoding="utf-8")
+    path.write_text(render_markdown(title, blocks, image, footer), encoding="utf-8")
     return written
+
+
+def write_study_report(
+    results: Comparison | Mapping[str, ModalResult | BaseException],
+    studies: Sequence[ConvergenceStudy] | Mapping[str, ConvergenceStudy | BaseException],
+    path: str | Path,
+    *,
+    beam: Beam | None = None,
+    figures: bool = True,
+) -> list[Path]:
+    """Write the study report: every method side by side and their convergence.
+
+    Parameters
+    ----------
+    results : Comparison, or mapping of method name to ModalResult or exception
+        The methods' results (`stepbeam.study.compare_methods`); a method that
+        failed may be given as its exception, and the report says so.
+    studies : sequence of ConvergenceStudy, or mapping of method name to study or exception
+        The convergence studies (`stepbeam.study.convergence_study`).
+    path : str or Path
+        The report: ``.html``/``.htm`` (one self-contained page) or ``.md``/
+        ``.markdown`` (figures written beside it as ``<stem>-beam.svg``,
+        ``<stem>-modes.svg``, ``<stem>-convergence.svg``).
+    beam : Beam, optional
+        The beam; by default that of the results (needed only if all failed).
+    figures : bool
+        Draw the figures (needs matplotlib; without it the report says they are
+        left out).
+
+    Returns
+    -------
+    list of Path
+        The files written, the report first.
+
+    Raises
+    ------
+    ValueError
+        If the extension is not .html, .htm, .md or .markdown, or no beam is known.
+    OSError
+        If a file cannot be written.
+    """
+    report_format(path)
+    runs, comparison = _runs_of(results)
+    items = _studies_of(studies)
+    if beam is None:
+        known = [r.result.beam for r in runs if r.result is not None]
+        known += [i.study.beam for i in items if i.study is not None]
+        if not known:
+            raise ValueError("write_study_report: every method failed; give beam=")
+        beam = known[0]
+    title, blocks = _study_document(beam, runs, comparison, items, figures)
+    return _write(path, title, blocks)
+
+
+# ---------------------------------------------------------------------------- design note
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as handle:
+        for chunk in iter(lambda: handle.read(1 << 16), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+_METHOD_TEXT = {
+    "exact": "exact: the transcendental solution of the Euler–Bernoulli equation on each "
+    "uniform segment (exact dynamic stiffness), roots bracketed by the Wittrick–Williams "
+    "count, so that no frequency is missed",
+    "rmb": "rigid multibody method of Šalinić & Nikolić (2013), an approximation that "
+    "converges as the divisions per segment grow",
+    "fem": "cubic Hermite finite elements, an approximation that converges as the elements "
+    "per segment grow",
+}
+
+
+def _accuracy(result: ModalResult) -> str:
+    options = result.info.options
+    if result.method == "exact":
+        tol = options.get("tolerance", 1e-12)
+        return (f"each ω to a relative accuracy of {float(tol):.0e} (root refinement "
+                "tolerance); no discretization error")
+    if result.method == "rmb":
+        return (f"p = {options.get('divisions')} divisions per segment; the discretization "
+                "error is not estimated here (see the study report)")
+    if result.method == "fem":
+        return (f"{options.get('elements')} elements per segment, {options.get('mass')} mass; "
+                "the discretization error is not estimated here (see the study report)")
+    return "not stated by the method"
+
+
+def _design_document(
+    result: ModalResult, source: Path | None, date: str, figures: bool, title: str | None,
+) -> tuple[str, list[Block]]:
+    beam = result.beam
+    name = title or beam.title or "Stepped beam"
+    blocks: list[Block] = [Heading(f"Design note: natural frequencies of {name}", 1)]
+    header = [
+        ["title", beam.title or DASH],
+        ["input file", source.name if source is not None else "none (built-in or in-memory beam)"],
+        ["SHA-256 of the input file", _sha256(source) if source is not None else DASH],
+        ["date", date],
+        ["stepbeam version", __version__],
+        ["method", result.method],
+    ]
+    blocks.append(Table(["item", "value"], header, caption="Document", align="<<"))
+    figures = _figures_available(figures, blocks)
+    blocks += _beam_section(beam, figures)
+
+    # 2  frequencies in Hz
+    rows = [
+        [f"{k + 1}{' (rigid)' if r else ''}", f"{f:.6g}", f"{w:.6g}", _lam(float(lam))]
+        for k, (f, w, lam, r) in enumerate(
+            zip(result.frequency, result.omega, result.lam, result.rigid, strict=True))
+    ]
+    blocks += [
+        Heading("2  Natural frequencies"),
+        Paragraph(f"Method: {_METHOD_TEXT.get(result.method, result.method)}. "
+                  f"Accuracy: {_accuracy(result)}. The lowest {result.n_modes} modes "
+                  "(rigid-body modes, if the supports allow any, come first with f = 0); "
+                  f"f = ω/2π, and {LAMBDA}."),
+        Table(["mode", "f [Hz]", "ω [rad/s]", "λ [-]"], rows,
+              caption="Table 2.1  Natural frequencies"),
+    ]
+    blocks += [Note(f"{result.method}: {text}") for text in result.info.warnings]
+
+    # 3  assumptions and limits
+    slender = []
+    short = []
+    for n, seg in enumerate(beam.segments, 1):
+        ratio = seg.length / seg.section.depth
+        flag = ratio < SLENDERNESS_LIMIT
+        if flag:
+            short.append(n)
+        slender.append([str(n), f"{seg.length:.6g}", f"{seg.section.depth * 1e3:.4g}",
+                        f"{ratio:.3g}", "below 10: see note" if flag else "slender"])
+    blocks += [
+        Heading("3  Assumptions and limits"),
+        Items([
+            "Euler–Bernoulli beam theory: plane sections stay plane and normal to the axis; "
+            "shear deformation and the rotary inertia of the sections are not modelled.",
+            "Linear elastic material, small deflections; each segment uniform (constant "
+            "section and material), the steps abrupt.",
+            "Point masses are rigid (mass and rotary inertia at a point); supports and springs "
+            "are linear.",
+            "Not modelled: damping, axial force (prestress, gravity along the axis), elastic "
+            "foundations, large deflections, shear and rotary inertia of the sections.",
+        ]),
+        Table(["segment", "length L [m]", "depth [mm]", "L/depth [-]", "Euler–Bernoulli"],
+              slender, caption="Table 3.1  Slenderness of each segment (depth: extent of the "
+              "section in the plane of bending)", align="<>>><"),
+    ]
+    if short:
+        listed = ", ".join(str(n) for n in short)
+        blocks.append(Note(
+            f"Segment{'s' if len(short) > 1 else ''} {listed}: L/depth below "
+            f"{SLENDERNESS_LIMIT:g}. Shear deformation and rotary inertia (Timoshenko theory), "
+            "which change the frequencies by more than about 1 % there, are not modelled yet: "
+            "the frequencies above are then too high."))
+    else:
+        blocks.append(Paragraph(
+            f"Every segment has L/depth ≥ {SLENDERNESS_LIMIT:g}, where shear and rotary inertia "
+            "change the lowest frequencies by less than about 1 %; higher modes, whose "
+            "half-wavelength approaches the depth, are affected more."))
+
+    # 4  mode shapes
+    if figures:
+        from .plots import mode_shapes_plot
+
+        blocks += [
+            Heading("4  Mode shapes"),
+            Paragraph("Each mode shape w(x) is scaled so that its largest deflection is +1; one "
+                      "panel per mode, with its frequency."),
+            Figure("modes", f"Figure 2  Mode shapes by the {result.method} method against "
+                   "x [m], one panel per mode.",
+                   lambda: mode_shapes_plot(result, reference="self", panels=True,
+                                            markers=False)),
+        ]
+    blocks += [Heading("References"), Items([PAPER, NAGULESWARAN])]
+    return name, blocks
+
+
+def write_design_note(
+    result: ModalResult,
+    path: str | Path,
+    *,
+    source: str | Path | None = None,
+    date: str | None = None,
+    title: str | None = None,
+    figures: bool = True,
+) -> list[Path]:
+    """Write a design note on one result: HTML (``.html``) or Markdown (``.md``).
+
+    Parameters
+    ----------
+    result : ModalResult
+        The frequencies and mode shapes to report (normally the exact method's).
+    path : str or Path
+        The note. A Markdown note writes its figures beside it as
+        ``<stem>-beam.svg`` and ``<stem>-modes.svg``.
+    source : str or Path, optional
+        The beam file the result came from: its name and SHA-256 go in the header.
+    date : str, optional
+        The date printed (default: today, ISO 8601, UTC).
+    title : str, optional
+        The note's title (default: the beam's).
+    figures : bool
+        Draw the figures (needs matplotlib).
+
+    Returns
+    -------
+    list of Path
+        The files written, the note first.
+
+    Raises
+    ------
+    ValueError
+        If the extension is not .html, .htm, .md or .markdown.
+    OSError
+        If a file cannot be written, or ``source`` cannot be read.
+    """
+    report_format(path)
+    when = date if date is not None else datetime.datetime.now(datetime.UTC).date().isoformat()
+    name, blocks = _design_document(result, Path(source) if source is not None else None,
+                                    when, figures, title)
+    return _write(path, name, blocks)
+
+
+def write_report(
+    beam: Beam,
+    path: str | Path,
+    *,
+    kind: str = "design",
+    n_modes: int = DEFAULT_MODES,
+    divisions: int = 3,
+    elements: int = 10,
+    study_divisions: Sequence[int] = (1, 2, 3),
+    study_elements: Sequence[int] = (1, 2, 4, 8),
+    figures: bool = True,
+    source: str | Path | None = None,
+    date: str | None = None,
+) -> list[Path]:
+    """Compute what a report of ``kind`` needs and write it (the ``stepbeam report`` command).
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam.
+    path : str or Path
+        The report: HTML (``.html``) or Markdown (``.md``), by the extension.
+    kind : {"design", "study"}
+        ``"design"`` (default): the exact method's frequencies and mode shapes in a
+        design note (`write_design_note`); ``"study"``: the three methods side by
+        side and their convergence studies (`write_study_report`).
+    n_modes : int
+        Number of modes, lowest first (rigid-body modes count).
+    divisions, elements : int
+        study: RMB divisions p and FEM elements per segment of the side-by-side table.
+    study_divisions, study_elements : sequence of int
+        study: the refinements of the RMB and FEM convergence studies (per segment).
+    figures : bool
+        Draw the figures (needs matplotlib; without it the report says they are
+        left out).
+    source : str or Path, optional
+        design: the beam file, named with its SHA-256 in the header.
+    date : str, optional
+        design: the date printed (default today).
+
+    Returns
+    -------
+    list of Path
+        The files written, the report first.
+
+    Raises
+    ------
+    BeamError
+        For an unknown ``kind``.
+    SolverError
+        design: if the exact method fails (a study report records failures instead).
+    ValueError
+        If the extension is not .html, .htm, .md or .markdown.
+    OSError
+        If a file cannot be written.
+
+    Notes
+    -----
+    In a study report a method that fails on the beam (SolverError or
+    BeamError) is reported as such, and the rest goes on.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from stepbeam import paper_beam
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "report.html"
+    >>> [p.name for p in write_report(paper_beam(), out, figures=False)]
+    ['report.html']
+    """
+    if kind not in REPORT_KINDS:
+        raise BeamError(f"kind must be one of {', '.join(REPORT_KINDS)}, got {kind!r}")
+    report_format(path)
+    if kind == "design":
+        result = modal_analysis(beam, "exact", n_modes)
+        return write_design_note(result, path, source=source, date=date, figures=figures)
+    results = _compute_comparison(beam, n_modes, divisions, elements)
+    exact = isinstance(results, Comparison) or isinstance(results.get("exact"), ModalResult)
+    studies = {"rmb": _study(beam, "rmb", study_divisions, n_modes, exact),
+               "fem": _study(beam, "fem", study_elements, n_modes, exact)}
+    return write_study_report(results, studies, path, beam=beam, figures=figures)

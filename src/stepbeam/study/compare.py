@@ -23,6 +23,7 @@ from ..model import Beam
 from ..results import ModalResult
 
 if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
     from matplotlib.figure import Figure
 
 __all__ = ["METHOD_ORDER", "Comparison", "compare_methods"]
@@ -106,12 +107,33 @@ class Comparison:
             "modes": modes,
         }
 
-    def plot(self, modes: Any = None, ax: Any = None) -> Figure:
-        """Exact mode shapes with the RMB particles and FEM nodes on them (needs matplotlib)."""
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per (mode, method), the exact reference first; units in the column names.
+
+        Columns ``frequency_hz`` [Hz], ``omega_rad_s`` [rad/s], ``lambda`` [-],
+        ``error_percent`` [%] (eq. 16 on lambda), ``rigid``. Needs pandas
+        (``pip install 'stepbeam[dataframe]'``; without it ImportError says so).
+        """
+        from ..post.frames import comparison_frame
+
+        return comparison_frame(self)
+
+    def _repr_html_(self) -> str:
+        """A notebook's view: each method's f [Hz] and its error against the exact one."""
+        from ..post.notebook import comparison_html
+
+        return comparison_html(self)
+
+    def plot(self, modes: Any = None, ax: Any = None, **options: Any) -> Figure:
+        """Exact mode shapes with the RMB particles and FEM nodes on them (needs matplotlib).
+
+        ``options`` are those of `stepbeam.post.plots.mode_shapes_plot` (``panels`` ...).
+        """
         from ..post.plots import mode_shapes_plot
 
         others = [self.results[m] for m in self.methods if m != "exact"]
-        return mode_shapes_plot(self.results["exact"], modes=modes, ax=ax, others=others)
+        return mode_shapes_plot(self.results["exact"], modes=modes, ax=ax, others=others,
+                                **options)
 
 
 def compare_methods(

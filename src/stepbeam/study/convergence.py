@@ -36,6 +36,7 @@ from ..errors import BeamError
 from ..model import Beam
 
 if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
     from matplotlib.figure import Figure
 
 __all__ = [
@@ -324,6 +325,25 @@ class ConvergenceStudy:
                 "flagged": list(flags) if flags is not None else None,
             },
         })
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """One row per (refinement, mode), index ``divisions`` (RMB) or ``elements`` (FEM).
+
+        Columns ``frequency_hz`` [Hz], ``omega_rad_s`` [rad/s], ``lambda`` [-],
+        ``error_percent`` [%], ``order`` [-], ``degrees_of_freedom``, ``time_s`` [s];
+        the exact and Richardson values and the Richardson flags are in
+        ``frame.attrs``. Needs pandas (``pip install 'stepbeam[dataframe]'``;
+        without it ImportError says so).
+        """
+        from ..post.frames import study_frame
+
+        return study_frame(self)
+
+    def _repr_html_(self) -> str:
+        """A notebook's view: f [Hz] per row and mode, the exact and Richardson rows."""
+        from ..post.notebook import study_html
+
+        return study_html(self)
 
     def plot(self, ax: Any = None) -> Figure:
         """Log-log error against degrees of freedom (needs matplotlib)."""
