@@ -163,5 +163,8 @@ def test_frequencies_are_roots_of_the_transfer_determinant(beam):
     top = result.omega[-1]
     nu = sum(s.length * (s.mass_per_length * top**2 / s.bending_stiffness) ** 0.25
              for s in beam.segments)
-    assert_roots_of_transfer_determinant(beam, result.lam[~result.rigid], 1e-11,
-                                         dps=40 + int(nu))
+    # the modes of springs below SOFT E I / L^3 are the rigid motions they restrain, by a
+    # first-order perturbation (tests/test_fem_robust.py, the issue-8 repros): their
+    # omega (down to 1e-45 rad/s) is below what the determinant's root scan resolves
+    n_low = len(beam.rigid_body_modes()) + result.info.details["soft_restraint_modes"]
+    assert_roots_of_transfer_determinant(beam, result.lam[n_low:], 1e-11, dps=40 + int(nu))

@@ -497,6 +497,13 @@ class Beam:
             basis = vt[rank:]
         return basis * np.array([1.0, 1.0 / length])
 
+    def _repr_html_(self) -> str:
+        """A notebook's view: the beam's drawing and data tables (delegates to `post`,
+        imported only when a notebook asks, as `.plot()` does)."""
+        from ..post.notebook import beam_html
+
+        return beam_html(self)
+
     def describe(self) -> str:
         """The beam in words: its segments, supports, masses and springs (SI units).
 
