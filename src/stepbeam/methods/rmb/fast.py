@@ -20,6 +20,8 @@ at the level of double precision however many bodies the chain has (see docs/rmb
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -27,12 +29,19 @@ import scipy.linalg
 from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
 from ...errors import BeamError, SolverError
-from .chain import ParticleChain, Workspace
+from .chain import Attachment, ParticleChain, Workspace
 
 __all__ = ["DENSE_LIMIT", "FastSolution", "compliance_check", "solve_fast"]
 
 #: Largest number of mass degrees of freedom for which the operator is formed densely.
 DENSE_LIMIT = 400
+
+#: A degree of freedom is heavy when its mass exceeds this many times all the lighter ones.
+_HEAVY_RATIO = 1e6
+#: Most heavy degrees of freedom deflated.
+_MAX_HEAVY = 4
+#: Largest relative error of omega^2 accepted from deflation (holding the heavy ones).
+_DEFLATE_BOUND = 1e-13
 
 
 @dataclass(frozen=True)
@@ -47,6 +56,8 @@ class FastSolution:
     iterations: int
     solver: str
     rounding: np.ndarray  # estimated relative rounding error of each omega^2
+    #: the part of ``rounding`` due to the support system (a first-order bound)
+    support_rounding: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
 
 
 class _Supported:
@@ -79,7 +90,9 @@ class _Supported:
         for col, j in enumerate(self.loaded):
             flex[: len(real), j] = self._field_at(self.phi, col)
         comp = np.array([1.0 / a.stiffness for a in real] + [0.0] * len(rigid))
-        self.solution_map = _saddle_inverse(self.e_matrix, flex + np.diag(comp), chain.length)
+        self.solution_map, self.magnitude_map = _saddle_inverse(
+            self.e_matrix, flex + np.diag(comp), chain.length
+        )
 
     def _field_at(self, fields: tuple[np.ndarray, ...], col: int | slice) -> np.ndarray:
         """Value of every real attachment's functional in ``fields`` = (w, theta, ...)."""
@@ -90,6 +103,33 @@ class _Supported:
         for i, a in enumerate(self.real):
             out[i] = (w if a.kind == "w" else theta)[a.node, col]
         return out
+
+    def rounding(
+        self, force: np.ndarray, moment: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds on the rounding the support system adds to node deflections [m] and slopes.
+
+        First order in eps: |X| |rhs| for the rigid motion and reactions, carried to the
+        nodes by |1|, |x| and the attachments' cantilever fields (1-D loads only).
+        """
+        chain = self.chain
+        w, theta = chain.cantilever(force, moment)[:2]
+        n_att = self.e_matrix.shape[1]
+        rhs = np.zeros(2 + n_att)
+        rhs[0] = np.abs(force).sum()
+        rhs[1] = np.abs(chain.x) @ np.abs(force)
+        if moment is not None:
+            rhs[1] += np.abs(moment).sum()
+        rhs[2 : 2 + len(self.real)] = np.abs(self._field_at((w, theta), slice(None)))
+        sol = self.magnitude_map @ rhs + np.abs(self.solution_map) @ rhs
+        bound_w = sol[0] + sol[1] * np.abs(chain.x)
+        bound_t = np.full_like(bound_w, sol[1])
+        if self.loaded:
+            reactions = sol[2 + np.array(self.loaded, dtype=int)]
+            bound_w = bound_w + np.abs(self.phi[0]) @ reactions
+            bound_t = bound_t + np.abs(self.phi[1]) @ reactions
+        scale = (n_att + 2) * np.finfo(float).eps
+        return scale * bound_w, scale * bound_t
 
     def solve(
         self, force: np.ndarray, moment: np.ndarray | None, work: Workspace | None = None
@@ -131,22 +171,33 @@ class _Supported:
         return w, theta, q_t, q_r, w0, theta0
 
 
-def _saddle_inverse(e_matrix: np.ndarray, flex: np.ndarray, length: float) -> np.ndarray:
+def _saddle_inverse(
+    e_matrix: np.ndarray, flex: np.ndarray, length: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Inverse of the force-method system [[0, E], [E^T, -H]] by the null-space method.
 
     The unknowns are the rigid motion z = (w0 [m], theta0 [rad]) of the first body and
     the attachment reactions R (the balance E R = b, the compatibility E^T z - H R = -d).
     A stiff constraint next to another (a support millimetres from a clamp) makes the
     bordered matrix nearly singular although the model is not: its reactions are large
-    and opposite. Here R = A b + N y with E N = 0, so only N^T H N, the flexibility of
-    the statically redundant reactions, is inverted; it is singular only when the model
-    is (a mechanism, or redundant rigid constraints on the same motion). Reactions are
-    scaled to forces (moments / L) and z to lengths (theta0 L) first.
+    and opposite. Here R = A b + N y with E N = 0 (the classical force method: a primary
+    pair of attachments carries the loads, the others are redundants y), so only N^T H N,
+    the flexibility of the redundants, is inverted; it is singular only when the model
+    is (a mechanism, or redundant rigid constraints on the same motion). The rigid motion
+    follows from the compatibility of the primary pair alone, z = A^T (H R - d), so the
+    pair is the stiffest well-placed one (`_primary_pair`): a clamp gives z from its own
+    zero flexibility, without the large compliance of a slender part far away (an
+    orthonormal null space mixes all the attachments, and z then inherits the rounding
+    of the largest compatibility: 1e-9 relative on a 1e8 stiffness contrast). Reactions
+    are scaled to forces (moments / L) and z to lengths (theta0 L) first.
 
     Returns
     -------
-    ndarray, shape (2 + n, 2 + n)
+    solution_map : ndarray, shape (2 + n, 2 + n)
         X with [z; R] = X [b; -d].
+    magnitude_map : ndarray, shape (2 + n, 2 + n)
+        The same products in absolute values (the inverse of N^T H N times its condition):
+        eps |X|_abs |[b; -d]| bounds the rounding of [z; R] to first order.
     """
     n = e_matrix.shape[1]
     s_z = np.array([1.0, 1.0 / length])
@@ -157,11 +208,17 @@ def _saddle_inverse(e_matrix: np.ndarray, flex: np.ndarray, length: float) -> np
     s_r = 1.0 / norms
     e_s = e_z * s_r[None, :]  # columns of unit length
     h_s = s_r[:, None] * flex * s_r[None, :]
-    u, sing, vt = np.linalg.svd(e_s)
+    sing = np.linalg.svd(e_s, compute_uv=False)
     if len(sing) < 2 or sing[-1] < 1e-9 * sing[0]:
         raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
-    particular = vt[:2].T @ (u.T / sing[:, None])  # pseudo-inverse of E, (n, 2)
-    null = vt[2:].T  # (n, n - 2), orthonormal, E N = 0
+    basis = _primary_pair(e_s, np.diag(h_s))
+    free = np.setdiff1d(np.arange(n), basis)
+    e_inv = np.linalg.inv(e_s[:, basis])
+    particular = np.zeros((n, 2))  # reactions of the primary pair alone, E A = I
+    particular[basis] = e_inv
+    null = np.zeros((n, n - 2))  # the redundant reactions, each balanced by the pair
+    null[basis] = -e_inv @ e_s[:, free]
+    null[free, np.arange(n - 2)] = 1.0
     reduced = null.T @ h_s @ null
     reduced = 0.5 * (reduced + reduced.T)
     if null.shape[1]:
@@ -171,25 +228,130 @@ def _saddle_inverse(e_matrix: np.ndarray, flex: np.ndarray, length: float) -> np
         values = np.linalg.eigvalsh(reduced / d[:, None] / d[None, :])
         if values[0] <= 1e3 * n * np.finfo(float).eps * values[-1]:
             raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
-        k_map = null @ scipy.linalg.solve(reduced, null.T, assume_a="pos")
+        inverse = scipy.linalg.solve(reduced, np.eye(n - 2), assume_a="pos")
+        k_map = null @ inverse @ null.T
+        # magnitudes, for the rounding bound; the inverse is good to cond(reduced) eps
+        k_abs = abs(null) @ abs(inverse) @ abs(null.T)
     else:
-        k_map = np.zeros((n, n))
+        k_map = k_abs = np.zeros((n, n))
     # R_s = (I - K H) A b_s + K d_s, z_s = A^T (H R_s - d_s)
     r_b = particular - k_map @ (h_s @ particular)
     r_d = k_map
     z_b = particular.T @ (h_s @ r_b)
     z_d = particular.T @ (h_s @ r_d) - particular.T
-    out = np.zeros((2 + n, 2 + n))
-    # back to physical units; the right-hand side is [b; -d], so d-columns change sign
-    out[:2, :2] = s_z[:, None] * z_b * s_z[None, :]
-    out[:2, 2:] = -(s_z[:, None] * z_d * s_r[None, :])
-    out[2:, :2] = s_r[:, None] * r_b * s_z[None, :]
-    out[2:, 2:] = -(s_r[:, None] * r_d * s_r[None, :])
-    return out
+    p_abs, h_abs = abs(particular), abs(h_s)
+    rb_abs = p_abs + k_abs @ (h_abs @ p_abs)
+    zb_abs = p_abs.T @ (h_abs @ rb_abs)
+    zd_abs = p_abs.T @ (h_abs @ k_abs) + p_abs.T
+    maps = []
+    for zb, zd, rb, rd, sign in ((z_b, z_d, r_b, r_d, -1.0), (zb_abs, zd_abs, rb_abs, k_abs, 1.0)):
+        out = np.zeros((2 + n, 2 + n))
+        # back to physical units; the right-hand side is [b; -d], so d-columns change sign
+        out[:2, :2] = s_z[:, None] * zb * s_z[None, :]
+        out[:2, 2:] = sign * (s_z[:, None] * zd * s_r[None, :])
+        out[2:, :2] = s_r[:, None] * rb * s_z[None, :]
+        out[2:, 2:] = sign * (s_r[:, None] * rd * s_r[None, :])
+        maps.append(out)
+    return maps[0], maps[1]
+
+
+def _primary_pair(e_unit: np.ndarray, compliance: np.ndarray) -> np.ndarray:
+    """The two attachments of the primary (statically determinate) system.
+
+    ``e_unit`` (2, n) has columns of unit length, ``compliance`` (n,) is the scaled
+    flexibility of each attachment functional. The rigid motion is computed from the
+    pair's compatibility, whose rounding is about eps |E_B^-1| max(h_B): the pair that
+    minimises (max(h_i, h_j) + floor) / |det(e_i, e_j)| is taken (a rigid attachment at
+    node 0 has h = 0, and the floor, eps times the largest h, breaks ties by geometry).
+    """
+    n = e_unit.shape[1]
+    i, j = np.triu_indices(n, 1)
+    det = np.abs(e_unit[0, i] * e_unit[1, j] - e_unit[1, i] * e_unit[0, j])
+    h = np.abs(compliance)
+    floor = np.finfo(float).eps * (float(h.max()) if h.max() > 0 else 1.0)
+    with np.errstate(divide="ignore"):
+        score = (np.maximum(h[i], h[j]) + floor) / det
+    best = int(np.argmin(score))
+    return np.array([i[best], j[best]])
 
 
 def solve_fast(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
-    """Lowest ``n_elastic`` elastic modes of the chain.
+    """Lowest ``n_elastic`` elastic modes of the chain, huge masses deflated.
+
+    A particle far heavier than the rest of the model (a 1e30 kg tip mass) makes a mode
+    whose compliance 1/omega^2 dwarfs the others; in one eigenproblem the others keep
+    only eps times that ratio (none, for the 1e30 kg mass). Its modes are computed on
+    their own (the largest compliances, accurate), and the others on the chain with the
+    heavy degrees of freedom held: a mass M moving at omega is a ground spring of
+    stiffness -omega^2 M, rigid to the relative order (omega_heavy / omega)^2 times the
+    coupling, which the compliance ratio mu_k / mu_heavy bounds and which is added to the
+    rounding estimate. Used only where that bound is below `_DEFLATE_BOUND` and the
+    undeflated estimate would warn.
+
+    Parameters
+    ----------
+    chain : ParticleChain
+        The RMB model.
+    n_elastic : int
+        Number of elastic modes wanted.
+    rigid : ndarray, shape (n_rigid, 2)
+        Rigid-body motions (a, b) of w = a + b x that the supports leave free.
+    """
+    heavy = _heavy_dofs(chain) if not len(rigid) else []
+    if not heavy or n_elastic <= len(heavy):
+        return _solve_chain(chain, n_elastic, rigid)
+    first = _solve_chain(chain, len(heavy), rigid)
+    if first.rounding.max() > _DEFLATE_BOUND:  # pragma: no cover - heavy modes come first
+        return _solve_chain(chain, n_elastic, rigid)
+    held_at = {(node, kind) for node, kind in heavy}
+    attachments = [a for a in chain.attachments if (a.node, a.kind) not in held_at]
+    attachments += [Attachment(node, kind, math.inf) for node, kind in heavy]  # type: ignore[arg-type]
+    attachments.sort(key=lambda a: (a.node, a.kind))
+    mass, inertia = chain.mass.copy(), chain.inertia.copy()
+    for node, kind in heavy:  # a held degree of freedom does not move: no inertia force
+        (mass if kind == "w" else inertia)[node] = 0.0
+    held_chain = dataclasses.replace(
+        chain, attachments=tuple(attachments), mass=mass, inertia=inertia
+    )
+    try:
+        rest = _solve_chain(held_chain, n_elastic - len(heavy), rigid)
+    except SolverError:  # pragma: no cover - holding a node never unsettles a supported chain
+        return _solve_chain(chain, n_elastic, rigid)
+    model_error = rest.omega2.min() ** -1 * first.omega2.max()  # mu_k / mu_heavy, largest
+    if not model_error <= _DEFLATE_BOUND or rest.omega2.min() <= first.omega2.max():
+        return _solve_chain(chain, n_elastic, rigid)
+    return FastSolution(
+        omega2=np.concatenate([first.omega2, rest.omega2]),
+        q_t=first.q_t + rest.q_t,
+        q_r=first.q_r + rest.q_r,
+        w0=np.concatenate([first.w0, rest.w0]),
+        theta0=np.concatenate([first.theta0, rest.theta0]),
+        iterations=first.iterations + rest.iterations,
+        solver=f"{rest.solver}, {len(heavy)} heavy degree(s) of freedom deflated",
+        rounding=np.concatenate([first.rounding, rest.rounding + first.omega2.max() / rest.omega2]),
+        support_rounding=np.concatenate([first.support_rounding, rest.support_rounding]),
+    )
+
+
+def _heavy_dofs(chain: ParticleChain) -> list[tuple[int, str]]:
+    """Mass degrees of freedom (node, "w" or "theta") that outweigh all the others.
+
+    The heaviest few (at most `_MAX_HEAVY`) whose smallest mass exceeds `_HEAVY_RATIO`
+    times the sum of all the lighter ones; rotary inertias count in kg m^2 / L^2.
+    """
+    weights = np.concatenate([chain.mass, chain.inertia / chain.length**2])
+    order = np.argsort(weights)[::-1]
+    sorted_w = weights[order]
+    rest = np.cumsum(sorted_w[::-1])[::-1]  # rest[k] = sum of sorted_w[k:]
+    n = len(chain.mass)
+    for k in range(1, min(_MAX_HEAVY, len(sorted_w) - 1) + 1):
+        if sorted_w[k - 1] > _HEAVY_RATIO * rest[k]:
+            return [(int(i), "w") if i < n else (int(i - n), "theta") for i in sorted(order[:k])]
+    return []
+
+
+def _solve_chain(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> FastSolution:
+    """Lowest ``n_elastic`` elastic modes of the chain in one eigenproblem.
 
     Parameters
     ----------
@@ -321,8 +483,15 @@ def solve_fast(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> FastS
         )
         rigid_ab = np.linalg.lstsq(rows, psi, rcond=None)[0]
     q_t, q_r, w0, theta0 = [], [], [], []
+    support = np.zeros(vec.shape[1])  # rounding of A u from the support system, / mu
     for k in range(vec.shape[1]):  # one mode at a time: 1-D sweeps are the fast ones
-        w, theta, qt_k, qr_k, w0_k, theta0_k = response(np.ascontiguousarray(vec[:, k]))
+        u_k = np.ascontiguousarray(vec[:, k])
+        if supported.loaded or len(rigid) < 2:
+            f_k, m_k = loads(u_k)
+            bw, bt = supported.rounding(f_k.copy(), None if m_k is None else m_k.copy())
+            bound = np.concatenate([s_ww * bw[w_index], s_t * bt[i_t]])
+            support[k] = float(np.linalg.norm(bound)) / mu[k]
+        w, theta, qt_k, qr_k, w0_k, theta0_k = response(u_k)
         if psi.shape[1]:  # remove the rigid part, as the operator does (inertia relief)
             out = np.concatenate([s_ww * w[w_index], s_t * theta[i_t]])
             ab = rigid_ab @ (psi.T @ out)
@@ -338,7 +507,7 @@ def solve_fast(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> FastS
             "rmb: omega^2 overflows double precision for this beam; express it in other units"
         )
     eps = np.finfo(float).eps
-    rounding = 50 * eps * (mu[0] / mu)
+    rounding = 50 * eps * (mu[0] / mu) + support
     return FastSolution(
         omega2=omega2,
         q_t=q_t,
@@ -348,6 +517,7 @@ def solve_fast(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> FastS
         iterations=count[0],
         solver=solver,
         rounding=np.asarray(rounding),
+        support_rounding=support,
     )
 
 

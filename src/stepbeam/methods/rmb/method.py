@@ -188,7 +188,13 @@ def solve(
         iterations = fast.iterations
         details["eigensolver"] = fast.solver
         for k, err in enumerate(fast.rounding):
-            if err > _WARN_ROUNDING:
+            if err > _WARN_ROUNDING and fast.support_rounding[k] > 0.5 * err:
+                warnings.append(
+                    f"rmb: mode {n_low + k + 1}: the supports and springs are solved with "
+                    f"a rounding of omega^2 of at most about {err:.1e} relative (a "
+                    "first-order bound from the magnitudes of the support system)"
+                )
+            elif err > _WARN_ROUNDING:
                 warnings.append(
                     f"rmb: mode {n_low + k + 1}: omega^2 is {omega2[k] / omega2[0]:.3g} times "
                     f"that of the first elastic mode, so rounding limits it to about {err:.1e} "
