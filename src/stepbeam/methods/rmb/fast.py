@@ -196,7 +196,7 @@ def _saddle_inverse(
     solution_map : ndarray, shape (2 + n, 2 + n)
         X with [z; R] = X [b; -d].
     magnitude_map : ndarray, shape (2 + n, 2 + n)
-        The same products in absolute values (the inverse of N^T H N times its condition):
+        The same products in absolute values:
         eps |X|_abs |[b; -d]| bounds the rounding of [z; R] to first order.
     """
     n = e_matrix.shape[1]
@@ -230,7 +230,7 @@ def _saddle_inverse(
             raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
         inverse = scipy.linalg.solve(reduced, np.eye(n - 2), assume_a="pos")
         k_map = null @ inverse @ null.T
-        # magnitudes, for the rounding bound; the inverse is good to cond(reduced) eps
+        # magnitudes, for the rounding bound (first order; the Cholesky solve is stable)
         k_abs = abs(null) @ abs(inverse) @ abs(null.T)
     else:
         k_map = k_abs = np.zeros((n, n))
