@@ -340,13 +340,17 @@ def _heavy_dofs(chain: ParticleChain) -> list[tuple[int, str]]:
     times the sum of all the lighter ones; rotary inertias count in kg m^2 / L^2.
     """
     weights = np.concatenate([chain.mass, chain.inertia / chain.length**2])
-    order = np.argsort(weights)[::-1]
-    sorted_w = weights[order]
-    rest = np.cumsum(sorted_w[::-1])[::-1]  # rest[k] = sum of sorted_w[k:]
+    n_top = min(_MAX_HEAVY + 1, len(weights))
+    top = np.argpartition(weights, len(weights) - n_top)[-n_top:]  # no full sort
+    top = top[np.argsort(weights[top])[::-1]]
+    light = weights.copy()
+    light[top] = 0.0
+    # rest[k]: the sum of all but the k heaviest (no large number subtracted)
+    rest = float(light.sum()) + np.concatenate([np.cumsum(weights[top][::-1])[::-1], [0.0]])
     n = len(chain.mass)
-    for k in range(1, min(_MAX_HEAVY, len(sorted_w) - 1) + 1):
-        if sorted_w[k - 1] > _HEAVY_RATIO * rest[k]:
-            return [(int(i), "w") if i < n else (int(i - n), "theta") for i in sorted(order[:k])]
+    for k in range(1, n_top):
+        if weights[top[k - 1]] > _HEAVY_RATIO * rest[k]:
+            return [(int(i), "w") if i < n else (int(i - n), "theta") for i in sorted(top[:k])]
     return []
 
 
@@ -486,7 +490,7 @@ def _solve_chain(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> Fas
     support = np.zeros(vec.shape[1])  # rounding of A u from the support system, / mu
     for k in range(vec.shape[1]):  # one mode at a time: 1-D sweeps are the fast ones
         u_k = np.ascontiguousarray(vec[:, k])
-        if supported.loaded or len(rigid) < 2:
+        if supported.loaded:  # else z comes from node 0 or the rigid modes: exact
             f_k, m_k = loads(u_k)
             bw, bt = supported.rounding(f_k.copy(), None if m_k is None else m_k.copy())
             bound = np.concatenate([s_ww * bw[w_index], s_t * bt[i_t]])
