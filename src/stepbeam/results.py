@@ -109,7 +109,8 @@ class ModeShape:
                 f"x must lie on the beam, 0 <= x <= {span:g} m, got {bad!r}"
                 + (f" (and {int(outside.sum()) - 1} more)" if outside.sum() > 1 else "")
             )
-        return np.clip(at, 0.0, span)
+        clipped: np.ndarray = np.clip(at, 0.0, span)
+        return clipped
 
     def deflection(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """Deflection w at ``x`` [m], 0 <= x <= L."""

@@ -11,7 +11,9 @@ import importlib
 import io
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar, cast
+
+T = TypeVar("T")
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -71,7 +73,7 @@ def root_figure(ax: Axes) -> Figure:
     fig: Any = ax.figure
     while getattr(fig, "figure", fig) is not fig:  # a SubFigure's .figure is its parent
         fig = fig.figure
-    return fig
+    return cast("Figure", fig)
 
 
 def figure_format(path: str | Path) -> str:
@@ -85,7 +87,7 @@ def figure_format(path: str | Path) -> str:
     return format_by_suffix(path, FIGURE_FORMATS, "figure")
 
 
-def format_by_suffix(path: str | Path, formats: dict[str, Any], what: str) -> Any:
+def format_by_suffix(path: str | Path, formats: dict[str, T], what: str) -> T:
     """``formats[suffix of path]``, or a ValueError naming the path and the known suffixes."""
     suffix = Path(path).suffix.lower()
     try:

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Literal, Protocol
+from typing import TYPE_CHECKING, Any, Literal, Protocol
 
 import numpy as np
 
@@ -434,7 +434,7 @@ def mode_shapes_plot(
     n_rows = max(len(numbers), len(handles) - len(numbers))
     from matplotlib.lines import Line2D
 
-    def column(h: list, t: list[str]) -> tuple[list, list[str]]:
+    def column(h: list[Any], t: list[str]) -> tuple[list[Any], list[str]]:
         blank = n_rows - len(h)
         return h + [Line2D([], [], alpha=0.0)] * blank, t + [""] * blank
 

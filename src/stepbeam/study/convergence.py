@@ -308,7 +308,7 @@ class ConvergenceStudy:
                 zip(self.divisions, self.degrees_of_freedom, self.times, strict=True)
             )
         ]
-        return plain({
+        data: dict[str, Any] = plain({
             "method": self.method,
             "beam": self.beam.title,
             "n_modes": self.n_modes,
@@ -325,6 +325,7 @@ class ConvergenceStudy:
                 "flagged": list(flags) if flags is not None else None,
             },
         })
+        return data
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per (refinement, mode), index ``divisions`` (RMB) or ``elements`` (FEM).
