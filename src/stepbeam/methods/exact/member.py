@@ -143,11 +143,24 @@ def _derive_series(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
 
 
 _K_SERIES, _Q_SERIES, _G_SERIES, _PHI_SERIES = _derive_series(_TERMS)
+#: k1..k6 and Q as one table, evaluated together (one Horner loop for all seven)
+_KQ_SERIES = np.vstack([_K_SERIES, _Q_SERIES])
 
 
 def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
-    out = np.full_like(u, coefficients[-1])
-    for c in coefficients[-2::-1]:
+    """sum_j c_j u^j by Horner's rule; ``coefficients`` (terms,) or (series, terms), the
+    latter giving all series at once, shape (series, *u.shape) (the same operations, so
+    the same rounding, as one series at a time)."""
+    u = np.asarray(u, dtype=float)
+    if coefficients.ndim == 1:
+        out = np.full_like(u, coefficients[-1])
+        for c in coefficients[-2::-1]:
+            out = out * u + c
+        return out
+    expand = (slice(None),) + (None,) * u.ndim
+    table = coefficients.T[(slice(None), *expand)]  # (terms, series, 1, ...)
+    out = np.broadcast_to(table[-1], (len(coefficients), *u.shape))
+    for c in table[-2::-1]:
         out = out * u + c
     return out
 
@@ -155,12 +168,8 @@ def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
 # --------------------------------------------------------------------------- member values
 def transfer_phi(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Krylov-Duncan series phi_k(u) = k! sum_j u^j / (4j + k)!, k = 0..3 (for small u)."""
-    return (
-        _horner(_PHI_SERIES[0], u),
-        _horner(_PHI_SERIES[1], u),
-        _horner(_PHI_SERIES[2], u),
-        _horner(_PHI_SERIES[3], u),
-    )
+    p0, p1, p2, p3 = _horner(_PHI_SERIES, u)
+    return p0, p1, p2, p3
 
 
 def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -177,8 +186,8 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
     out = []
     if np.all(small):
         u = nu**4
-        out = [_horner(_K_SERIES[j], u) for j in range(6)]
-        d_scaled = u * _horner(_Q_SERIES, u) / np.cosh(nu)
+        *out, q = _horner(_KQ_SERIES, u)
+        d_scaled = u * q / np.cosh(nu)
         return (*out, d_scaled)
     nu = np.where(small, 2.0, nu)  # the series serve there; keep the closed forms finite
     e = np.exp(-nu)
@@ -199,8 +208,9 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
     if np.any(small):
         nu = np.asarray(nu_in, dtype=float)
         u = np.where(small, nu, 0.0) ** 4
-        k = [np.where(small, _horner(_K_SERIES[j], u), k[j]) for j in range(6)]
-        series = u * _horner(_Q_SERIES, u) / np.cosh(np.minimum(nu, 1e3))
+        *kser, q = _horner(_KQ_SERIES, u)
+        k = [np.where(small, kser[j], k[j]) for j in range(6)]
+        series = u * q / np.cosh(np.minimum(nu, 1e3))
         d_scaled = np.where(small, series, d_scaled)
     return (*k, d_scaled)
 

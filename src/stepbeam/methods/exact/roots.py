@@ -72,15 +72,22 @@ class _Samples:
         self.evaluations = 0
         self.sweeps = 0
 
-    def add(self, x: np.ndarray) -> np.ndarray:
+    def add(self, x: np.ndarray, keep: int | None = None) -> np.ndarray:
+        """Count at the trials ``x`` (one sweep) and keep the first ``keep`` of them
+        (all by default) as samples; returns the counts at every trial."""
         counts = sweep(self.chain, x).count
         self.evaluations += len(x)
         self.sweeps += 1
+        stop = len(x) if keep is None else keep
+        self.insert(x[:stop], counts[:stop])
+        return counts
+
+    def insert(self, x: np.ndarray, counts: np.ndarray) -> None:
+        """Keep trials ``x`` already counted (``counts``) as samples."""
         xs = np.concatenate([self.x, x])
         order = np.argsort(xs, kind="stable")
         self.x = xs[order]
         self.count = np.concatenate([self.count, counts])[order]
-        return counts
 
     def brackets(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The tightest bracket [x_lo, x_hi] of each k and the counts at its ends."""
@@ -145,6 +152,12 @@ def _weyl_upper(chain: MemberChain, n: int) -> float:
     return float((target / per_sqrt_omega) ** 2)
 
 
+def _grid(upper: float, last: int) -> np.ndarray:
+    """2 last + 7 trials below ``upper``, uniform in sqrt(omega), off round values."""
+    points = 2 * last + 8
+    return (np.sqrt(upper) * (np.arange(points - 1) + _JITTER) / points) ** 2
+
+
 def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance: float) -> Roots:
     """Natural frequencies number ``first..last`` of the count (1-based, rigid modes count).
 
@@ -155,16 +168,25 @@ def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance
     n = len(k)
     samples = _Samples(chain, n_zero)
     upper = _weyl_upper(chain, last) * (1.0 + 0.1 * _JITTER)
-    for _ in range(200):
-        found = int(samples.add(np.array([upper]))[0])
-        if found >= last:
-            break
-        upper *= (1.2 * (last + 2) / found) ** 2 if found > 0 else 4.0
-    else:  # pragma: no cover - a count that never grows means a broken model
-        raise SolverError(f"exact: could not find an omega above mode {last} (reached {upper:g})")
-    # a first grid, uniform in sqrt(omega) (where frequencies are about evenly spaced)
-    points = 2 * last + 8
-    samples.add((np.sqrt(upper) * (np.arange(points - 1) + _JITTER) / points) ** 2)
+    # the first upper bound and the first grid below it, uniform in sqrt(omega) (where
+    # frequencies are about evenly spaced), in one sweep; the grid is kept if the bound
+    # holds every requested mode (Weyl's estimate nearly always does)
+    first_trials = np.concatenate([[upper], _grid(upper, last)])
+    counts = samples.add(first_trials, keep=1)
+    if counts[0] < last:
+        found = int(counts[0])
+        for _ in range(200):
+            upper *= (1.2 * (last + 2) / found) ** 2 if found > 0 else 4.0
+            found = int(samples.add(np.array([upper]))[0])
+            if found >= last:
+                break
+        else:  # pragma: no cover - a count that never grows means a broken model
+            raise SolverError(
+                f"exact: could not find an omega above mode {last} (reached {upper:g})"
+            )
+        samples.add(_grid(upper, last))
+    else:
+        samples.insert(first_trials[1:], counts[1:])
 
     isolated = samples.bisect(k, tolerance, isolate=True)
     x_lo, x_hi, c_lo, c_hi = samples.brackets(k)
