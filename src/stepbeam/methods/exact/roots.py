@@ -201,9 +201,10 @@ def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance
         a, b = x_lo[idx].copy(), x_hi[idx].copy()
         # one basis per mode for the whole refinement, so the determinant is continuous
         short = short_mask(chain, 0.5 * (a + b))
-        la, sa = log_det(chain, a, short)
-        lb, sb = log_det(chain, b, short)
-        determinants += 2 * len(idx)
+        m = len(idx)
+        lab, sab = log_det(chain, np.concatenate([a, b]), np.concatenate([short, short], axis=1))
+        la, sa, lb, sb = lab[:m], sab[:m], lab[m:], sab[m:]
+        determinants += 2 * m
         ref = np.maximum(la, lb)
         fa = sa * np.exp(la - ref)
         fb = sb * np.exp(lb - ref)
@@ -216,8 +217,9 @@ def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance
             wa, wb = a[miss] * (1.0 - widen), b[miss] * (1.0 + widen)
             counts = samples.add(np.concatenate([wa, wb]))
             ok = (counts[: len(miss)] == k[idx[miss]] - 1) & (counts[len(miss) :] == k[idx[miss]])
-            lwa, swa = log_det(chain, wa, short[:, miss])
-            lwb, swb = log_det(chain, wb, short[:, miss])
+            both = np.concatenate([miss, miss])
+            lw, sw = log_det(chain, np.concatenate([wa, wb]), short[:, both])
+            lwa, swa, lwb, swb = lw[: len(miss)], sw[: len(miss)], lw[len(miss) :], sw[len(miss) :]
             determinants += 2 * len(miss)
             good = ok & (swa * swb < 0) & np.isfinite(lwa) & np.isfinite(lwb)
             sel = miss[good]

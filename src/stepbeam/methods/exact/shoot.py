@@ -18,6 +18,8 @@ are the mode shapes, coefficients included (inverse iteration).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.linalg import lapack
 
@@ -199,11 +201,8 @@ def _assemble(chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> np.nd
             block[:, held_t, 2, 4:] = 0.0
             block[:, held_t, 3, :4] = 0.0
             block[:, held_t, 3, 4:] = zr[:, held_t, TH, :] * st[:, j][:, held_t, None]
-        for r in range(4):
-            for q in range(8):
-                ab[:, KL + KU + 2 + r - q, q // 4 : q // 4 + n_members - 1, q % 4] = block[
-                    :, :, r, q
-                ]
+        rows, cols, qs = _interior_band(n_members)
+        ab[:, rows, cols, qs] = block
     # the left end: rows 0, 1 on member 0 at x = 0
     z = e0[:, 0]
     left = [
@@ -216,11 +215,27 @@ def _assemble(chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> np.nd
         (-z[:, V] + nt[:, -1:] * z[:, W]) * sv[:, -1:] if free[-1, 0] else z[:, W],
         (z[:, M] + nr[:, -1:] * z[:, TH]) * sm[:, -1:] if free[-1, 1] else z[:, TH] * st[:, -1:],
     ]
-    for r in range(2):
-        for q in range(4):
-            ab[:, KL + KU + r - q, 0, q] = left[r][:, q]
-            ab[:, KL + KU + 2 + r - q, -1, q] = right[r][:, q]
+    r_, q_ = _END_ROWS
+    ab[:, KL + KU + r_ - q_, 0, q_] = np.stack(left, axis=1)
+    ab[:, KL + KU + 2 + r_ - q_, n_members - 1, q_] = np.stack(right, axis=1)
     return ab.reshape(n, _ROWS, 4 * n_members)
+
+
+#: (r, q) of the 2 x 4 end blocks
+_END_ROWS = np.meshgrid(np.arange(2), np.arange(4), indexing="ij")
+
+
+@lru_cache(maxsize=64)
+def _interior_band(n_members: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Band row, member and q of entry (r, q) of every interior node's 4 x 8 block, each
+    (N - 1, 4, 8): the block of node j couples members j - 1 (q < 4) and j (q >= 4)."""
+    r = np.arange(4)[None, :, None]
+    q = np.arange(8)[None, None, :]
+    node = np.arange(n_members - 1)[:, None, None]
+    shape = (n_members - 1, 4, 8)
+    rows = np.broadcast_to(KL + KU + 2 + r - q, shape)
+    cols = np.broadcast_to(q // 4 + node, shape)
+    return rows, cols, np.broadcast_to(q % 4, shape)
 
 
 def log_det(
@@ -230,19 +245,20 @@ def log_det(
     omega = np.asarray(omega, dtype=float)
     n = len(omega)
     chunk = max(1, _CHUNK // (_ROWS * 4 * chain.members.n))
-    logs = np.zeros(n)
-    signs = np.ones(n)
+    size = 4 * chain.members.n
+    diags = np.empty((n, size))
+    swaps = np.zeros(n)
+    order = np.arange(size)
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
         ab = _assemble(chain, omega[start:stop], short[:, start:stop])
         for t in range(stop - start):
             lu, ipiv, info = lapack.dgbtrf(ab[t], KL, KU)
-            diag = lu[KL + KU]
-            swaps = int(np.count_nonzero(ipiv != np.arange(len(ipiv))))
-            with np.errstate(divide="ignore"):
-                logs[start + t] = float(np.sum(np.log(np.abs(diag))))
-            sign = float(np.prod(np.sign(diag))) * (-1.0) ** swaps
-            signs[start + t] = sign
+            diags[start + t] = lu[KL + KU]
+            swaps[start + t] = np.count_nonzero(ipiv != order)
+    with np.errstate(divide="ignore"):
+        logs = np.sum(np.log(np.abs(diags)), axis=1)
+    signs = np.prod(np.sign(diags), axis=1) * (-1.0) ** swaps
     return logs, signs
 
 
