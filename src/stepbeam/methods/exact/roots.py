@@ -155,7 +155,8 @@ def _weyl_upper(chain: MemberChain, n: int) -> float:
 def _grid(upper: float, last: int) -> np.ndarray:
     """2 last + 7 trials below ``upper``, uniform in sqrt(omega), off round values."""
     points = 2 * last + 8
-    return (np.sqrt(upper) * (np.arange(points - 1) + _JITTER) / points) ** 2
+    grid: np.ndarray = (np.sqrt(upper) * (np.arange(points - 1) + _JITTER) / points) ** 2
+    return grid
 
 
 def find_roots(chain: MemberChain, n_zero: int, first: int, last: int, tolerance: float) -> Roots:

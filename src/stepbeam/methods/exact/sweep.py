@@ -258,6 +258,14 @@ class _Values:
             self.tf = length**3 * p3 / (6.0 * ei)
             self.tg = length * p1 / ei
             self.th = ei * ei * b4
+        self._terms: _StepTerms | None = None
+
+    def step_terms(self) -> _StepTerms:
+        """The elimination-step terms of every member kind (built once, shared by the
+        left and the mirrored elimination)."""
+        if self._terms is None:
+            self._terms = _StepTerms(self, np.arange(len(self.j0)))
+        return self._terms
 
 
 @dataclass
@@ -296,7 +304,10 @@ def _eliminate(chain: MemberChain, values: _Values, om2: np.ndarray) -> _Side:
     state: tuple[Entries, Entries]
     for first in range(0, n_nodes - 1, _BLOCK):
         last = min(n_nodes - 1, first + _BLOCK)
-        block = _StepTerms(values, kinds[first:last])
+        if len(values.j0) <= _BLOCK:  # few kinds: their terms once, for both sides
+            block = values.step_terms().take(kinds[first:last])
+        else:
+            block = _StepTerms(values, kinds[first:last])
         for i in range(first, last):
             history[i] = st
             kd = kinds[i]
@@ -392,6 +403,13 @@ class _StepTerms:
                 [np.stack(row, axis=-1) for row in ((-f, e), (-e, g), (-qq, p), (-p, r))],
                 axis=-2,
             )  # (B, n, 4, 2): the coefficients of the full symmetric S
+
+    def take(self, kinds: np.ndarray) -> _StepTerms:
+        """The terms of the members of ``kinds`` (these terms being those of all kinds)."""
+        out = object.__new__(_StepTerms)
+        for name, value in vars(self).items():
+            setattr(out, name, value[kinds])
+        return out
 
     def step(self, j: int, s: np.ndarray) -> np.ndarray:
         """S_{i+1} without the attachments of node i + 1, from S_i, both (n, 2, 2)."""
