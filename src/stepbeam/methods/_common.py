@@ -4,18 +4,22 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 import scipy.linalg
 
-from ..errors import BeamError
+from ..errors import BeamError, SolverError
 from ..model import Beam, Support
+from ..model.beam import NODE_TOLERANCE
 from ..results import ModeShape, Normalization, RigidModeShape
 
 __all__ = [
     "SOFT",
+    "NodeAttachments",
+    "attachments_on_nodes",
+    "node_of",
     "available_memory",
     "mass_orthonormal",
     "check_choice",
@@ -114,6 +118,66 @@ def mass_orthonormal(vectors: np.ndarray, mass: Any, *, keep: int | None = None)
         if keep is not None and len(out) == keep:
             break
     return np.array(out).T if out else np.zeros((np.shape(vectors)[0], 0))
+
+
+@dataclass(frozen=True, eq=False)
+class NodeAttachments:
+    """The point masses and ground springs of a beam, summed on the nodes of a model.
+
+    Attributes
+    ----------
+    mass, inertia : ndarray, shape (n_nodes,)
+        Point mass [kg] and rotary inertia [kg*m^2] on each node.
+    k_t, k_r : ndarray, shape (n_nodes,)
+        Finite translational [N/m] and rotational [N*m/rad] springs to ground (supports
+        included) on each node, summed.
+    held_t, held_r : ndarray of bool, shape (n_nodes,)
+        Deflection or slope held rigidly (an infinite spring) at the node.
+    """
+
+    mass: np.ndarray
+    inertia: np.ndarray
+    k_t: np.ndarray
+    k_r: np.ndarray
+    held_t: np.ndarray
+    held_r: np.ndarray
+
+
+def node_of(x: np.ndarray, position: float, length: float, what: str) -> int:
+    """Index of the node of ``x`` (ascending [m]) at ``position``, within the model's one
+    tolerance, `NODE_TOLERANCE` times the beam's ``length``."""
+    k = int(np.clip(np.searchsorted(x, position), 1, len(x) - 1)) if len(x) > 1 else 0
+    if k and abs(x[k - 1] - position) <= abs(x[k] - position):
+        k -= 1
+    if abs(x[k] - position) > NODE_TOLERANCE * length:
+        raise SolverError(f"{what}: position {position!r} m is not on a node of the model")
+    return k
+
+
+def attachments_on_nodes(beam: Beam, x: np.ndarray) -> NodeAttachments:
+    """Every point mass and ground spring of ``beam`` on its node of ``x``.
+
+    Every method puts a node at each attachment (`Beam.split_at_attachments`); this is
+    the one place that finds those nodes and sums what sits on each of them.
+    """
+    n = len(x)
+    out = NodeAttachments(
+        mass=np.zeros(n), inertia=np.zeros(n), k_t=np.zeros(n), k_r=np.zeros(n),
+        held_t=np.zeros(n, bool), held_r=np.zeros(n, bool),
+    )
+    length = beam.length
+    for number, pm in enumerate(beam.masses, start=1):
+        k = node_of(x, pm.position, length, f"mass {number}")
+        out.mass[k] += pm.mass
+        out.inertia[k] += pm.rotary_inertia
+    for position, k_t, k_r in beam.ground_springs():
+        k = node_of(x, position, length, "spring")
+        for value, store, held in ((k_t, out.k_t, out.held_t), (k_r, out.k_r, out.held_r)):
+            if math.isinf(value):
+                held[k] = True
+            else:
+                store[k] += value
+    return out
 
 
 def check_count(name: str, value: Any, *, minimum: int = 1) -> int:

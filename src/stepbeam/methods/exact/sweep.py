@@ -33,12 +33,12 @@ on the determinant of `.shoot` instead, which has no poles and no cancellation.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from ...model import Beam
+from .._common import attachments_on_nodes
 from .member import NU_TRANSFER, Member, clamped_count, stiffness_coefficients, transfer_phi
 
 __all__ = ["MemberChain", "SweepResult", "build_chain", "halved", "pole_distance", "sweep"]
@@ -114,27 +114,9 @@ def build_chain(beam: Beam) -> MemberChain:
     """The chain of ``beam`` split at its attachments (every attachment on a node)."""
     split = beam.split_at_attachments()
     x = np.array(split.boundaries, dtype=float)
-    n_nodes = len(x)
-    k_t = np.zeros(n_nodes)
-    k_r = np.zeros(n_nodes)
-    mass = np.zeros(n_nodes)
-    inertia = np.zeros(n_nodes)
-    free = np.ones((n_nodes, 2), dtype=bool)
-
-    def node_of(position: float) -> int:
-        return int(np.argmin(np.abs(x - position)))
-
-    for position, trans, rot in split.ground_springs():
-        node = node_of(position)
-        for dof, value, store in ((0, trans, k_t), (1, rot, k_r)):
-            if math.isinf(value):
-                free[node, dof] = False
-            else:
-                store[node] += value
-    for point in split.masses:
-        node = node_of(point.position)
-        mass[node] += point.mass
-        inertia[node] += point.rotary_inertia
+    on = attachments_on_nodes(split, x)
+    k_t, k_r, mass, inertia = on.k_t, on.k_r, on.mass, on.inertia
+    free = np.column_stack([~on.held_t, ~on.held_r])
     # a held DOF's springs and inertia do no work
     k_t[~free[:, 0]] = 0.0
     mass[~free[:, 0]] = 0.0
