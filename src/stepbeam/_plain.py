@@ -44,10 +44,11 @@ def error_percent(approximate: Any, exact: Any) -> np.ndarray:
 
 
 def plain(value: Any) -> Any:
-    """A JSON-ready copy: numpy scalars and arrays to Python, and one rule for what
-    strict JSON cannot hold: an undefined value (NaN) is ``null``, an infinite one (a
-    rigid spring) the string ``"inf"`` or ``"-inf"``, which `float` and the beam-file
-    reader take back.
+    """A JSON-ready copy of ``value``, numpy scalars and arrays made Python.
+
+    One rule for what strict JSON cannot hold: an undefined value (NaN) is ``null``, an
+    infinite one (a rigid spring) the string ``"inf"`` or ``"-inf"``, which `float` and
+    the beam-file reader take back.
 
     >>> plain({"a": np.float64(1.5), "b": [float("nan"), float("inf")]})
     {'a': 1.5, 'b': [None, 'inf']}

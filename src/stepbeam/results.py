@@ -223,6 +223,7 @@ class SolverInfo:
         object.__setattr__(self, "warnings", tuple(self.warnings))
 
     def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON (options and details made JSON-ready)."""
         return {
             "method": self.method,
             "options": plain(dict(self.options)),
@@ -285,6 +286,7 @@ class ModalResult:
 
     @property
     def n_modes(self) -> int:
+        """Number of modes, rigid-body modes included."""
         return len(self.shapes)
 
     @property

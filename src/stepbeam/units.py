@@ -150,6 +150,7 @@ class UnitSystem:
 
     @property
     def is_si(self) -> bool:
+        """True for m, N, kg."""
         return (self.length, self.force, self.mass) == ("m", "N", "kg")
 
     def factor(self, kind: str) -> float:
@@ -170,7 +171,7 @@ class UnitSystem:
         return float(value) / self.factor(kind) if math.isfinite(value) else float(value)
 
     def unit_name(self, kind: str) -> str:
-        """This system's unit of ``kind`` as text (``"N/mm^2"``, ``"t/mm^3"``)."""
+        """The unit of ``kind`` in this system, as text (``"N/mm^2"``, ``"t/mm^3"``)."""
         (el, ef, em), _ = KINDS[kind]
         if kind == "acceleration":
             return f"{self.length}/s^2"

@@ -57,10 +57,12 @@ class Comparison:
 
     @property
     def n_modes(self) -> int:
+        """Number of modes compared."""
         return self.results["exact"].n_modes
 
     @property
     def methods(self) -> tuple[str, ...]:
+        """The methods compared, exact first."""
         return tuple(m for m in METHOD_ORDER if m in self.results)
 
     @property

@@ -138,6 +138,7 @@ class ConvergenceStudy:
 
     @property
     def n_modes(self) -> int:
+        """Number of modes in each row."""
         return int(self.lam.shape[1])
 
     @property
@@ -283,6 +284,7 @@ class ConvergenceStudy:
 
     @property
     def richardson_error_percent(self) -> np.ndarray | None:
+        """Error of eq. (16) of the Richardson row [%]; None without exact values."""
         rich = self.richardson
         if rich is None or self.exact is None:
             return None

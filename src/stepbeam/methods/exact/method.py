@@ -176,8 +176,11 @@ def estimate_seconds(n_modes: int, members: int) -> float:
 
 
 def estimate_bytes(n_modes: int, members: int) -> float:
-    """Estimated peak memory [bytes] of `solve`: the count sweeps' (node, trial) arrays,
-    the banded shooting system and the shapes' coefficients (4 per member and mode)."""
+    """Estimated peak memory [bytes] of `solve`.
+
+    The count sweeps' (node, trial) arrays, the banded shooting system and the shapes'
+    coefficients (4 per member and mode).
+    """
     nodes = members + 1
     sweep_arrays = 24 * max(_sweep_chunk(), nodes) * 8
     banded = 3 * 16 * 4 * members * 8

@@ -56,6 +56,8 @@ __all__ = [
 
 @dataclass(frozen=True)
 class PaperSolution:
+    """The eigen-solution of the paper's eqs. (9)-(15) and its conditioning facts."""
+
     omega2: np.ndarray
     q_t: np.ndarray  # (n_modes, n_joints)
     q_r: np.ndarray
