@@ -22,6 +22,7 @@ from stepbeam import (
     beam_to_toml,
 )
 from stepbeam.beamfile import beam_from_dict
+from stepbeam.errors import BeamError
 
 positive = st.floats(1e-3, 1e3, allow_nan=False, allow_infinity=False)
 spring = st.one_of(st.just(0.0), st.just(math.inf), st.floats(1e-3, 1e12))
@@ -30,13 +31,37 @@ title = st.one_of(
     st.sampled_from(["", "inf", "nan", "true", '"', "\\", "a\\nb", "'''", "[x]", "Ø30 – €"]),
     st.text(st.characters(blacklist_categories=("Cc", "Cs")), max_size=40),
 )
+# a section may carry a shear coefficient or a shear area (Timoshenko theory)
+shear = st.one_of(
+    st.just({}),
+    st.builds(lambda k: {"shear_coefficient": k}, st.floats(0.1, 2.0)),
+    st.builds(lambda a: {"shear_area": a}, positive),
+)
 section = st.one_of(
-    st.builds(Circle, positive),
-    st.builds(lambda d, r: Tube(d, d * r), positive, st.floats(0.1, 0.9)),
-    st.builds(Rectangle, positive, positive),
+    st.builds(lambda d, s: Circle(d, **s), positive, shear),
+    st.builds(lambda d, r, s: Tube(d, d * r, **s), positive, st.floats(0.1, 0.9), shear),
+    st.builds(lambda w, h, s: Rectangle(w, h, **s), positive, positive, shear),
+    st.builds(lambda a, i: GenericSection(a, i, shear_coefficient=0.8), positive, positive),
     st.builds(GenericSection, positive, positive),
 )
-material = st.builds(Material, st.floats(1.0, 1e12), st.floats(1.0, 1e4))
+nu = st.floats(-0.99, 0.5)
+
+
+@st.composite
+def materials(draw: st.DrawFn) -> Material:
+    e, rho = draw(st.floats(1.0, 1e12)), draw(st.floats(1.0, 1e4))
+    kind = draw(st.sampled_from(["none", "nu", "g", "both"]))
+    if kind == "none":
+        return Material(e, rho)
+    if kind == "nu":
+        return Material(e, rho, poisson_ratio=draw(nu))
+    if kind == "g":
+        return Material(e, rho, shear_modulus=draw(st.floats(1.0, 1e12)))
+    v = draw(nu)
+    return Material(e, rho, v, e / (2 * (1 + v)))
+
+
+material = materials()
 segment = st.builds(Segment, positive, section, material)
 
 
@@ -50,6 +75,7 @@ def beams(draw: st.DrawFn) -> Beam:
     return Beam(
         segments, left=Support(draw(spring), draw(spring)), right=Support(draw(spring), draw(spring)),
         masses=masses, springs=springs, title=draw(title),
+        theory=draw(st.sampled_from(["euler-bernoulli", "rayleigh"])),
     )
 
 
@@ -57,3 +83,9 @@ def beams(draw: st.DrawFn) -> Beam:
 @given(beams())
 def test_written_beam_files_read_back_equal(beam):
     assert beam_from_dict(tomllib.loads(beam_to_toml(beam))) == beam
+    # in Timoshenko theory too, where every segment has kappa G A
+    try:
+        timo = beam.with_theory("timoshenko")
+    except BeamError:  # a segment without G or kappa: refused, with its number
+        return
+    assert beam_from_dict(tomllib.loads(beam_to_toml(timo))) == timo

@@ -39,7 +39,7 @@ def test_with_segment_section_material_change_one_segment():
     [
         (lambda b: b.with_segment(4, length=1.0), "segment index must be in 0 .. 3"),
         (lambda b: b.with_segment(True, length=1.0), "segment index must be an integer"),
-        (lambda b: b.with_section(0, width=1.0), "Circle has the fields diameter, got width"),
+        (lambda b: b.with_section(0, width=1.0), "Circle has the fields diameter, shear_coefficient, shear_area, got width"),
         (lambda b: b.with_segment(0, length=-1.0), "length"),
     ],
 )

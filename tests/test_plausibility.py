@@ -115,7 +115,8 @@ def test_a_stubby_segment_names_its_slenderness():
     assert texts == [
         "segment 2: length/depth = 4 (200 mm / 50 mm) is below 10: shear deformation and rotary "
         "inertia of the section may change the frequencies by about 1 % or more; "
-        "theory = 'timoshenko' would model them (not yet modelled)"
+        "theory = 'timoshenko' models them ([model] theory in a beam file, --theory on the "
+        "command line)"
     ]
     # the rule's 1 %: the first Timoshenko correction at L / d = 10, steel, circle
     r_over_l = 1 / 40  # r = d / 4, L = 10 d

@@ -3,9 +3,12 @@
 The layout (every length in m, stiffness in Pa, density in kg/m^3)::
 
     title = "Three-stepped cantilever (Salinic & Nikolic 2013)"
+    [model]                        # optional
+    theory = "euler-bernoulli"     # or "rayleigh", "timoshenko"
     [material]                     # default for every segment
     youngs_modulus = 2.068e11
     density = 7850.0
+    poisson_ratio = 0.3            # and/or shear_modulus (Pa); Timoshenko needs one
     [supports]
     left = "clamped"               # clamped | pinned | free | sliding
     right = "free"                 # or {translational = N/m, rotational = N*m/rad}
@@ -23,7 +26,10 @@ The layout (every length in m, stiffness in Pa, density in kg/m^3)::
 
 Sections: ``{shape = "circle", diameter}``, ``{shape = "tube", outer_diameter,
 inner_diameter}``, ``{shape = "rectangle", width, height}`` or ``{area,
-second_moment}``. A segment may override ``youngs_modulus`` and ``density``.
+second_moment}``; any of them may add ``shear_coefficient`` (kappa) or ``shear_area``
+(kappa A) for Timoshenko theory (default: Cowper's kappa of the shape; a section given
+by area and second_moment must give one). A segment may override ``youngs_modulus``,
+``density``, ``poisson_ratio`` and ``shear_modulus``.
 
 Units
 -----
@@ -65,6 +71,7 @@ from typing import Any
 
 from .errors import BeamError, PlausibilityWarning
 from .model import (
+    THEORIES,
     Beam,
     Circle,
     GenericSection,
@@ -91,7 +98,7 @@ __all__ = [
     "paper_beam",
 ]
 
-_TOP_KEYS = {"title", "units", "material", "supports", "segments", "masses", "springs"}
+_TOP_KEYS = {"title", "units", "model", "material", "supports", "segments", "masses", "springs"}
 _SHAPES: dict[str, tuple[type, tuple[str, ...]]] = {
     "circle": (Circle, ("diameter",)),
     "tube": (Tube, ("outer_diameter", "inner_diameter")),
@@ -114,6 +121,9 @@ FIELD_KINDS: dict[str, str] = {
     "second_moment": "second_moment",
     "youngs_modulus": "stress",
     "shear_modulus": "stress",
+    "poisson_ratio": "dimensionless",
+    "shear_coefficient": "dimensionless",
+    "shear_area": "area",
     "density": "density",
     "mass": "mass",
     "rotary_inertia": "rotary_inertia",
@@ -122,6 +132,8 @@ FIELD_KINDS: dict[str, str] = {
     "axial_force": "force",
     "foundation": "foundation_modulus",
 }
+_SHEAR_KEYS = ("shear_coefficient", "shear_area")
+_MATERIAL_KEYS = ("youngs_modulus", "density", "poisson_ratio", "shear_modulus")
 _UNIT_KEYS = {"system", "length", "force", "mass"}
 #: a string that starts like a number is a value with a unit
 _QUANTITY = re.compile(r"^\s*[-+]?(\d|\.\d|inf)", re.IGNORECASE)
@@ -207,9 +219,10 @@ def _section(value: Any, where: str, read: _Reader) -> Section:
     if not isinstance(shape, str) or shape not in _SHAPES:
         raise BeamError(f"{where}.shape: must be one of {', '.join(_SHAPES)}, got {shape!r}")
     cls, keys = _SHAPES[shape]
-    _check_keys(table, where, set(keys) | {"shape"}, keys)
+    _check_keys(table, where, set(keys) | {"shape"} | set(_SHEAR_KEYS), keys)
     read.start()
-    values = {k: read.convert(table[k], k, f"{where}: {k}") for k in keys}
+    given = keys + tuple(k for k in _SHEAR_KEYS if k in table)
+    values = {k: read.convert(table[k], k, f"{where}: {k}") for k in given}
     try:
         section: Section = cls(**values)
     except BeamError as err:
@@ -283,8 +296,16 @@ def beam_and_units_from_dict(data: Mapping[str, Any]) -> tuple[Beam, UnitSystem]
     units = _units(data.get("units", {}))
     read = _Reader(units)
 
+    model = _table(data.get("model", {}), "model")
+    _check_keys(model, "model", {"theory"}, ())
+    theory = model.get("theory", "euler-bernoulli")
+    if theory not in THEORIES:
+        raise BeamError(
+            f"model.theory: must be one of {', '.join(map(repr, THEORIES))}, got {theory!r}"
+        )
+
     default = dict(_table(data.get("material", {}), "material"))
-    _check_keys(default, "material", {"youngs_modulus", "density"}, ())
+    _check_keys(default, "material", set(_MATERIAL_KEYS), ())
 
     supports = _table(data["supports"], "supports")
     _check_keys(supports, "supports", {"left", "right"}, ("left", "right"))
@@ -297,17 +318,24 @@ def beam_and_units_from_dict(data: Mapping[str, Any]) -> tuple[Beam, UnitSystem]
         raise BeamError("segments: a beam needs at least one [[segments]] table, got none")
     for number, table in enumerate(seg_tables, start=1):
         where = f"segment {number}"
-        _check_keys(
-            table, where, {"length", "section", "youngs_modulus", "density"}, ("length", "section")
-        )
-        props = {**default, **{k: table[k] for k in ("youngs_modulus", "density") if k in table}}
+        _check_keys(table, where, {"length", "section", *_MATERIAL_KEYS}, ("length", "section"))
+        own = {k: table[k] for k in _MATERIAL_KEYS if k in table}
+        if {"poisson_ratio", "shear_modulus"} & set(own):  # the segment's own elastic pair
+            inherited = {k: v for k, v in default.items()
+                         if k not in ("poisson_ratio", "shear_modulus")}
+        else:
+            inherited = default
+        props = {**inherited, **own}
         for key in ("youngs_modulus", "density"):
             if key not in props:
                 raise BeamError(f"{where}: missing key {key!r} (and no [material] default)")
         read.start()
         values = {k: read.convert(props[k], k, f"{where}: {k}") for k in props}
         try:
-            material = Material(values["youngs_modulus"], values["density"])
+            material = Material(
+                values["youngs_modulus"], values["density"],
+                values.get("poisson_ratio"), values.get("shear_modulus"),
+            )
         except BeamError as err:
             raise read.relabel(err, where) from None
         section = _section(table["section"], f"{where}: section", read)
@@ -338,7 +366,8 @@ def beam_and_units_from_dict(data: Mapping[str, Any]) -> tuple[Beam, UnitSystem]
         except BeamError as err:
             raise read.relabel(err, where) from None
 
-    return Beam(tuple(segments), left, right, tuple(masses), tuple(springs), title), units
+    beam = Beam(tuple(segments), left, right, tuple(masses), tuple(springs), title, theory)
+    return beam, units
 
 
 _DISC_KEYS = ("outer_diameter", "thickness", "inner_diameter", "density")
@@ -480,6 +509,8 @@ def beam_to_dict(beam: Beam) -> dict[str, Any]:
 
 def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
     out: dict[str, Any] = {"title": beam.title}
+    if beam.theory != "euler-bernoulli":
+        out["model"] = {"theory": beam.theory}
     out["supports"] = {
         side: (lambda v: v if isinstance(v, str) else {k: number(x) for k, x in v.items()})(
             getattr(beam, side).to_value()
@@ -492,6 +523,11 @@ def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
             "section": s.section.to_dict(),
             "youngs_modulus": s.material.youngs_modulus,
             "density": s.material.density,
+            **{
+                key: getattr(s.material, key)
+                for key in ("poisson_ratio", "shear_modulus")
+                if getattr(s.material, key) is not None
+            },
         }
         for s in beam.segments
     ]

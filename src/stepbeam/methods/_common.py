@@ -19,6 +19,7 @@ __all__ = [
     "available_memory",
     "mass_orthonormal",
     "check_choice",
+    "check_theory",
     "check_count",
     "require_memory",
     "rigid_mass_matrix",
@@ -121,6 +122,30 @@ def check_count(name: str, value: Any, *, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
         raise BeamError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return int(value)
+
+
+def check_theory(beam: Beam, method: str, supported: frozenset[str] | set[str]) -> None:
+    """Refuse, in one line, a beam whose theory ``method`` does not model.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam; its ``theory`` is checked.
+    method : str
+        The method's name, for the message.
+    supported : set of str
+        The theories the method models (its ``THEORIES``).
+
+    Raises
+    ------
+    BeamError
+        ``method 'exact' does not model theory 'timoshenko' yet; use method='fem'``.
+    """
+    theory = getattr(beam, "theory", "euler-bernoulli")
+    if theory not in supported:
+        raise BeamError(
+            f"method {method!r} does not model theory {theory!r} yet; use method='fem'"
+        )
 
 
 def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:

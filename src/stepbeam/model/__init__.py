@@ -1,9 +1,9 @@
 """The beam model: immutable values, no solvers."""
 
-from .beam import Beam, PointMass, Segment, Spring
+from .beam import THEORIES, Beam, PointMass, Segment, Spring, Theory
 from .material import STEEL, Material
 from .plausibility import beam_warnings, mode_warnings
-from .section import Circle, GenericSection, Rectangle, Section, Tube
+from .section import Circle, GenericSection, Rectangle, Section, Tube, shear_factor
 from .support import CLAMPED, FREE, PINNED, SLIDING, Support, SupportKind, SupportName
 
 __all__ = [
@@ -12,6 +12,7 @@ __all__ = [
     "PINNED",
     "SLIDING",
     "STEEL",
+    "THEORIES",
     "Beam",
     "Circle",
     "GenericSection",
@@ -24,7 +25,9 @@ __all__ = [
     "Support",
     "SupportKind",
     "SupportName",
+    "Theory",
     "Tube",
     "beam_warnings",
     "mode_warnings",
+    "shear_factor",
 ]

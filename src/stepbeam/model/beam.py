@@ -6,17 +6,22 @@ import math
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, fields, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
 
 from ..errors import BeamError
 from ._checks import finite, in_range, non_negative, positive, shown, to_float
 from .material import Material
-from .section import Section
+from .section import Section, shear_factor
 from .support import CLAMPED, FREE, Support, SupportName
 
-__all__ = ["Beam", "PointMass", "Segment", "Spring"]
+__all__ = ["THEORIES", "Beam", "PointMass", "Segment", "Spring", "Theory"]
+
+#: The beam theory: Euler-Bernoulli (bending only), Rayleigh (with the rotary inertia
+#: rho I of the sections) or Timoshenko (rotary inertia and shear deformation).
+Theory = Literal["euler-bernoulli", "rayleigh", "timoshenko"]
+THEORIES: tuple[str, ...] = get_args(Theory)
 
 
 @dataclass(frozen=True)
@@ -76,6 +81,42 @@ class Segment:
     def mass(self) -> float:
         """rho A L [kg]."""
         return self.mass_per_length * self.length
+
+    @property
+    def rotary_inertia_per_length(self) -> float:
+        """rho I [kg*m]: the rotary inertia of the sections per length (Rayleigh, Timoshenko)."""
+        return self.material.density * self.section.second_moment
+
+    @property
+    def shear_coefficient(self) -> float | None:
+        """kappa [-] of the section (given, or Cowper's with the material's nu), or None."""
+        return shear_factor(self.section, self.material.effective_poisson_ratio)
+
+    @property
+    def shear_stiffness(self) -> float:
+        """kappa G A [N] (Timoshenko theory).
+
+        Raises
+        ------
+        BeamError
+            When the material has no shear modulus (nor Poisson's ratio), or the section
+            no shear coefficient (a section given by area and second_moment needs
+            ``shear_coefficient`` or ``shear_area``).
+        """
+        g = self.material.shear_modulus
+        if g is None:
+            raise BeamError(
+                "segment: Timoshenko theory needs the shear modulus: give the material "
+                "poisson_ratio or shear_modulus, got neither"
+            )
+        kappa = self.shear_coefficient
+        if kappa is None:
+            raise BeamError(
+                "segment: Timoshenko theory needs the section's shear coefficient: a section "
+                "given by area and second_moment needs shear_coefficient or shear_area, got "
+                "neither"
+            )
+        return kappa * g * self.section.area
 
 
 @dataclass(frozen=True)
@@ -244,7 +285,7 @@ def _check_title(title: Any) -> None:
 
 @dataclass(frozen=True)
 class Beam:
-    """A stepped Euler-Bernoulli beam: uniform segments from x = 0 (left) to x = L.
+    """A stepped beam (Euler-Bernoulli, Rayleigh or Timoshenko): uniform segments from x = 0 (left) to x = L.
 
     Parameters
     ----------
@@ -261,6 +302,11 @@ class Beam:
         Intermediate springs and rigid supports anywhere along the beam.
     title : str
         A name for reports.
+    theory : {"euler-bernoulli", "rayleigh", "timoshenko"}
+        The beam theory (`Theory`): Rayleigh adds the rotary inertia rho I of the
+        sections, Timoshenko also their shear deformation (every segment then needs a
+        shear modulus and a shear coefficient, `Segment.shear_stiffness`). Point masses
+        keep their rotary inertia in every theory.
 
     Notes
     -----
@@ -282,6 +328,7 @@ class Beam:
     masses: Sequence[PointMass] = ()
     springs: Sequence[Spring] = ()
     title: str = ""
+    theory: Theory = "euler-bernoulli"
     _boundaries: np.ndarray = field(init=False, repr=False, compare=False)
 
     if TYPE_CHECKING:  # the generated __init__ also takes support names
@@ -294,6 +341,7 @@ class Beam:
             masses: Sequence[PointMass] = (),
             springs: Sequence[Spring] = (),
             title: str = "",
+            theory: Theory = "euler-bernoulli",
         ) -> None: ...
 
     def __post_init__(self) -> None:
@@ -306,6 +354,18 @@ class Beam:
         for side in ("left", "right"):
             object.__setattr__(self, side, _as_support(side, getattr(self, side)))
         _check_title(self.title)
+        if self.theory not in THEORIES:
+            raise BeamError(
+                f"theory: must be one of {', '.join(map(repr, THEORIES))}, got {self.theory!r}"
+            )
+        if self.theory == "timoshenko":
+            for number, segment in enumerate(segments, start=1):
+                try:
+                    in_range(f"segment {number}", "shear_stiffness kappa G A",
+                             segment.shear_stiffness, "N")
+                except BeamError as err:
+                    _, _, rest = str(err).partition(": ")
+                    raise BeamError(f"segment {number}: {rest}") from None
         object.__setattr__(self, "segments", segments)
         bounds = np.concatenate([[0.0], np.cumsum([s.length for s in segments])])
         bounds.flags.writeable = False
@@ -409,6 +469,18 @@ class Beam:
             springs=tuple(replace(s, position=length - s.position) for s in self.springs),
         )
 
+    def with_theory(self, theory: Theory) -> Beam:
+        """A copy in another beam theory (``"euler-bernoulli"``, ``"rayleigh"``,
+        ``"timoshenko"``).
+
+        Examples
+        --------
+        >>> from stepbeam import paper_beam
+        >>> paper_beam().with_theory("rayleigh").theory
+        'rayleigh'
+        """
+        return replace(self, theory=theory)
+
     def with_supports(self, left: Support | SupportName, right: Support | SupportName) -> Beam:
         """A copy with other end supports (names or `Support` values)."""
         return replace(self, left=_as_support("left", left), right=_as_support("right", right))
@@ -447,8 +519,15 @@ class Beam:
 
     def with_material(self, index: int, **changes: Any) -> Beam:
         """A copy with fields of segment ``index``'s material changed (``youngs_modulus``
-        [Pa], ``density`` [kg/m^3])."""
+        [Pa], ``density`` [kg/m^3], ``poisson_ratio`` [-], ``shear_modulus`` [Pa]); a
+        shear modulus derived from nu is derived again when E or nu change."""
         segment = self.segments[self._segment_position(index)]
+        if (
+            segment.material.poisson_ratio is not None
+            and "shear_modulus" not in changes
+            and {"youngs_modulus", "poisson_ratio"} & set(changes)
+        ):  # G was derived from E and nu: derive it again
+            changes = {**changes, "shear_modulus": None}
         material = _replaced(segment.material, changes, f"segment {index}: material")
         return self._with_segment_at(index, replace(segment, material=material))
 
@@ -524,4 +603,6 @@ class Beam:
                 f"k_r = {s.rotational:.6g} N*m/rad"
             )
         lines.append(f"supports: left {self.left}, right {self.right}")
+        if self.theory != "euler-bernoulli":
+            lines.append(f"theory: {self.theory}")
         return "\n".join(lines)

@@ -23,6 +23,8 @@ The rules
   about 1.2 %: 1/2 (pi r / L)^2 (1 + E / (kappa G)) with r = d / 4, kappa = 0.9).
 - After a solve: a mode whose half-wavelength pi / k, with the segment wavenumber
   k = (omega^2 rho A / (E I))^(1/4), is shorter than the segment's depth.
+
+The last two suggest ``theory = "timoshenko"`` and are silent when it is in use.
 """
 
 from __future__ import annotations
@@ -56,7 +58,8 @@ MAX_DEPTH = 10.0
 
 _TIMOSHENKO = (
     "shear deformation and rotary inertia of the section may change the frequencies by "
-    "about 1 % or more; theory = 'timoshenko' would model them (not yet modelled)"
+    "about 1 % or more; theory = 'timoshenko' models them ([model] theory in a beam file, "
+    "--theory on the command line)"
 )
 
 # (unit as written, its size in SI, a named system that uses it)
@@ -189,7 +192,7 @@ def beam_warnings(beam: Beam, units: UnitSystem | None = None) -> list[str]:
             f"segment {deepest + 1}: section depth {units.from_si(depth, 'length'):g} {lu} is "
             f"{reason}: {hint}"
         )
-    else:  # a unit mistake is not a stubby beam
+    elif beam.theory != "timoshenko":  # a unit mistake is not a stubby beam
         for number, (segment, d) in enumerate(zip(beam.segments, depths, strict=True), 1):
             ratio = segment.length / d
             if ratio < SLENDERNESS:
@@ -228,6 +231,8 @@ def mode_warnings(
     """
     units = units or UnitSystem()
     lu = units.length
+    if beam.theory == "timoshenko":  # the theory models what the warning is about
+        return []
     found: list[tuple[int, float, int, float, float]] = []
     for number, w in enumerate(omega, start=1):
         if not w > 0 or not math.isfinite(w):
@@ -248,5 +253,5 @@ def mode_warnings(
         f"{seg}, {units.from_si(half, 'length'):.3g} {lu}, is shorter than the section's depth "
         f"{units.from_si(depth, 'length'):.3g} {lu}: Euler-Bernoulli theory does not hold for it; "
         "shear deformation and rotary inertia change it by far more than 1 % "
-        "(theory = 'timoshenko', not yet modelled)"
+        "(theory = 'timoshenko' models them)"
     ]

@@ -3,6 +3,12 @@
 Every section is an immutable value with ``area`` [m^2], ``second_moment`` [m^4]
 (about the bending axis), ``depth`` [m] (its extent in the plane of bending, used
 for drawing) and ``to_dict()`` (the beam-file form).
+
+For Timoshenko theory a section also has a shear coefficient kappa [-] (the shear
+area is kappa A): given as ``shear_coefficient`` or ``shear_area`` (at most one),
+else Cowper's (1966) value for the circle, the tube and the rectangle
+(`shear_factor`, which needs Poisson's ratio). A `GenericSection` has no shape, so it
+needs one of them.
 """
 
 from __future__ import annotations
@@ -14,7 +20,75 @@ from typing import Protocol, runtime_checkable
 from ..errors import BeamError
 from ._checks import in_range, positive, shown, to_float
 
-__all__ = ["Circle", "GenericSection", "Rectangle", "Section", "Tube"]
+__all__ = ["Circle", "GenericSection", "Rectangle", "Section", "Tube", "shear_factor"]
+
+
+def _shear_data(section: object) -> None:
+    """Check the optional ``shear_coefficient`` / ``shear_area`` of a section."""
+    kappa = getattr(section, "shear_coefficient", None)
+    area = getattr(section, "shear_area", None)
+    if kappa is not None and area is not None:
+        raise BeamError(
+            "section: give shear_coefficient or shear_area, not both, got "
+            f"shear_coefficient = {shown(kappa)} and shear_area = {shown(area)}"
+        )
+    if kappa is not None:
+        number = to_float(kappa)
+        if number is None or not (math.isfinite(number) and 0.0 < number <= 2.0):
+            raise BeamError(
+                f"section: shear_coefficient must be a finite number in (0, 2] [-], "
+                f"got {shown(kappa)}"
+            )
+        object.__setattr__(section, "shear_coefficient", number)
+    if area is not None:
+        object.__setattr__(section, "shear_area", positive("section", "shear_area", area, "m^2"))
+
+
+def _shear_dict(section: object) -> dict[str, float | str]:
+    out: dict[str, float | str] = {}
+    for key in ("shear_coefficient", "shear_area"):
+        value = getattr(section, key, None)
+        if value is not None:
+            out[key] = value
+    return out
+
+
+def shear_factor(section: Section, poisson_ratio: float | None) -> float | None:
+    """The shear coefficient kappa [-] of a section (kappa A is its shear area).
+
+    Parameters
+    ----------
+    section : Section
+        Any section; ``shear_coefficient`` or ``shear_area`` if it has them.
+    poisson_ratio : float or None
+        nu [-] of the material, for Cowper's coefficients.
+
+    Returns
+    -------
+    float or None
+        The given coefficient, ``shear_area / area``, or Cowper's (1966) value for a
+        circle 6 (1 + nu) / (7 + 6 nu), a rectangle 10 (1 + nu) / (12 + 11 nu) or a tube;
+        None when it cannot be known (a generic section, or no nu for a shape).
+    """
+    kappa = getattr(section, "shear_coefficient", None)
+    if kappa is not None:
+        return float(kappa)
+    area = getattr(section, "shear_area", None)
+    if area is not None:
+        return float(area) / float(section.area)
+    if poisson_ratio is None:
+        return None
+    # Cowper's formulas live with the member functions (imported here, not at the top:
+    # the methods import the model)
+    from ..methods._timoshenko import cowper_circle, cowper_rectangle, cowper_tube
+
+    if isinstance(section, Circle):
+        return cowper_circle(poisson_ratio)
+    if isinstance(section, Rectangle):
+        return cowper_rectangle(poisson_ratio)
+    if isinstance(section, Tube):
+        return cowper_tube(poisson_ratio, section.inner_diameter / section.outer_diameter)
+    return None
 
 
 @runtime_checkable
@@ -50,8 +124,11 @@ class Circle:
     """
 
     diameter: float
+    shear_coefficient: float | None = None
+    shear_area: float | None = None
 
     def __post_init__(self) -> None:
+        _shear_data(self)
         object.__setattr__(self, "diameter", positive("section", "diameter", self.diameter, "m"))
 
     @property
@@ -69,7 +146,7 @@ class Circle:
         return self.diameter
 
     def to_dict(self) -> dict[str, float | str]:
-        return {"shape": "circle", "diameter": self.diameter}
+        return {"shape": "circle", "diameter": self.diameter} | _shear_dict(self)
 
 
 @dataclass(frozen=True)
@@ -78,8 +155,11 @@ class Tube:
 
     outer_diameter: float
     inner_diameter: float
+    shear_coefficient: float | None = None
+    shear_area: float | None = None
 
     def __post_init__(self) -> None:
+        _shear_data(self)
         outer = positive("section", "outer_diameter", self.outer_diameter, "m")
         inner = to_float(self.inner_diameter)
         if inner is None or not (math.isfinite(inner) and 0.0 <= inner < outer):
@@ -113,7 +193,7 @@ class Tube:
             "shape": "tube",
             "outer_diameter": self.outer_diameter,
             "inner_diameter": self.inner_diameter,
-        }
+        } | _shear_dict(self)
 
 
 @dataclass(frozen=True)
@@ -122,8 +202,11 @@ class Rectangle:
 
     width: float
     height: float
+    shear_coefficient: float | None = None
+    shear_area: float | None = None
 
     def __post_init__(self) -> None:
+        _shear_data(self)
         object.__setattr__(self, "width", positive("section", "width", self.width, "m"))
         object.__setattr__(self, "height", positive("section", "height", self.height, "m"))
 
@@ -141,7 +224,7 @@ class Rectangle:
         return self.height
 
     def to_dict(self) -> dict[str, float | str]:
-        return {"shape": "rectangle", "width": self.width, "height": self.height}
+        return {"shape": "rectangle", "width": self.width, "height": self.height} | _shear_dict(self)
 
 
 @dataclass(frozen=True)
@@ -150,8 +233,11 @@ class GenericSection:
 
     area: float
     second_moment: float
+    shear_coefficient: float | None = None
+    shear_area: float | None = None
 
     def __post_init__(self) -> None:
+        _shear_data(self)
         object.__setattr__(self, "area", positive("section", "area", self.area, "m^2"))
         object.__setattr__(
             self, "second_moment", positive("section", "second_moment", self.second_moment, "m^4")
@@ -163,4 +249,4 @@ class GenericSection:
         return math.sqrt(12.0 * self.second_moment / self.area)
 
     def to_dict(self) -> dict[str, float | str]:
-        return {"area": self.area, "second_moment": self.second_moment}
+        return {"area": self.area, "second_moment": self.second_moment} | _shear_dict(self)

@@ -92,6 +92,9 @@ def solve(
     >>> [round(float(v), 5) for v in result.lam]
     [2.5101, 4.44542, 5.81961]
     """
+    from .._common import check_theory  # the one theory check of the methods
+
+    check_theory(beam, "exact", {"euler-bernoulli"})
     n_modes = check_count("n_modes", n_modes)
     check_choice("normalization", normalization, ("max", "mass"))
     if (

@@ -112,6 +112,9 @@ def solve(
     >>> result.lam.round(5).tolist()
     [2.50994, 4.44279, 5.81369]
     """
+    from .._common import check_theory  # the one theory check of the methods
+
+    check_theory(beam, "rmb", {"euler-bernoulli"})
     n_modes = check_count("n_modes", n_modes)
     divisions = check_count("divisions", divisions)
     check_choice("disposition", disposition, ("paper", "simpson"))
