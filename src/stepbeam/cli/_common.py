@@ -13,15 +13,17 @@ import math
 import os
 import re
 import sys
+import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
 from .._plain import plain
 from ..analysis import DEFAULT_MODES, option_specs
-from ..beamfile import load_beam, load_beam_file, paper_beam
-from ..errors import BeamError
-from ..model import Beam
+from ..beamfile import load_beam_file, paper_beam
+from ..errors import BeamError, PlausibilityWarning
+from ..model import THEORIES, Beam
+from ..model.plausibility import beam_warnings
 from ..study.convergence import DEFAULT_STEPS
 from ..units import LENGTH_UNITS, SYSTEMS, UnitSystem
 
@@ -50,9 +52,39 @@ def add_format_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def beam_from_argument(path: str | None) -> Beam:
-    """The beam named on the command line, or the built-in paper beam."""
-    return paper_beam() if path is None else load_beam(path)
+def add_theory_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--theory", choices=THEORIES, default=None,
+        help="beam theory: " + ", ".join(THEORIES) + " (default: the beam file's "
+        "[model] theory, else euler-bernoulli)",
+    )
+
+
+def _loaded(path: str | None, theory: str | None) -> tuple[Beam, UnitSystem]:
+    """The beam (in ``theory`` if given) and its declared units, checked for plausibility.
+
+    ``--theory`` is a transformation of the beam (`Beam.with_theory`), so the
+    plausibility warnings are those of the beam that is solved (silent on stubby
+    segments in Timoshenko theory).
+    """
+    if path is None:
+        beam, declared = paper_beam(), UnitSystem()
+    else:
+        beam, declared = load_beam_file(path, check=False)
+    if theory is not None:
+        try:
+            beam = beam.with_theory(theory)  # type: ignore[arg-type]
+        except BeamError as err:
+            raise BeamError(f"{path or 'paper beam'}: --theory {theory}: {err}") from None
+    if path is not None:
+        for text in beam_warnings(beam, declared):
+            warnings.warn(f"{path}: {text}", PlausibilityWarning, stacklevel=2)
+    return beam, declared
+
+
+def beam_from_argument(path: str | None, theory: str | None = None) -> Beam:
+    """The beam named on the command line, or the built-in paper beam (in ``theory``)."""
+    return _loaded(path, theory)[0]
 
 
 #: what ``--units`` takes: a length unit, or a named system (its length unit)
@@ -68,16 +100,16 @@ def add_units_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def beam_and_units(path: str | None, units: str | None = None) -> tuple[Beam, UnitSystem]:
+def beam_and_units(
+    path: str | None, units: str | None = None, theory: str | None = None
+) -> tuple[Beam, UnitSystem]:
     """The beam named on the command line (or the paper beam) and the units to print in.
 
     ``units`` (``--units``) overrides the beam file's declared units; either way only the
-    length unit is used for output (positions, abscissae).
+    length unit is used for output (positions, abscissae). ``theory`` (``--theory``)
+    overrides the file's ``[model] theory``.
     """
-    if path is None:
-        beam, declared = paper_beam(), UnitSystem()
-    else:
-        beam, declared = load_beam_file(path)
+    beam, declared = _loaded(path, theory)
     if units is None:
         return beam, declared
     if units in SYSTEMS:

@@ -12,6 +12,7 @@ from ._common import (
     add_format_argument,
     add_method_arguments,
     add_modes_argument,
+    add_theory_argument,
     beam_from_argument,
     describe_options,
     options_by_method,
@@ -31,6 +32,7 @@ def register(sub: Any) -> None:
         "(method / exact - 1) * 100 % of lambda, degrees of freedom and solution time.",
     )
     add_beam_argument(parser)
+    add_theory_argument(parser)
     add_modes_argument(parser)
     add_method_arguments(parser)
     add_format_argument(parser)
@@ -103,7 +105,7 @@ def _shown_options(method: str, options: dict[str, Any]) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    beam = beam_from_argument(args.beam)
+    beam = beam_from_argument(args.beam, args.theory)
     given = options_by_method(args, tuple(METHODS))
     options = {name: value for opts in given.values() for name, value in opts.items()}
     write(format_comparison(compare_methods(beam, args.modes, **options), args.format))

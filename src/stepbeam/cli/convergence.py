@@ -13,6 +13,7 @@ from ._common import (
     add_method_arguments,
     add_modes_argument,
     add_refinement_arguments,
+    add_theory_argument,
     beam_from_argument,
     method_options,
     positive_int,
@@ -34,6 +35,7 @@ def register(sub: Any) -> None:
         "prints Table 1 of Salinic & Nikolic (2013).",
     )
     add_beam_argument(parser)
+    add_theory_argument(parser)
     parser.add_argument("--method", choices=("rmb", "fem"), default="rmb", help="default: rmb")
     add_refinement_arguments(parser)
     add_modes_argument(parser)
@@ -140,7 +142,7 @@ def format_study(study: ConvergenceStudy, form: str, digits: int) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    beam = beam_from_argument(args.beam)
+    beam = beam_from_argument(args.beam, args.theory)
     options = method_options(args, args.method)
     progress = None
     if sys.stderr.isatty():

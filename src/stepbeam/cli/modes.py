@@ -15,6 +15,7 @@ from ._common import (
     add_format_argument,
     add_method_arguments,
     add_modes_argument,
+    add_theory_argument,
     add_units_argument,
     beam_and_units,
     fail,
@@ -53,6 +54,7 @@ def register(sub: Any) -> None:
         "writes one row per mode and x.",
     )
     add_beam_argument(parser)
+    add_theory_argument(parser)
     parser.add_argument(
         "--method",
         choices=tuple(METHODS),
@@ -119,7 +121,7 @@ def format_modes(
 def run(args: argparse.Namespace) -> int:
     if args.points < 2:
         raise fail(f"--points must be at least 2, got {args.points}")
-    beam, units = beam_and_units(args.beam, args.units)
+    beam, units = beam_and_units(args.beam, args.units, args.theory)
     options = method_options(args, args.method)
     result = modal_analysis(beam, args.method, args.modes, **options)
     warn_short_modes(result, units)

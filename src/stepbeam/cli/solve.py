@@ -16,6 +16,7 @@ from ._common import (
     add_format_argument,
     add_method_arguments,
     add_modes_argument,
+    add_theory_argument,
     add_units_argument,
     beam_and_units,
     describe_options,
@@ -40,6 +41,7 @@ def register(sub: Any) -> None:
         "written in any units ([units] in the file); frequencies are always in Hz and rad/s.",
     )
     add_beam_argument(parser)
+    add_theory_argument(parser)
     parser.add_argument(
         "--method", choices=tuple(METHODS), default=DEFAULT_METHOD,
         help=f"default: {DEFAULT_METHOD} (the transcendental solution)",
@@ -93,7 +95,7 @@ def warn_short_modes(result: ModalResult, units: UnitSystem) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    beam, units = beam_and_units(args.beam, args.units)
+    beam, units = beam_and_units(args.beam, args.units, args.theory)
     options = method_options(args, args.method)
     result = modal_analysis(beam, args.method, args.modes, **options)
     warn_short_modes(result, units)

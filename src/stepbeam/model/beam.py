@@ -285,7 +285,7 @@ def _check_title(title: Any) -> None:
 
 @dataclass(frozen=True)
 class Beam:
-    """A stepped beam (Euler-Bernoulli, Rayleigh or Timoshenko): uniform segments from x = 0 (left) to x = L.
+    """A stepped beam (Euler-Bernoulli, Rayleigh or Timoshenko): segments from x = 0 to L.
 
     Parameters
     ----------

@@ -146,7 +146,8 @@ class Circle:
         return self.diameter
 
     def to_dict(self) -> dict[str, float | str]:
-        return {"shape": "circle", "diameter": self.diameter} | _shear_dict(self)
+        out: dict[str, float | str] = {"shape": "circle", "diameter": self.diameter}
+        return out | _shear_dict(self)
 
 
 @dataclass(frozen=True)
@@ -189,11 +190,12 @@ class Tube:
         return self.outer_diameter
 
     def to_dict(self) -> dict[str, float | str]:
-        return {
+        out: dict[str, float | str] = {
             "shape": "tube",
             "outer_diameter": self.outer_diameter,
             "inner_diameter": self.inner_diameter,
-        } | _shear_dict(self)
+        }
+        return out | _shear_dict(self)
 
 
 @dataclass(frozen=True)
@@ -224,7 +226,8 @@ class Rectangle:
         return self.height
 
     def to_dict(self) -> dict[str, float | str]:
-        return {"shape": "rectangle", "width": self.width, "height": self.height} | _shear_dict(self)
+        out: dict[str, float | str] = {"shape": "rectangle", "width": self.width}
+        return out | {"height": self.height} | _shear_dict(self)
 
 
 @dataclass(frozen=True)
@@ -249,4 +252,5 @@ class GenericSection:
         return math.sqrt(12.0 * self.second_moment / self.area)
 
     def to_dict(self) -> dict[str, float | str]:
-        return {"area": self.area, "second_moment": self.second_moment} | _shear_dict(self)
+        out: dict[str, float | str] = {"area": self.area, "second_moment": self.second_moment}
+        return out | _shear_dict(self)
