@@ -38,7 +38,8 @@ SOFT = 1e-12
 def rigid_mass_matrix(beam: Beam) -> np.ndarray:
     """Kinetic-energy matrix of w = a + b x in (a [m], b [rad]) [kg, kg*m, kg*m^2].
 
-    Exact for the continuous beam; Routh's equimomental particles and consistent
+    Exact for the continuous beam (with the sections' rotary inertia rho I in Rayleigh
+    and Timoshenko theory); Routh's equimomental particles and consistent
     finite-element masses reproduce it exactly (same mass, centre and second moment).
     """
     m = np.zeros((2, 2))
@@ -48,6 +49,8 @@ def rigid_mass_matrix(beam: Beam) -> np.ndarray:
         m += mu * np.array(
             [[x1 - x0, (x1**2 - x0**2) / 2], [(x1**2 - x0**2) / 2, (x1**3 - x0**3) / 3]]
         )
+        if getattr(beam, "theory", "euler-bernoulli") != "euler-bernoulli":
+            m[1, 1] += seg.rotary_inertia_per_length * (x1 - x0)  # rho I: rotation b
     for pm in beam.masses:
         x = pm.position
         m += pm.mass * np.array([[1.0, x], [x, x * x]]) + pm.rotary_inertia * np.array(

@@ -478,8 +478,12 @@ def clamped_count(
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(5)
 
 
-def _shapes(phi: Array, length: Array, xi: float) -> tuple[Array, Array, Array, Array]:
-    """Interdependent shape functions N_w, N_psi and their x-derivatives at xi (n, 4)."""
+def _shapes(
+    phi: Array, length: Array, xi: float | Array
+) -> tuple[Array, Array, Array, Array]:
+    """Interdependent shape functions N_w, N_psi and their x-derivatives at xi (n, 4)
+
+    (xi a scalar or one value per element, shape (n,)); the FEM mode shapes use them."""
     mu = 1.0 / (1.0 + phi)
     ll = length
     nw = np.stack([

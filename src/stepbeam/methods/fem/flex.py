@@ -20,6 +20,12 @@ error in the first eigenvalue of the paper's beam at 3000 elements per segment).
 The sweep's rounding grows only with the number of additions, so it keeps
 ~1e-13 at a million elements per segment (see docs/fem.md).
 
+Timoshenko elements (interdependent interpolation) have the exact static
+stiffness of a Timoshenko beam: between the nodes the static field is the cubic
+above plus the shear deflection, w' = psi + Q / (kappa G A) with Q = -V constant
+in an element (psi takes theta's place, M = E I psi'). The sweep adds that term and
+stays exact. Rayleigh elements have the Hermite stiffness: the same sweep.
+
 Rigid-body modes (beam.rigid_body_modes()) make the support system singular;
 the operator is then the flexibility on the M-orthogonal complement of the
 rigid motions (loads made self-equilibrated, results made M-orthogonal to the
@@ -75,7 +81,10 @@ def _sweep(
     theta = np.zeros_like(force)
     theta[1:] = np.cumsum((m_e * h + v_e * (h * h / 2.0)) / ei, axis=0)
     w = np.zeros_like(force)
-    w[1:] = np.cumsum(theta[:-1] * h + (m_e * (h * h / 2.0) + v_e * (h**3 / 6.0)) / ei, axis=0)
+    increment = theta[:-1] * h + (m_e * (h * h / 2.0) + v_e * (h**3 / 6.0)) / ei
+    if mesh.shear_stiffness is not None:  # Timoshenko: w' = psi + Q / kGA, Q = -V
+        increment = increment - v_e * (h / mesh.shear_stiffness[:, None])
+    w[1:] = np.cumsum(increment, axis=0)
     return w, theta, bending[-1], shear[-1]
 
 

@@ -7,6 +7,13 @@ different length, the shorter one). With s = h the element matrices are a single
 factor times an integer matrix, so the assembly of a uniform run of elements is
 exact up to that one factor (no rounding in the sums), and w and phi have the
 same scale.
+
+Rayleigh and Timoshenko beams (``beam.theory``) use the elements of
+`stepbeam.methods._timoshenko.element_matrices`: the Rayleigh element (Hermite
+stiffness, consistent mass with the rotary inertia rho I) and the locking-free
+interdependent-interpolation Timoshenko element (exact static stiffness with shear
+flexibility, consistent mass with rotary inertia). Their rotation unknown is the
+section rotation psi (= w' without shear), scaled like the slope.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ...model import Beam
+from .._timoshenko import element_matrices
 
 __all__ = [
     "ELEMENT_MASS_CONSISTENT",
@@ -30,6 +38,7 @@ __all__ = [
     "Model",
     "assemble",
     "build_mesh",
+    "lumped_element_mass",
 ]
 
 MassKind = Literal["consistent", "lumped"]
@@ -66,6 +75,12 @@ class Mesh:
         Element length h [m], bending stiffness E I [N*m^2] and rho A [kg/m].
     slope_scale : ndarray, shape (n_nodes,)
         The length s [m] of each node: its rotation unknown is phi = s theta.
+    theory : str
+        The beam theory of the elements.
+    shear_stiffness : ndarray, shape (n_elements,)
+        kappa G A [N] (inf unless the theory is Timoshenko).
+    rotary_inertia : ndarray, shape (n_elements,)
+        rho I [kg*m] (0 for Euler-Bernoulli).
     """
 
     nodes: np.ndarray
@@ -73,6 +88,40 @@ class Mesh:
     stiffness: np.ndarray
     mass_per_length: np.ndarray
     slope_scale: np.ndarray
+    theory: str = "euler-bernoulli"
+    shear_stiffness: np.ndarray | None = None
+    rotary_inertia: np.ndarray | None = None
+
+    @property
+    def hermite(self) -> bool:
+        """Euler-Bernoulli elements (the integer matrices times one factor)."""
+        return self.theory == "euler-bernoulli"
+
+    @property
+    def shear_parameter(self) -> np.ndarray:
+        """Phi = 12 E I / (kappa G A h^2) of each element [-] (0 without shear)."""
+        if self.shear_stiffness is None:
+            return np.zeros(self.n_elements)
+        return 12.0 * self.stiffness / (self.shear_stiffness * self.length**2)
+
+    def element_matrices(self) -> tuple[np.ndarray, np.ndarray]:
+        """K and consistent M of every element in (w1, h psi1, w2, h psi2), (n_e, 4, 4).
+
+        Computed once per distinct element (a uniform run of elements shares them).
+        """
+        kga = self.shear_stiffness if self.shear_stiffness is not None else np.full(
+            self.n_elements, np.inf)
+        rho_i = self.rotary_inertia if self.rotary_inertia is not None else np.zeros(
+            self.n_elements)
+        props = np.stack([self.length, self.stiffness, kga, self.mass_per_length, rho_i], 1)
+        unique, inverse = np.unique(props, axis=0, return_inverse=True)
+        k, m = element_matrices(unique[:, 1], unique[:, 2], unique[:, 3], unique[:, 4],
+                                unique[:, 0])
+        scale = np.array([1.0, 0.0, 1.0, 0.0])[None, :] + np.array(
+            [0.0, 1.0, 0.0, 1.0])[None, :] / unique[:, 0:1]
+        factor = scale[:, :, None] * scale[:, None, :]
+        inverse = np.asarray(inverse).reshape(-1)
+        return (k * factor)[inverse], (m * factor)[inverse]
 
     @property
     def n_elements(self) -> int:
@@ -97,12 +146,19 @@ def build_mesh(beam: Beam, elements: int) -> Mesh:
     pieces_h: list[np.ndarray] = []
     pieces_ei: list[np.ndarray] = []
     pieces_mu: list[np.ndarray] = []
+    pieces_kga: list[np.ndarray] = []
+    pieces_ri: list[np.ndarray] = []
+    theory = beam.theory
     for piece, number in zip(split.segments, owner, strict=True):
         whole = beam.segments[int(number)].length
         count = max(1, round(elements * piece.length / whole))
         pieces_h.append(np.full(count, piece.length / count))
         pieces_ei.append(np.full(count, piece.bending_stiffness))
         pieces_mu.append(np.full(count, piece.mass_per_length))
+        if theory == "timoshenko":
+            pieces_kga.append(np.full(count, piece.shear_stiffness))
+        if theory != "euler-bernoulli":
+            pieces_ri.append(np.full(count, piece.rotary_inertia_per_length))
     h = np.concatenate(pieces_h)
     nodes = np.concatenate([[0.0], np.cumsum(h)])
     nodes[-1] = beam.length
@@ -112,7 +168,11 @@ def build_mesh(beam: Beam, elements: int) -> Mesh:
     scale = np.empty(len(nodes))
     scale[0], scale[-1] = h[0], h[-1]
     scale[1:-1] = np.minimum(h[:-1], h[1:])
-    return Mesh(nodes, h, np.concatenate(pieces_ei), np.concatenate(pieces_mu), scale)
+    return Mesh(
+        nodes, h, np.concatenate(pieces_ei), np.concatenate(pieces_mu), scale, theory,
+        np.concatenate(pieces_kga) if pieces_kga else None,
+        np.concatenate(pieces_ri) if pieces_ri else None,
+    )
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,7 +214,10 @@ class Model:
         here for checks and for solvers that factorize K.
         """
         mesh = self.mesh
-        values = _element_values(mesh, ELEMENT_STIFFNESS, mesh.stiffness / mesh.length**3)
+        if mesh.hermite:
+            values = _element_values(mesh, ELEMENT_STIFFNESS, mesh.stiffness / mesh.length**3)
+        else:
+            values = _element_values_each(mesh, mesh.element_matrices()[0])
         return _band_matrix(values, self.springs, self.free)
 
     def full_vector(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -188,6 +251,31 @@ def _element_values(
             if a in (1, 3) or b in (1, 3):
                 values = values * (t[a] * t[b])
             yield a, b, values
+
+
+def _element_values_each(
+    mesh: Mesh, matrices: np.ndarray
+) -> Iterator[tuple[int, int, np.ndarray]]:
+    """Like `_element_values` for one matrix per element, shape (n_e, 4, 4), in
+    (w1, h psi1, w2, h psi2)."""
+    t = np.ones((4, mesh.n_elements))
+    t[1] = mesh.length / mesh.slope_scale[:-1]
+    t[3] = mesh.length / mesh.slope_scale[1:]
+    for a in range(4):
+        for b in range(4):
+            yield a, b, matrices[:, a, b] * (t[a] * t[b])
+
+
+def lumped_element_mass(mesh: Mesh) -> np.ndarray:
+    """Lumped element masses in (w1, h psi1, w2, h psi2), shape (n_e, 4, 4): rho A h / 2
+    on each deflection and rho I h / 2 on each rotation (Rayleigh, Timoshenko)."""
+    n = mesh.n_elements
+    out = np.zeros((n, 4, 4))
+    half = mesh.mass_per_length * mesh.length / 2.0
+    out[:, 0, 0] = out[:, 2, 2] = half
+    if mesh.rotary_inertia is not None:
+        out[:, 1, 1] = out[:, 3, 3] = mesh.rotary_inertia / (2.0 * mesh.length)
+    return out
 
 
 def _band_matrix(
@@ -236,6 +324,12 @@ def assemble(beam: Beam, mesh: Mesh, mass: MassKind) -> Model:
         if math.isfinite(k_r) and k_r > 0:
             ratio = max(ratio, k_r / (node_mass[i] * s**2))
     free = np.flatnonzero(~fixed)
+    if not mesh.hermite:
+        element_mass = (
+            mesh.element_matrices()[1] if mass == "consistent" else lumped_element_mass(mesh)
+        )
+        mass_matrix = _band_matrix(_element_values_each(mesh, element_mass), extra_m, free)
+        return Model(mesh, mass_matrix, free, extra_k, ratio, mass)
     if mass == "consistent":
         per_element = mesh.mass_per_length * mesh.length / 420.0
         entries = _element_values(mesh, ELEMENT_MASS_CONSISTENT, per_element)

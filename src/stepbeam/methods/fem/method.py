@@ -39,6 +39,7 @@ from .mesh import (
     Model,
     assemble,
     build_mesh,
+    lumped_element_mass,
 )
 from .shape import FEMModeShape
 
@@ -55,6 +56,14 @@ ROUNDING = 1.0
 #: calibrated on the measured 428 B per unknown in all for 3 modes at 8e6 unknowns (the
 #: paper's beam, elements=1000000, ru_maxrss): 220 + 8 * 20 Lanczos vectors + 16 * 3 modes.
 BYTES_PER_UNKNOWN = 220.0
+#: Order of convergence of omega^2 in the element length h, per theory and mass
+#: (measured, docs/fem.md): the interdependent Timoshenko element has a constant shear
+#: strain in each element, so the shear energy converges like h^2.
+ORDER = {
+    ("euler-bernoulli", "consistent"): 4, ("rayleigh", "consistent"): 4,
+    ("timoshenko", "consistent"): 2, ("euler-bernoulli", "lumped"): 2,
+    ("rayleigh", "lumped"): 2, ("timoshenko", "lumped"): 2,
+}
 #: Largest relative uncertainty of omega^2 from the support system that is returned
 #: (with a warning); beyond it the solve is refused.
 SUPPORT_LIMIT = 1e-2
@@ -157,6 +166,8 @@ def solve(
         "elements": mesh.n_elements,
         "elements_per_segment": elements,
         "mass": mass,
+        "theory": beam.theory,
+        "order": ORDER[(beam.theory, mass)],
         "rigid_body_modes": n_rigid - len(soft),
         "soft_restraint_modes": len(soft),
     }
@@ -198,7 +209,8 @@ def solve(
         worse = np.flatnonzero(rounding > disc)
         if len(worse):
             i = int(worse[0])
-            best = _balance(elements, float(disc[i]), float(rounding[i]), mass)
+            best = _balance(elements, float(disc[i]), float(rounding[i]),
+                            ORDER[(beam.theory, mass)])
             warnings.append(
                 f"fem: with elements={elements} the estimated rounding error of mode "
                 f"{n_rigid + i + 1} (omega^2 to ~{rounding[i]:.0e}) exceeds its discretization "
@@ -207,6 +219,9 @@ def solve(
         w_nodes, theta_nodes = model.full_vector(eig.vectors)
         modal_mass = np.einsum("ik,ik->k", eig.vectors, model.mass @ eig.vectors)
         nodes, stiffness = _frozen(mesh.nodes), _frozen(mesh.stiffness)
+        shear_parameter = (
+            _frozen(mesh.shear_parameter) if mesh.shear_stiffness is not None else None
+        )
         for k in range(wanted):
             shape = FEMModeShape(
                 number=n_rigid + k + 1,
@@ -216,6 +231,7 @@ def solve(
                 nodal_slope=_frozen(theta_nodes[:, k]),
                 bending_stiffness=stiffness,
                 raw_modal_mass=float(modal_mass[k]),
+                shear_parameter=shear_parameter,
             )
             shapes.append(shape.normalized(normalization))
     else:
@@ -322,16 +338,33 @@ def _discretization_error(model: Model, vectors: np.ndarray, omega2: np.ndarray)
     mesh = model.mesh
     u = _element_vectors(model, vectors)
     h = mesh.length[:, None]
-    weight = (mesh.mass_per_length[:, None] * h)[:, None, :]  # rho A h of each element
-    kinetic = np.einsum("eik,ij,ejk->ek", u, ELEMENT_MASS_CONSISTENT / 420.0, u * weight)
-    beta_h4 = (mesh.mass_per_length[:, None] / mesh.stiffness[:, None]) * omega2[None, :] * h**4
     modal = np.einsum("ik,ik->k", vectors, model.mass @ vectors)  # point masses included
+    beta_h4 = (mesh.mass_per_length[:, None] / mesh.stiffness[:, None]) * omega2[None, :] * h**4
+    if mesh.hermite:
+        weight = (mesh.mass_per_length[:, None] * h)[:, None, :]  # rho A h of each element
+        kinetic = np.einsum("eik,ij,ejk->ek", u, ELEMENT_MASS_CONSISTENT / 420.0, u * weight)
+        consistent = None
+    else:
+        consistent = mesh.element_matrices()[1]
+        kinetic = np.einsum("eik,eij,ejk->ek", u, consistent, u)
     estimate = np.sum(kinetic * beta_h4, axis=0) / modal / 720.0
+    if mesh.shear_stiffness is not None:
+        # the element's shear force is constant where the true one varies with
+        # Q' = -rho A omega^2 w: the energy of the difference, int (dQ)^2 / kGA =
+        # (rho A omega^2 w)^2 h^3 / (12 kGA), over omega^2 times the modal mass
+        w2 = (u[:, 0] ** 2 + u[:, 0] * u[:, 2] + u[:, 2] ** 2) / 3.0  # mean w^2 (linear w)
+        shear = (mesh.mass_per_length**2 * mesh.length**3 / (12.0 * mesh.shear_stiffness))
+        estimate = estimate + omega2 * np.sum(shear[:, None] * w2, axis=0) / modal
     if model.mass_kind == "lumped":
-        lumped = np.zeros((4, 4))
-        lumped[0, 0] = lumped[2, 2] = 0.5
-        diff = ELEMENT_MASS_CONSISTENT / 420.0 - lumped
-        change = np.einsum("eik,ij,ejk->k", u, diff, u * weight)
+        if consistent is None:
+            weight = (mesh.mass_per_length[:, None] * h)[:, None, :]
+            lumped = np.zeros((4, 4))
+            lumped[0, 0] = lumped[2, 2] = 0.5
+            diff = ELEMENT_MASS_CONSISTENT / 420.0 - lumped
+            change = np.einsum("eik,ij,ejk->k", u, diff, u * weight)
+        else:
+            diff_e = consistent - lumped_element_mass(mesh)
+            change = np.einsum("eik,eij,ejk->k", u, diff_e, u)
         estimate = estimate + np.abs(change) / modal
     return np.asarray(estimate)
 
@@ -339,14 +372,27 @@ def _discretization_error(model: Model, vectors: np.ndarray, omega2: np.ndarray)
 def _pencil_max(model: Model) -> float:
     """Upper estimate of the largest eigenvalue of (K, M) [1/s^2] (element bound)."""
     mesh: Mesh = model.mesh
+    if not mesh.hermite:  # the largest element eigenvalue, once per distinct element
+        k, m = mesh.element_matrices()
+        if model.mass_kind == "lumped":
+            m = lumped_element_mass(mesh)
+        n_e = mesh.n_elements
+        rows = np.concatenate([k.reshape(n_e, 16), m.reshape(n_e, 16)], axis=1)
+        _, first = np.unique(rows, axis=0, return_index=True)
+        top = 0.0
+        for e in first:
+            massive = np.flatnonzero(np.diag(m[e]) > 0)
+            sub_k = k[e][np.ix_(massive, massive)]
+            sub_m = m[e][np.ix_(massive, massive)]
+            top = max(top, float(np.max(np.abs(np.linalg.eigvals(np.linalg.solve(sub_m, sub_k))))))
+        return float(max(top, model.spring_ratio))
     element = mesh.stiffness / (mesh.mass_per_length * mesh.length**4)
     element = _ELEMENT_MAX[model.mass_kind] * element
     return float(max(np.max(element), model.spring_ratio))
 
 
-def _balance(elements: int, disc: float, rounding: float, mass: str) -> int:
+def _balance(elements: int, disc: float, rounding: float, order: int) -> int:
     """Elements per segment where the two error estimates meet (disc ~ N^-p, rounding ~ N)."""
-    order = 4 if mass == "consistent" else 2
     if disc <= 0:
         return 1
     return max(1, int(round(elements * (disc / rounding) ** (1.0 / (order + 1)))))
