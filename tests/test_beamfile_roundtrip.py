@@ -58,6 +58,7 @@ def materials(draw: st.DrawFn) -> Material:
     if kind == "g":
         return Material(e, rho, shear_modulus=draw(st.floats(1.0, 1e12)))
     v = draw(nu)
+    e = max(e, 10.0)  # a given G must itself lie in 1 .. 1e14 Pa
     return Material(e, rho, v, e / (2 * (1 + v)))
 
 

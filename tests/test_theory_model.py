@@ -176,3 +176,14 @@ def test_cli_theory_overrides_the_file(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["stepbeam: error: method 'exact' does not model theory 'timoshenko' yet; "
                    "use method='fem'"]  # and no slenderness warning: the solved beam is Timoshenko
+
+
+def test_a_derived_shear_modulus_is_not_written():
+    """E = 1 Pa, nu = 0.5 derive G = 1/3 Pa, below the range a given G must lie in:
+    written with the file it could not be read back (found by the round-trip test)."""
+    beam = Beam([Segment(1.0, Circle(0.01), Material(1.0, 1.0, poisson_ratio=0.5))])
+    text = beam_to_toml(beam)
+    assert "shear_modulus" not in text
+    assert beam_from_dict(tomllib.loads(text)) == beam
+    given = Beam([Segment(1.0, Circle(0.01), Material(2e11, 7850.0, 0.3, 2e11 / 2.6 * (1 + 1e-10)))])
+    assert beam_from_dict(tomllib.loads(beam_to_toml(given))) == given

@@ -523,11 +523,7 @@ def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
             "section": s.section.to_dict(),
             "youngs_modulus": s.material.youngs_modulus,
             "density": s.material.density,
-            **{
-                key: getattr(s.material, key)
-                for key in ("poisson_ratio", "shear_modulus")
-                if getattr(s.material, key) is not None
-            },
+            **_elastic(s.material),
         }
         for s in beam.segments
     ]
@@ -545,6 +541,19 @@ def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
             }
             for s in beam.springs
         ]
+    return out
+
+
+def _elastic(material: Material) -> dict[str, float]:
+    """The material's poisson_ratio and shear_modulus as given: G is left out where it is
+    the one nu derives (reading nu alone derives it again, bit for bit; writing it could
+    even put a derived G outside the range a given one must lie in)."""
+    out: dict[str, float] = {}
+    nu, g = material.poisson_ratio, material.shear_modulus
+    if nu is not None:
+        out["poisson_ratio"] = nu
+    if g is not None and (nu is None or g != material.youngs_modulus / (2.0 * (1.0 + nu))):
+        out["shear_modulus"] = g
     return out
 
 
