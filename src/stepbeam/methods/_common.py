@@ -23,6 +23,7 @@ __all__ = [
     "available_memory",
     "mass_orthonormal",
     "check_choice",
+    "check_theory",
     "check_count",
     "require_memory",
     "rigid_mass_matrix",
@@ -41,7 +42,8 @@ SOFT = 1e-12
 def rigid_mass_matrix(beam: Beam) -> np.ndarray:
     """Kinetic-energy matrix of w = a + b x in (a [m], b [rad]) [kg, kg*m, kg*m^2].
 
-    Exact for the continuous beam; Routh's equimomental particles and consistent
+    Exact for the continuous beam (with the sections' rotary inertia rho I in Rayleigh
+    and Timoshenko theory); Routh's equimomental particles and consistent
     finite-element masses reproduce it exactly (same mass, centre and second moment).
     """
     m = np.zeros((2, 2))
@@ -51,6 +53,8 @@ def rigid_mass_matrix(beam: Beam) -> np.ndarray:
         m += mu * np.array(
             [[x1 - x0, (x1**2 - x0**2) / 2], [(x1**2 - x0**2) / 2, (x1**3 - x0**3) / 3]]
         )
+        if getattr(beam, "theory", "euler-bernoulli") != "euler-bernoulli":
+            m[1, 1] += seg.rotary_inertia_per_length * (x1 - x0)  # rho I: rotation b
     for pm in beam.masses:
         x = pm.position
         m += pm.mass * np.array([[1.0, x], [x, x * x]]) + pm.rotary_inertia * np.array(
@@ -185,6 +189,30 @@ def check_count(name: str, value: Any, *, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
         raise BeamError(f"{name} must be an integer >= {minimum}, got {value!r}")
     return int(value)
+
+
+def check_theory(beam: Beam, method: str, supported: frozenset[str] | set[str]) -> None:
+    """Refuse, in one line, a beam whose theory ``method`` does not model.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam; its ``theory`` is checked.
+    method : str
+        The method's name, for the message.
+    supported : set of str
+        The theories the method models (its ``THEORIES``).
+
+    Raises
+    ------
+    BeamError
+        ``method 'exact' does not model theory 'timoshenko' yet; use method='fem'``.
+    """
+    theory = getattr(beam, "theory", "euler-bernoulli")
+    if theory not in supported:
+        raise BeamError(
+            f"method {method!r} does not model theory {theory!r} yet; use method='fem'"
+        )
 
 
 def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
