@@ -545,9 +545,12 @@ def _beam_data(beam: Beam, number: Callable[[float], Any]) -> dict[str, Any]:
 
 
 def _elastic(material: Material) -> dict[str, float]:
-    """The material's poisson_ratio and shear_modulus as given: G is left out where it is
-    the one nu derives (reading nu alone derives it again, bit for bit; writing it could
-    even put a derived G outside the range a given one must lie in)."""
+    """The material's poisson_ratio and shear_modulus as given.
+
+    G is left out where it is the one nu derives (reading nu alone derives it again, bit
+    for bit; writing it could even put a derived G outside the range a given one must lie
+    in).
+    """
     out: dict[str, float] = {}
     nu, g = material.poisson_ratio, material.shear_modulus
     if nu is not None:

@@ -148,8 +148,10 @@ class NodeAttachments:
 
 
 def node_of(x: np.ndarray, position: float, length: float, what: str) -> int:
-    """Index of the node of ``x`` (ascending [m]) at ``position``, within the model's one
-    tolerance, `NODE_TOLERANCE` times the beam's ``length``."""
+    """Index of the node of ``x`` (ascending [m]) at ``position``.
+
+    Within the model's one tolerance, `NODE_TOLERANCE` times the beam's ``length``.
+    """
     k = int(np.clip(np.searchsorted(x, position), 1, len(x) - 1)) if len(x) > 1 else 0
     if k and abs(x[k - 1] - position) <= abs(x[k] - position):
         k -= 1

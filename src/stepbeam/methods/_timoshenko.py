@@ -1,5 +1,7 @@
-"""Uniform Rayleigh and Timoshenko members: shear coefficients, exact dynamic stiffness,
-the clamped-clamped member count J0 and locking-free finite elements.
+"""Uniform Rayleigh and Timoshenko members.
+
+Shear coefficients, exact dynamic stiffness, the clamped-clamped member count J0 and
+locking-free finite elements.
 
 Standalone numpy functions (not yet used by the solvers); docs/timoshenko.md has the
 derivations and the measured numbers.
@@ -481,9 +483,10 @@ _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(5)
 def _shapes(
     phi: Array, length: Array, xi: float | Array
 ) -> tuple[Array, Array, Array, Array]:
-    """Interdependent shape functions N_w, N_psi and their x-derivatives at xi (n, 4)
+    """Interdependent shape functions N_w, N_psi and their x-derivatives at xi, (n, 4).
 
-    (xi a scalar or one value per element, shape (n,)); the FEM mode shapes use them."""
+    xi is a scalar or one value per element, shape (n,); the FEM mode shapes use them.
+    """
     mu = 1.0 / (1.0 + phi)
     ll = length
     nw = np.stack([

@@ -408,6 +408,7 @@ class Beam:
 
     @property
     def n_segments(self) -> int:
+        """Number of segments."""
         return len(self.segments)
 
     @property
@@ -429,7 +430,7 @@ class Beam:
 
     def frequency_coefficient(self, omega: float | np.ndarray) -> np.ndarray:
         """lambda = (omega^2 rho_1 A_1 L^4 / (E_1 I_1))^(1/4) for omega [rad/s]."""
-        return self.coefficient_scale * np.sqrt(np.asarray(omega, dtype=float))
+        return np.asarray(self.coefficient_scale * np.sqrt(np.asarray(omega, dtype=float)))
 
     def omega_from_coefficient(self, lam: float | np.ndarray) -> np.ndarray:
         """Angular frequency [rad/s] for a frequency coefficient lambda."""
@@ -470,8 +471,9 @@ class Beam:
         )
 
     def with_theory(self, theory: Theory) -> Beam:
-        """A copy in another beam theory (``"euler-bernoulli"``, ``"rayleigh"``,
-        ``"timoshenko"``).
+        """A copy in another beam theory.
+
+        ``theory`` is ``"euler-bernoulli"``, ``"rayleigh"`` or ``"timoshenko"``.
 
         Examples
         --------
@@ -518,9 +520,12 @@ class Beam:
         return self._with_segment_at(index, replace(segment, section=section))
 
     def with_material(self, index: int, **changes: Any) -> Beam:
-        """A copy with fields of segment ``index``'s material changed (``youngs_modulus``
-        [Pa], ``density`` [kg/m^3], ``poisson_ratio`` [-], ``shear_modulus`` [Pa]); a
-        shear modulus derived from nu is derived again when E or nu change."""
+        """A copy with fields of segment ``index``'s material changed.
+
+        The fields are ``youngs_modulus`` [Pa], ``density`` [kg/m^3], ``poisson_ratio``
+        [-] and ``shear_modulus`` [Pa]; a shear modulus derived from nu is derived again
+        when E or nu change.
+        """
         segment = self.segments[self._segment_position(index)]
         if (
             segment.material.poisson_ratio is not None
@@ -574,11 +579,13 @@ class Beam:
             _, sing, vt = np.linalg.svd(np.array(rows))
             rank = int(np.sum(sing > 1e-9 * sing[0]))
             basis = vt[rank:]
-        return basis * np.array([1.0, 1.0 / length])
+        return np.asarray(basis * np.array([1.0, 1.0 / length]))
 
     def _repr_html_(self) -> str:
-        """A notebook's view: the beam's drawing and data tables (delegates to `post`,
-        imported only when a notebook asks, as `.plot()` does)."""
+        """A notebook's view: the beam's drawing and data tables.
+
+        It delegates to `post`, imported only when a notebook asks, as `.plot()` does.
+        """
         from ..post.notebook import beam_html
 
         return beam_html(self)

@@ -133,19 +133,23 @@ class Circle:
 
     @property
     def area(self) -> float:
+        """Cross-section area A [m^2]."""
         d = self.diameter
         return math.pi / 4.0 * d * d
 
     @property
     def second_moment(self) -> float:
+        """Second moment of area I about the bending axis [m^4]."""
         d2 = self.diameter * self.diameter
         return math.pi / 64.0 * d2 * d2
 
     @property
     def depth(self) -> float:
+        """Depth of the section in the plane of bending [m]."""
         return self.diameter
 
     def to_dict(self) -> dict[str, float | str]:
+        """The section as a beam-file table."""
         out: dict[str, float | str] = {"shape": "circle", "diameter": self.diameter}
         return out | _shear_dict(self)
 
@@ -176,20 +180,24 @@ class Tube:
 
     @property
     def area(self) -> float:
+        """Cross-section area A [m^2]."""
         # (D - d)(D + d): no cancellation for a thin wall, no overflow
         outer, inner = self.outer_diameter, self.inner_diameter
         return math.pi / 4.0 * (outer - inner) * (outer + inner)
 
     @property
     def second_moment(self) -> float:
+        """Second moment of area I about the bending axis [m^4]."""
         outer, inner = self.outer_diameter, self.inner_diameter
         return math.pi / 64.0 * (outer - inner) * (outer + inner) * (outer * outer + inner * inner)
 
     @property
     def depth(self) -> float:
+        """Depth of the section in the plane of bending [m]."""
         return self.outer_diameter
 
     def to_dict(self) -> dict[str, float | str]:
+        """The section as a beam-file table."""
         out: dict[str, float | str] = {
             "shape": "tube",
             "outer_diameter": self.outer_diameter,
@@ -214,18 +222,22 @@ class Rectangle:
 
     @property
     def area(self) -> float:
+        """Cross-section area A [m^2]."""
         return self.width * self.height
 
     @property
     def second_moment(self) -> float:
+        """Second moment of area I about the bending axis [m^4]."""
         h = self.height
         return self.width * h * h * h / 12.0
 
     @property
     def depth(self) -> float:
+        """Depth of the section in the plane of bending [m]."""
         return self.height
 
     def to_dict(self) -> dict[str, float | str]:
+        """The section as a beam-file table."""
         out: dict[str, float | str] = {"shape": "rectangle", "width": self.width}
         return out | {"height": self.height} | _shear_dict(self)
 
@@ -252,5 +264,6 @@ class GenericSection:
         return math.sqrt(12.0 * self.second_moment / self.area)
 
     def to_dict(self) -> dict[str, float | str]:
+        """The section as a beam-file table."""
         out: dict[str, float | str] = {"area": self.area, "second_moment": self.second_moment}
         return out | _shear_dict(self)

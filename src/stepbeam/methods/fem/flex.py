@@ -208,7 +208,7 @@ class Flexibility:
         y = full[model.free]
         if self.rigid.shape[1]:
             y = y - self.rigid @ (self._mass_rigid.T @ y)
-        return y[:, 0] if single else y
+        return np.asarray(y[:, 0] if single else y)
 
 
 def flexibility(beam: Beam, model: Model) -> Flexibility:

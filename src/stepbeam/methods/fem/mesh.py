@@ -102,7 +102,7 @@ class Mesh:
         """Phi = 12 E I / (kappa G A h^2) of each element [-] (0 without shear)."""
         if self.shear_stiffness is None:
             return np.zeros(self.n_elements)
-        return 12.0 * self.stiffness / (self.shear_stiffness * self.length**2)
+        return np.asarray(12.0 * self.stiffness / (self.shear_stiffness * self.length**2))
 
     def element_matrices(self) -> tuple[np.ndarray, np.ndarray]:
         """K and consistent M of every element in (w1, h psi1, w2, h psi2), (n_e, 4, 4).

@@ -92,7 +92,7 @@ class FEMModeShape(ModeShape):
         e, s, h = self._locate(x)
         w1, p1, w2, p2 = self._ends(e, h)
         s2, s3 = s * s, s * s * s
-        return (
+        return np.asarray(
             (1 - 3 * s2 + 2 * s3) * w1
             + (s - 2 * s2 + s3) * p1
             + (3 * s2 - 2 * s3) * w2
@@ -105,27 +105,29 @@ class FEMModeShape(ModeShape):
         e, s, h = self._locate(x)
         w1, p1, w2, p2 = self._ends(e, h)
         s2 = s * s
-        return (
-            (6 * s2 - 6 * s) * (w1 - w2) + (1 - 4 * s + 3 * s2) * p1 + (3 * s2 - 2 * s) * p2
-        ) / h
+        return np.asarray(
+            ((6 * s2 - 6 * s) * (w1 - w2) + (1 - 4 * s + 3 * s2) * p1 + (3 * s2 - 2 * s) * p2)
+            / h
+        )
 
     def _bending_moment(self, x: np.ndarray) -> np.ndarray:
         if self.shear_parameter is not None:
-            return self.bending_stiffness[self._locate(x)[0]] * self._timoshenko(x)[3]
+            return np.asarray(self.bending_stiffness[self._locate(x)[0]] * self._timoshenko(x)[3])
         e, s, h = self._locate(x)
         w1, p1, w2, p2 = self._ends(e, h)
         curvature = ((12 * s - 6) * (w1 - w2) + (6 * s - 4) * p1 + (6 * s - 2) * p2) / h**2
-        return self.bending_stiffness[e] * curvature
+        return np.asarray(self.bending_stiffness[e] * curvature)
 
     def _shear_force(self, x: np.ndarray) -> np.ndarray:
         if self.shear_parameter is not None:  # (E I psi')': psi'' = 12 mu (w1 - w2 ...) / h^3
             e, _, h = self._locate(x)
             mu = 1.0 / (1.0 + self.shear_parameter[e])
             w1, p1, w2, p2 = self._ends(e, h)
-            return self.bending_stiffness[e] * mu * (12 * (w1 - w2) + 6 * (p1 + p2)) / h**3
+            shear = mu * (12 * (w1 - w2) + 6 * (p1 + p2)) / h**3
+            return np.asarray(self.bending_stiffness[e] * shear)
         e, _, h = self._locate(x)
         w1, p1, w2, p2 = self._ends(e, h)
-        return self.bending_stiffness[e] * (12 * (w1 - w2) + 6 * (p1 + p2)) / h**3
+        return np.asarray(self.bending_stiffness[e] * (12 * (w1 - w2) + 6 * (p1 + p2)) / h**3)
 
     def _modal_mass(self) -> float:
         return self.raw_modal_mass
