@@ -7,7 +7,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, Self
 
 import numpy as np
 
@@ -138,7 +138,7 @@ class ModeShape:
         """The method's own discrete points (x [m], w): RMB particles, FEM nodes, or None."""
         return None
 
-    def normalized(self, normalization: Normalization) -> ModeShape:
+    def normalized(self, normalization: Normalization) -> Self:
         """A copy scaled to unit maximum deflection (``"max"``) or unit modal mass (``"mass"``)."""
         if normalization == "mass":
             raw = self._modal_mass()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import scipy.linalg
@@ -14,6 +14,8 @@ from ..errors import BeamError, SolverError
 from ..model import Beam, Support
 from ..model.beam import NODE_TOLERANCE
 from ..results import ModeShape, Normalization, RigidModeShape
+
+S = TypeVar("S", bound=str)
 
 __all__ = [
     "SOFT",
@@ -87,7 +89,7 @@ def rigid_modes(beam: Beam, normalization: Normalization) -> list[RigidModeShape
         ).normalized(normalization)
         for k, v in enumerate(vectors)
     ]
-    return shapes  # type: ignore[return-value]
+    return shapes
 
 
 def mass_orthonormal(vectors: np.ndarray, mass: Any, *, keep: int | None = None) -> np.ndarray:
@@ -217,11 +219,15 @@ def check_theory(beam: Beam, method: str, supported: frozenset[str] | set[str]) 
         )
 
 
-def check_choice(name: str, value: Any, choices: tuple[str, ...]) -> str:
-    """A string option among ``choices``, or a `BeamError` naming them."""
-    if value not in choices:
-        raise BeamError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
-    return str(value)
+def check_choice(name: str, value: object, choices: tuple[S, ...]) -> S:
+    """``value`` as one of ``choices``, typed as they are, or a `BeamError` naming them.
+
+    ``choices`` is typically ``typing.get_args`` of the option's ``Literal`` type.
+    """
+    for choice in choices:
+        if isinstance(value, str) and value == choice:
+            return choice
+    raise BeamError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
 
 
 def soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, list[ModeShape]]:

@@ -23,6 +23,7 @@ suffers); rigid-body modes are deflated. See ``docs/fem.md``.
 from __future__ import annotations
 
 import math
+from typing import get_args
 
 import numpy as np
 
@@ -127,11 +128,9 @@ def solve(
     [2.5101, 4.44542, 5.81961]
     """
     elements = check_count("elements", elements)
-    mass = check_choice("mass", mass, ("consistent", "lumped"))  # type: ignore[assignment]
-    eigensolver = check_choice(  # type: ignore[assignment]
-        "eigensolver", eigensolver, ("auto", "dense", "sparse")
-    )
-    normalization = check_choice("normalization", normalization, ("max", "mass"))  # type: ignore[assignment]
+    mass = check_choice("mass", mass, get_args(MassKind))
+    eigensolver = check_choice("eigensolver", eigensolver, get_args(Eigensolver))
+    normalization = check_choice("normalization", normalization, get_args(Normalization))
     n_modes = check_count("n_modes", n_modes)
     require_memory(
         memory_estimate(beam, elements, n_modes, eigensolver),
