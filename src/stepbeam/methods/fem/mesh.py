@@ -18,7 +18,6 @@ section rotation psi (= w' without shear), scaled like the slope.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cached_property
@@ -28,6 +27,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ...model import Beam
+from .._common import attachments_on_nodes
 from .._timoshenko import element_matrices
 
 __all__ = [
@@ -304,25 +304,13 @@ def assemble(beam: Beam, mesh: Mesh, mass: MassKind) -> Model:
     node_mass = np.zeros(len(mesh.nodes))  # translational mass per node, for spring_ratio
     node_mass[:-1] += half
     node_mass[1:] += half
-    for pm in beam.masses:
-        i = mesh.node_at(pm.position)
-        s = mesh.slope_scale[i]
-        extra_m[2 * i] += pm.mass
-        extra_m[2 * i + 1] += pm.rotary_inertia / s**2
-        node_mass[i] += pm.mass
-    ratio = 0.0
-    for x, k_t, k_r in beam.ground_springs():
-        i = mesh.node_at(x)
-        s = mesh.slope_scale[i]
-        for dof, k in ((2 * i, k_t), (2 * i + 1, k_r / s**2)):
-            if math.isinf(k):
-                fixed[dof] = True
-            else:
-                extra_k[dof] += k
-        if math.isfinite(k_t) and k_t > 0:
-            ratio = max(ratio, k_t / node_mass[i])
-        if math.isfinite(k_r) and k_r > 0:
-            ratio = max(ratio, k_r / (node_mass[i] * s**2))
+    on = attachments_on_nodes(beam, mesh.nodes)
+    s2 = mesh.slope_scale**2
+    extra_m[0::2], extra_m[1::2] = on.mass, on.inertia / s2
+    extra_k[0::2], extra_k[1::2] = on.k_t, on.k_r / s2
+    fixed[0::2], fixed[1::2] = on.held_t, on.held_r
+    node_mass += on.mass
+    ratio = float(max(np.max(on.k_t / node_mass), np.max(on.k_r / (node_mass * s2)), 0.0))
     free = np.flatnonzero(~fixed)
     if not mesh.hermite:
         element_mass = (
