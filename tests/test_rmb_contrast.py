@@ -9,10 +9,12 @@ which converge at the method's order 3: -8.4049e-08, -8.4867e-09, -9.586e-10,
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
-from stepbeam import Beam, Circle, Segment, modal_analysis, paper_beam
+from stepbeam import Beam, Circle, Material, Segment, Spring, modal_analysis, paper_beam
 
 STEEL = paper_beam().segments[0].material
 
@@ -74,3 +76,74 @@ def test_huge_tip_mass_is_deflated():
         assert result.omega == pytest.approx(exact, rel=tol)
         assert result.info.warnings == ()
         assert "deflated" in result.info.details["eigensolver"]
+
+
+# --------------------------------------------------------------------------- rooting
+# A slender wire between x = 0 and a stiff part held by more than two rigid constraints.
+# Before the chain could be rooted at its right end, RMB fast refused both beams at every
+# p ("singular (unstable) model": the stiff part's redundants saw the wire's 1e12 times
+# larger compliance through the cantilever swept from x = 0); earlier still, it returned a
+# spurious mode 1 of 0.00116 rad/s on the second one. References: the exact method
+# (dynamic stiffness + Wittrick-Williams); FEM with 100 elements per segment agrees to 1e-7.
+STEEL21 = Material(2.1e11, 7850.0)
+
+#: omega [rad/s] of the three lowest modes by the exact method
+WIRE_CLAMPED_EXACT = (0.8678923213281816, 2.3923786037216432, 4.690018618072017)
+WIRE_PINNED_EXACT = (0.5980946509470974, 1.9382097544345567, 4.04391994568704)
+
+
+def _wire_clamped() -> Beam:
+    """Wire (1 m, 30 um) clamped at x = 0, then 2 m of 30 mm, pinned at 1.5 m, clamped."""
+    return Beam(
+        [Segment(1.0, Circle(3e-5), STEEL21)] + [Segment(1.0, Circle(0.03), STEEL21)] * 2,
+        left="clamped",
+        right="clamped",
+        springs=(Spring(1.5, translational=math.inf),),
+    )
+
+
+def _wire_pinned() -> Beam:
+    """Wire (1 m, 30 um) pinned at x = 0, then 1 m of 30 mm on a support at x = 1, clamped."""
+    return Beam(
+        [Segment(1.0, Circle(3e-5), STEEL21), Segment(1.0, Circle(0.03), STEEL21)],
+        left="pinned",
+        right="clamped",
+        springs=(Spring(1.0, translational=math.inf),),
+    )
+
+
+@pytest.mark.parametrize(
+    ("make", "reference"), [(_wire_clamped, WIRE_CLAMPED_EXACT), (_wire_pinned, WIRE_PINNED_EXACT)]
+)
+def test_exact_reference_of_the_wire_beams(make, reference):
+    result = modal_analysis(make(), "exact", 3)
+    assert result.omega == pytest.approx(reference, rel=1e-12)
+    assert result.info.warnings == ()
+
+
+@pytest.mark.parametrize(
+    ("make", "reference"), [(_wire_clamped, WIRE_CLAMPED_EXACT), (_wire_pinned, WIRE_PINNED_EXACT)]
+)
+def test_wire_beside_a_held_stiff_part_converges(make, reference):
+    """No refusal, no spurious mode: the error falls by at least 2^3 per doubling of p
+    (the method's order 3) and is below 1e-5 at p = 40, without warnings."""
+    errors = []
+    for p in (20, 40):
+        result = modal_analysis(make(), "rmb", 3, divisions=p, formulation="fast")
+        assert result.info.warnings == ()
+        errors.append(np.abs(result.omega / np.array(reference) - 1.0))
+    assert np.all(errors[1] < 1e-5)
+    assert np.all(errors[0] > 7.5 * errors[1])
+
+
+def test_wire_beside_a_held_stiff_part_mode_shape():
+    """Mode 1 of the clamped wire beam: RMB's deflection at 13 points is the exact one's to
+    the discretization error (1e-5 of its maximum at p = 80)."""
+    beam = _wire_clamped()
+    xs = np.linspace(0.0, beam.length, 13)
+    exact = modal_analysis(beam, "exact", 2).shapes
+    rmb = modal_analysis(beam, "rmb", 2, divisions=80, formulation="fast").shapes
+    for e, r in zip(exact, rmb, strict=True):
+        a, b = e.deflection(xs), r.deflection(xs)
+        b = b * np.sign(a @ b)
+        assert np.max(np.abs(a - b)) < 1e-4 * np.max(np.abs(a))

@@ -60,8 +60,8 @@ class FastSolution:
     support_rounding: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
 
 
-class _Supported:
-    """Static compliance of the chain on its supports (force method with a bordered system)."""
+class _Rooted:
+    """Static compliance of the chain on its supports, rooted at node 0 (force method)."""
 
     def __init__(self, chain: ParticleChain, rigid: np.ndarray) -> None:
         self.chain = chain
@@ -90,7 +90,7 @@ class _Supported:
         for col, j in enumerate(self.loaded):
             flex[: len(real), j] = self._field_at(self.phi, col)
         comp = np.array([1.0 / a.stiffness for a in real] + [0.0] * len(rigid))
-        self.solution_map, self.magnitude_map = _saddle_inverse(
+        self.solution_map, self.magnitude_map, self.condition = _saddle_inverse(
             self.e_matrix, flex + np.diag(comp), chain.length
         )
 
@@ -171,9 +171,112 @@ class _Supported:
         return w, theta, q_t, q_r, w0, theta0
 
 
+#: Condition of the redundants' flexibility above which the chain is also rooted at its
+#: right end (reversed) and the better-conditioned of the two is used.
+_REROOT_CONDITION = 1e6
+
+
+class _IllConditioned(SolverError):
+    """The redundants' flexibility is singular to working precision (``condition``)."""
+
+    def __init__(self, condition: float) -> None:
+        super().__init__(
+            "rmb: the supports and springs leave a singular (unstable) model, or a stiffness "
+            "contrast between the parts they hold that the force method cannot resolve "
+            f"(condition of the redundants' flexibility {condition:.1e}); the exact method "
+            "solves such beams"
+        )
+        self.condition = condition
+
+
+class _Supported:
+    """Static compliance of the chain on its supports: `_Rooted` at whichever end suits.
+
+    The force method sweeps the cantilever from node 0, so every redundant beyond a slender
+    part sees that part's compliance. When the part lies between node 0 and a stiff region
+    held by more constraints than its two rigid motions (a wire clamped at x = 0, then a
+    stiff segment on a support and a clamp), the redundants' flexibility is a huge rank-2
+    term plus the stiff region's own, lost to rounding: 1e12 contrast, no digits. Rooted
+    at the other end (the chain reversed, x' = x_n - x), the stiff region's redundants see
+    only their own compliance and the slender part's end is a single redundant pair whose
+    flexibility is large but well conditioned. The left root is kept unless its scaled
+    condition exceeds `_REROOT_CONDITION`; then the better conditioned root is used.
+    """
+
+    def __init__(self, chain: ParticleChain, rigid: np.ndarray) -> None:
+        self.flipped = False
+        rooted: _Rooted | None = None
+        condition = math.inf
+        try:
+            rooted = _Rooted(chain, rigid)
+            condition = rooted.condition
+        except _IllConditioned as err:
+            condition = err.condition
+        if condition > _REROOT_CONDITION:
+            x_end = float(chain.x[-1])
+            rigid_r = (
+                np.column_stack([rigid[:, 0] + rigid[:, 1] * x_end, -rigid[:, 1]])
+                if len(rigid)
+                else rigid
+            )
+            try:
+                other = _Rooted(_reversed(chain), rigid_r)
+            except _IllConditioned as err:
+                condition = min(condition, err.condition)
+            else:
+                if other.condition < condition:
+                    rooted, self.flipped = other, True
+        if rooted is None:
+            raise _IllConditioned(condition)
+        self.rooted = rooted
+        self.loaded = rooted.loaded
+
+    def rounding(
+        self, force: np.ndarray, moment: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds on the rounding the support system adds to node deflections [m] and slopes."""
+        if not self.flipped:
+            return self.rooted.rounding(force, moment)
+        bw, bt = self.rooted.rounding(force[::-1], None if moment is None else -moment[::-1])
+        return bw[::-1], bt[::-1]
+
+    def solve(
+        self, force: np.ndarray, moment: np.ndarray | None, work: Workspace | None = None
+    ) -> tuple[np.ndarray, ...]:
+        """Response (w, theta, q_t, q_r, w0, theta0) to node loads (see `_Rooted.solve`)."""
+        if not self.flipped:
+            return self.rooted.solve(force, moment, work)
+        out = self.rooted.solve(force[::-1], None if moment is None else -moment[::-1], work)
+        w, theta, q_t, q_r = out[:4]
+        # x' = x_n - x: w'(x') = w(x), theta' = -theta, q_t' = -q_t, q_r' = q_r (joints reversed)
+        np.negative(theta, out=theta)
+        np.negative(q_t, out=q_t)
+        w, theta, q_t, q_r = w[::-1], theta[::-1], q_t[::-1], q_r[::-1]
+        return w, theta, q_t, q_r, w[0], theta[0]
+
+
+def _reversed(chain: ParticleChain) -> ParticleChain:
+    """The same chain seen from its right end: node k' = n - k at x' = x_n - x_k."""
+    n = len(chain.x) - 1
+    attachments = sorted(
+        (Attachment(n - a.node, a.kind, a.stiffness) for a in chain.attachments),
+        key=lambda a: (a.node, a.kind),
+    )
+    return ParticleChain(
+        x=chain.x[-1] - chain.x[::-1],
+        mass=chain.mass[::-1].copy(),
+        inertia=chain.inertia[::-1].copy(),
+        half=chain.half[::-1].copy(),
+        c_t=chain.c_t[::-1].copy(),
+        c_r=chain.c_r[::-1].copy(),
+        attachments=tuple(attachments),
+        length=chain.length,
+    )
+
+
 def _saddle_inverse(
     e_matrix: np.ndarray, flex: np.ndarray, length: float
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, float]:
     """Inverse of the force-method system [[0, E], [E^T, -H]] by the null-space method.
 
     The unknowns are the rigid motion z = (w0 [m], theta0 [rad]) of the first body and
@@ -198,6 +301,15 @@ def _saddle_inverse(
     magnitude_map : ndarray, shape (2 + n, 2 + n)
         The same products in absolute values:
         eps |X|_abs |[b; -d]| bounds the rounding of [z; R] to first order.
+    condition : float
+        Condition number of the redundants' flexibility N^T H N scaled to a unit
+        diagonal (1 without redundants).
+
+    Raises
+    ------
+    SolverError
+        If the constraints cannot hold the rigid motions (a mechanism), or
+        `_IllConditioned` if the redundants' flexibility is singular to working precision.
     """
     n = e_matrix.shape[1]
     s_z = np.array([1.0, 1.0 / length])
@@ -226,14 +338,16 @@ def _saddle_inverse(
         if np.any(d == 0):
             raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
         values = np.linalg.eigvalsh(reduced / d[:, None] / d[None, :])
-        if values[0] <= 1e3 * n * np.finfo(float).eps * values[-1]:
-            raise SolverError("rmb: the supports and springs leave a singular (unstable) model")
+        condition = float(values[-1] / values[0]) if values[0] > 0 else math.inf
+        if not condition * 1e3 * n * np.finfo(float).eps < 1.0:
+            raise _IllConditioned(condition)
         inverse = scipy.linalg.solve(reduced, np.eye(n - 2), assume_a="pos")
         k_map = null @ inverse @ null.T
         # magnitudes, for the rounding bound (first order; the Cholesky solve is stable)
         k_abs = abs(null) @ abs(inverse) @ abs(null.T)
     else:
         k_map = k_abs = np.zeros((n, n))
+        condition = 1.0
     # R_s = (I - K H) A b_s + K d_s, z_s = A^T (H R_s - d_s)
     r_b = particular - k_map @ (h_s @ particular)
     r_d = k_map
@@ -252,7 +366,7 @@ def _saddle_inverse(
         out[2:, :2] = s_r[:, None] * rb * s_z[None, :]
         out[2:, 2:] = sign * (s_r[:, None] * rd * s_r[None, :])
         maps.append(out)
-    return maps[0], maps[1]
+    return maps[0], maps[1], condition
 
 
 def _primary_pair(e_unit: np.ndarray, compliance: np.ndarray) -> np.ndarray:
