@@ -173,7 +173,7 @@ class _Rooted:
 
 #: Condition of the redundants' flexibility above which the chain is also rooted at its
 #: right end (reversed) and the better-conditioned of the two is used.
-_REROOT_CONDITION = 1e6
+_REROOT_CONDITION = 1e2
 
 
 class _IllConditioned(SolverError):
