@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from stepbeam import Beam, Circle, Material, Segment, Spring, modal_analysis, paper_beam
+from stepbeam.errors import SolverError
 
 STEEL = paper_beam().segments[0].material
 
@@ -147,3 +148,73 @@ def test_wire_beside_a_held_stiff_part_mode_shape():
         a, b = e.deflection(xs), r.deflection(xs)
         b = b * np.sign(a @ b)
         assert np.max(np.abs(a - b)) < 1e-4 * np.max(np.abs(a))
+
+
+def _wire_between_held_parts(d: float) -> Beam:
+    """Clamped 2 m of 30 mm on a support at 1 m, a 1 m wire of diameter d, then 2 m of
+    30 mm on a support at 4 m, clamped: each stiff part is held three times."""
+    stiff = Segment(1.0, Circle(0.03), STEEL21)
+    return Beam(
+        [stiff, stiff, Segment(1.0, Circle(d), STEEL21), stiff, stiff],
+        left="clamped",
+        right="clamped",
+        springs=(Spring(1.0, translational=math.inf), Spring(4.0, translational=math.inf)),
+    )
+
+
+@pytest.mark.parametrize(
+    ("d", "exact"),
+    [
+        (3e-5, (0.8678923212675396, 2.3923786033198624, 4.69001861663866)),
+        (1e-4, (2.8929743746976806, 7.974595151437109, 15.633394695012363)),
+    ],
+)
+def test_wire_between_held_parts_is_refused_not_wrong(d, exact):
+    """Neither end is a good root: the far part's redundants see the wire's compliance
+    as a rank-2 term 1e10-1e12 times their own. Before: refused as "singular (unstable)"
+    (d = 30 um) or -93 % on mode 1 with only a warning (d = 0.1 mm). Now both are refused
+    with the reason; the exact method (values above, FEM with 50 elements per segment
+    within 2e-6) solves them."""
+    beam = _wire_between_held_parts(d)
+    assert modal_analysis(beam, "exact", 3).omega == pytest.approx(exact, rel=1e-12)
+    with pytest.raises(SolverError, match="stiffness contrast"):
+        modal_analysis(beam, "rmb", 3, divisions=20, formulation="fast")
+
+
+#: omega [rad/s] of `_pre_asymptotic` by the exact method
+PRE_ASYMPTOTIC_EXACT = (70.86429051141621, 383.96149776287194)
+
+
+def _pre_asymptotic() -> Beam:
+    """A random beam of the adversarial suite: 0.1 m of 30 mm, 1 m of 8.67 mm, 0.143 mm
+    of 1.335 mm, 1 mm of 30 mm; clamped, sliding, a support at x = 0.2753 m."""
+    return Beam(
+        [
+            Segment(0.1, Circle(0.03), STEEL21),
+            Segment(1.0, Circle(8.67e-3), STEEL21),
+            Segment(1.43e-4, Circle(1.335e-3), STEEL21),
+            Segment(1e-3, Circle(0.03), STEEL21),
+        ],
+        left="clamped",
+        right="sliding",
+        springs=(Spring(0.27528582531425594, translational=math.inf),),
+    )
+
+
+def test_pre_asymptotic_beam_converges_at_order_three():
+    """Mode 2's error changes sign between p = 10 and 20 (-2.0e-7, +4.8e-7): two error
+    terms of opposite sign, pre-asymptotic, not rounding. From p = 20 on it falls by a
+    factor tending to 2^3 (5.3, 6.9, 7.5) to 1.8e-9 at p = 160 (reference: the exact
+    method), without warnings."""
+    beam = _pre_asymptotic()
+    exact = np.array(PRE_ASYMPTOTIC_EXACT)
+    assert modal_analysis(beam, "exact", 2).omega == pytest.approx(exact, rel=1e-12)
+    errors = {}
+    for p in (10, 20, 40, 80, 160):
+        result = modal_analysis(beam, "rmb", 2, divisions=p, formulation="fast")
+        assert result.info.warnings == ()
+        errors[p] = result.omega / exact - 1.0
+    assert errors[10][1] < 0 < errors[20][1]
+    for p in (40, 80, 160):
+        assert np.all(errors[p // 2] / errors[p] > 5.0)
+    assert np.all(np.abs(errors[160]) < 3e-9)

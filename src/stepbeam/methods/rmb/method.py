@@ -19,7 +19,8 @@ The literal formulation is checked: before solving, its rounding is estimated fr
 condition of M11 and the spread of the joint stiffnesses (`paper.stiffness_spread`);
 after, every eigenpair is checked in the flexibility form of the same discrete model
 (`fast.compliance_check`). An estimate above 1 % refuses (`SolverError`), above
-1e-9 warns. Springs softer than `SOFT` E I / L^3 are left out, and their modes are the
+1e-9 warns; so does the fast formulation's bound on the rounding of its support
+system. Springs softer than `SOFT` E I / L^3 are left out, and their modes are the
 rigid motions they restrain (`_common.soft_restraints`, the policy of every method).
 
 References
@@ -187,6 +188,16 @@ def solve(
         omega2, q_t, q_r, w0, theta0 = fast.omega2, fast.q_t, fast.q_r, fast.w0, fast.theta0
         iterations = fast.iterations
         details["eigensolver"] = fast.solver
+        support = fast.support_rounding
+        if len(support) and not support.max() <= TRUST_LIMIT:
+            worst = int(np.argmax(support))
+            raise SolverError(
+                f"rmb: mode {n_low + worst + 1}: the supports and springs are solved with a "
+                f"rounding of omega^2 of up to {support[worst]:.1e} relative (a first-order "
+                "bound): the stiffness contrast between parts of the beam held by several "
+                "supports is beyond the force method in double precision; the exact method "
+                "solves such beams"
+            )
         for k, err in enumerate(fast.rounding):
             if err > _WARN_ROUNDING and fast.support_rounding[k] > 0.5 * err:
                 warnings.append(
