@@ -218,3 +218,27 @@ def test_pre_asymptotic_beam_converges_at_order_three():
     for p in (40, 80, 160):
         assert np.all(errors[p // 2] / errors[p] > 5.0)
     assert np.all(np.abs(errors[160]) < 3e-9)
+
+
+def test_coarse_wire_beam_is_pre_asymptotic_not_rounded():
+    """Another random beam of the adversarial suite (30 mm | 30 mm | 30 um wire | 3 mm |
+    30 mm; 1, 1, 1, 0.1, 0.01 m; clamped-pinned): at p = 3 -> 6 mode 1's error falls by
+    only 2.4 (-1.32e-6, -5.58e-7), so Richardson from those two underestimates it; from
+    p = 12 on the factor is 6.3, 7.4, 7.7, 7.5, 7.6, down to -2.7e-11 at p = 192 (reference:
+    the exact method, omega_1 = 0.04142564813962361 rad/s): discretization, no rounding."""
+    s = [
+        Segment(d_l[0], Circle(d_l[1]), STEEL21)
+        for d_l in ((1.0, 0.03), (1.0, 0.03), (1.0, 3e-5), (0.1, 3e-3), (0.01, 0.03))
+    ]
+    beam = Beam(s, left="clamped", right="pinned")
+    exact = float(modal_analysis(beam, "exact", 1).omega[0])
+    assert exact == pytest.approx(0.04142564813962361, rel=1e-12)
+    errors = {}
+    for p in (3, 6, 12, 24, 48, 96, 192):
+        result = modal_analysis(beam, "rmb", 1, divisions=p, formulation="fast")
+        assert result.info.warnings == ()
+        errors[p] = float(result.omega[0]) / exact - 1.0
+    assert 2.0 < errors[3] / errors[6] < 3.0
+    for p in (24, 48, 96, 192):
+        assert errors[p // 2] / errors[p] > 6.0
+    assert abs(errors[192]) < 1e-10
