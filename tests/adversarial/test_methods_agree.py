@@ -2,14 +2,17 @@
 
 The exact method (dynamic stiffness + Wittrick-Williams, relative accuracy 1e-12) is the
 reference. FEM (consistent mass, error of omega ~ h^4) and RMB (formulation "fast",
-paper's disposition, error ~ p^-3) are each run at two resolutions, n and 2n, chosen so
-that the coarse one resolves the local wavelength of every requested mode
+paper's disposition, error ~ p^-3) are each run at three resolutions, n, 2n and 4n,
+chosen so that the coarsest resolves the local wavelength of every requested mode
 (beta_i h_i <= 0.5 with beta_i = (omega^2 rho A_i / E I_i)^(1/4)); cases beyond the size
-budget are discarded, not loosened. For a method of order q the asymptotic error of
-the fine result is |f(2n) - f(n)| / (2^q - 1) (Richardson); it must bound the actual
-error to a factor S = 3 (pre-asymptotic slack), plus a floor of 1e-9 relative (the
-rounding level at which RMB warns; far above the exact method's 1e-12). A method may
-instead say, in ``info.warnings``, that its result is worse. Consistent-mass FEM is a
+budget are discarded, not loosened. Where a mode's observed order between the three lies
+within 1 of the theoretical q (the criterion of the convergence studies), the asymptotic
+error of the finest result is |f(4n) - f(2n)| / (2^q - 1) (Richardson); outside that
+range (pre-asymptotic: at a stiffness contrast the error may still change sign between
+the coarser rows) no extrapolation is trusted and the bound is the last difference
+|f(4n) - f(2n)| itself. Either must bound the actual error to a factor S = 3, plus a
+floor of 1e-9 relative (the rounding level at which RMB warns; far above the exact
+method's 1e-12). A method may instead say, in ``info.warnings``, that its result is worse. Consistent-mass FEM is a
 Rayleigh-Ritz method: its frequencies are upper bounds of the exact ones.
 """
 
@@ -46,18 +49,24 @@ def _resolution(beam: Beam, omega_max: float) -> float:
     )
 
 
-def _check(beam: Beam, exact, method: str, order: int, options: tuple[dict, dict]) -> None:
+def _check(beam: Beam, exact, method: str, order: int, key: str, n: int, **options) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        coarse = modal_analysis(beam, method, exact.n_modes, **options[0])
-        fine = modal_analysis(beam, method, exact.n_modes, **options[1])
-    note(f"{method}: coarse {coarse.omega}, fine {fine.omega}, warnings {fine.info.warnings}")
+        rows = [modal_analysis(beam, method, exact.n_modes, **{key: n * 2**j}, **options)
+                for j in range(3)]
+    coarse, middle, fine = rows
+    note(f"{method}: {[r.omega for r in rows]}, warnings {fine.info.warnings}")
     assert np.array_equal(fine.rigid, exact.rigid), (fine.rigid, exact.rigid)
     if fine.info.warnings:
         return  # the method says its result is worse than asked
     elastic = ~exact.rigid
     ref = exact.omega[elastic]
-    estimate = np.abs(fine.omega - coarse.omega)[elastic] / (2.0**order - 1)
+    last = np.abs(fine.omega - middle.omega)[elastic]
+    before = np.abs(middle.omega - coarse.omega)[elastic]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        observed = np.log2(before / last)
+    asymptotic = np.abs(observed - order) <= 1.0
+    estimate = np.where(asymptotic, last / (2.0**order - 1), last)
     error = np.abs(fine.omega[elastic] - ref)
     bound = SAFETY * estimate + FLOOR * ref
     assert np.all(error <= bound), (method, error / ref, bound / ref)
@@ -75,11 +84,8 @@ def _agree(beam: Beam, n_modes: int) -> None:
     elements = max(4, math.ceil(reach / BETA_H))
     divisions = max(2, math.ceil(reach / BETA_H))
     assume(elements <= MAX_FEM and divisions <= MAX_RMB)
-    _check(beam, exact, "fem", 4, ({"elements": elements}, {"elements": 2 * elements}))
-    _check(
-        beam, exact, "rmb", 3,
-        ({"divisions": divisions, "formulation": "fast"}, {"divisions": 2 * divisions, "formulation": "fast"}),
-    )
+    _check(beam, exact, "fem", 4, "elements", elements)
+    _check(beam, exact, "rmb", 3, "divisions", divisions, formulation="fast")
 
 
 @QUICK
