@@ -92,7 +92,9 @@ def rigid_modes(beam: Beam, normalization: Normalization) -> list[RigidModeShape
     return shapes
 
 
-def mass_orthonormal(vectors: np.ndarray, mass: Any, *, keep: int | None = None) -> np.ndarray:
+def mass_orthonormal(
+    vectors: np.ndarray, mass: Any = None, *, keep: int | None = None
+) -> np.ndarray:
     """The columns of ``vectors`` made orthonormal in the inner product of ``mass``.
 
     The one Gram-Schmidt of the methods, for their rigid-body modes (modified, with a
@@ -103,14 +105,22 @@ def mass_orthonormal(vectors: np.ndarray, mass: Any, *, keep: int | None = None)
     ----------
     vectors : ndarray, shape (n, r)
         Columns to orthonormalize, in order of priority.
-    mass : matrix or operator, shape (n, n)
-        Symmetric positive (semi-)definite; anything with ``mass @ v``.
+    mass : matrix or operator, shape (n, n), optional
+        Symmetric positive (semi-)definite; anything with ``mass @ v``. None: the
+        Euclidean inner product (vectors already weighted by the square root of the mass).
 
     Returns
     -------
     ndarray, shape (n, r_kept)
         Q with Q^T M Q = I.
     """
+    if mass is None:
+
+        class _Identity:
+            def __matmul__(self, v: np.ndarray) -> np.ndarray:
+                return v
+
+        mass = _Identity()
     out: list[np.ndarray] = []
     for column in np.asarray(vectors, dtype=float).T:
         v = column.copy()

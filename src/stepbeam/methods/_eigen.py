@@ -63,6 +63,7 @@ def largest_eigenpairs(
     eigensolver: Eigensolver = "auto",
     project: Callable[[np.ndarray], np.ndarray] | None = None,
     ncv: int | None = None,
+    vectors: bool = False,
 ) -> Eigenpairs:
     """The ``k`` largest eigenpairs of the symmetric operator ``apply`` of size ``n``.
 
@@ -83,6 +84,9 @@ def largest_eigenpairs(
         Lanczos start vector is projected with it.
     ncv : int, optional
         Lanczos basis size (ARPACK's default if not given).
+    vectors : bool
+        ``apply`` also takes a single vector, shape (n,), and may then return a buffer it
+        reuses (the driver consumes it at once): the fast path of a sweep.
 
     Raises
     ------
@@ -105,6 +109,8 @@ def largest_eigenpairs(
         def block(v: np.ndarray) -> np.ndarray:
             v2 = v.reshape(n, -1)
             count[0] += v2.shape[1]
+            if vectors and v2.shape[1] == 1:
+                return np.asarray(apply(v2[:, 0])).reshape(v.shape)
             return np.asarray(apply(v2)).reshape(v.shape)
 
         operator = LinearOperator((n, n), matvec=block, matmat=block, dtype=float)

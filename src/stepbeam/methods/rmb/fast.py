@@ -26,15 +26,18 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-from scipy.sparse.linalg import ArpackNoConvergence, LinearOperator, eigsh
 
 from ...errors import BeamError, SolverError
+from .._common import mass_orthonormal
+from .._eigen import largest_eigenpairs
 from .chain import Attachment, ParticleChain, Workspace
 
 __all__ = ["DENSE_LIMIT", "FastSolution", "compliance_check", "solve_fast"]
 
-#: Largest number of mass degrees of freedom for which the operator is formed densely.
-DENSE_LIMIT = 400
+#: Largest number of mass degrees of freedom for which the operator is formed densely:
+#: the measured crossover (3 modes of the paper's beam, medians of 7, one BLAS thread):
+#: dense 1.9 / 2.3 / 4.4 / 39 ms at 48 / 72 / 192 / 768, Lanczos 2.2 / 2.1 / 2.3 / 2.4 ms.
+DENSE_LIMIT = 60
 
 #: A degree of freedom is heavy when its mass exceeds this many times all the lighter ones.
 _HEAVY_RATIO = 1e6
@@ -497,7 +500,7 @@ def _solve_chain(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> Fas
                 s_t[:, None] * rigid[:, 1][None, :],
             ]
         )
-        psi, _ = np.linalg.qr(psi)
+        psi = mass_orthonormal(psi)
     else:
         psi = np.zeros((n_dof, 0))
 
@@ -555,42 +558,16 @@ def _solve_chain(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> Fas
             "rmb: the compliance of this model overflows double precision (non-finite "
             "values); rescale the beam's units"
         )
-    count = [0]
-    if n_dof <= DENSE_LIMIT or n_elastic >= n_dof - 1:
-        a = operator(np.eye(n_dof))
-        a = 0.5 * (a + a.T)
-        values, vectors = scipy.linalg.eigh(a)
-        order = np.argsort(values)[::-1][:n_elastic]
-        mu, vec = values[order], vectors[:, order]
-        solver = "dense eigh of the compliance operator"
-        count[0] = n_dof
-    else:
+    def project(u: np.ndarray) -> np.ndarray:
+        return u - psi @ (psi.T @ u) if psi.shape[1] else u
 
-        def matvec(v: np.ndarray) -> np.ndarray:
-            count[0] += 1 if v.ndim == 1 or v.shape[1] == 1 else v.shape[1]
-            return operator(v.reshape(-1) if v.ndim == 2 and v.shape[1] == 1 else v).reshape(
-                v.shape
-            )
-
-        op = LinearOperator((n_dof, n_dof), matvec=matvec, matmat=matvec, dtype=float)
-        ncv = min(n_dof, max(2 * n_elastic + 1, 10))  # measured: fewest products and least work
-        # a fixed start vector: identical calls give identical results
-        start = np.random.default_rng(0).standard_normal(n_dof)
-        if psi.shape[1]:
-            start -= psi @ (psi.T @ start)
-        try:
-            mu, vec = eigsh(
-                op, k=n_elastic, which="LA", ncv=ncv, tol=0.0, maxiter=20 * n_dof, v0=start
-            )
-        except ArpackNoConvergence as err:  # pragma: no cover
-            raise SolverError(f"rmb: Lanczos did not converge ({err})") from None
-        order = np.argsort(mu)[::-1]
-        mu, vec = mu[order], vec[:, order]
-        solver = f"Lanczos (ARPACK eigsh, ncv={ncv}) on the compliance operator"
-    if not np.all(np.isfinite(mu)):  # pragma: no cover - the probe above catches it
-        raise SolverError("rmb: non-finite compliance eigenvalue (values out of range)")
-    if np.any(mu <= 0):
-        raise SolverError("rmb: non-positive compliance eigenvalue; the model is unstable")
+    pairs = largest_eigenpairs(
+        operator, n_dof, n_elastic, method="rmb", dense_limit=DENSE_LIMIT, project=project,
+        ncv=min(n_dof, max(2 * n_elastic + 1, 10)),  # measured: fewest products, least work
+        vectors=True,
+    )
+    mu, vec, solver = pairs.mu, pairs.vectors, pairs.solver
+    count = [pairs.applications]
     if psi.shape[1]:
         # (a, b) of each orthonormal rigid mode: psi = M^(1/2) [1 x; 0 1] (a, b)
         rows = np.vstack(
