@@ -64,6 +64,7 @@ def largest_eigenpairs(
     project: Callable[[np.ndarray], np.ndarray] | None = None,
     ncv: int | None = None,
     vectors: bool = False,
+    ritz: bool = True,
 ) -> Eigenpairs:
     """The ``k`` largest eigenpairs of the symmetric operator ``apply`` of size ``n``.
 
@@ -87,6 +88,10 @@ def largest_eigenpairs(
     vectors : bool
         ``apply`` also takes a single vector, shape (n,), and may then return a buffer it
         reuses (the driver consumes it at once): the fast path of a sweep.
+    ritz : bool
+        Lanczos: refine the eigenvalues by a Rayleigh-Ritz step on the converged vectors
+        (k more products). Worth it where the recurrence loses digits (FEM at a stiffness
+        contrast: 4e-11); RMB's operator keeps ARPACK's values at rounding level without it.
 
     Raises
     ------
@@ -118,15 +123,16 @@ def largest_eigenpairs(
         if project is not None:
             start = project(start)
         try:
-            _, z = eigsh(operator, k=k, which="LA", v0=start, ncv=ncv, tol=0.0, maxiter=20 * n)
+            mu, z = eigsh(operator, k=k, which="LA", v0=start, ncv=ncv, tol=0.0, maxiter=20 * n)
         except (ArpackNoConvergence, ArpackError) as err:
             raise SolverError(f"{method}: Lanczos did not converge ({err})") from None
-        # Rayleigh-Ritz with one more product: eigenvalues to the rounding of that product
-        z, _ = np.linalg.qr(z)
-        h = z.T @ block(z)
-        mu, rot = np.linalg.eigh(0.5 * (h + h.T))
+        if ritz:  # one more product: eigenvalues to the rounding of that product
+            z, _ = np.linalg.qr(z)
+            h = z.T @ block(z)
+            mu, rot = np.linalg.eigh(0.5 * (h + h.T))
+            z = z @ rot
         order = np.argsort(mu)[::-1]
-        mu, z = mu[order], z @ rot[:, order]
+        mu, z = mu[order], z[:, order]
         applications = count[0]
         solver = f"Lanczos (ARPACK eigsh{'' if ncv is None else f', ncv={ncv}'}) on the compliance"
     if not np.all(np.isfinite(mu)):

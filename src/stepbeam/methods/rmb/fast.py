@@ -564,7 +564,7 @@ def _solve_chain(chain: ParticleChain, n_elastic: int, rigid: np.ndarray) -> Fas
     pairs = largest_eigenpairs(
         operator, n_dof, n_elastic, method="rmb", dense_limit=DENSE_LIMIT, project=project,
         ncv=min(n_dof, max(2 * n_elastic + 1, 10)),  # measured: fewest products, least work
-        vectors=True,
+        vectors=True, ritz=False,
     )
     mu, vec, solver = pairs.mu, pairs.vectors, pairs.solver
     count = [pairs.applications]
