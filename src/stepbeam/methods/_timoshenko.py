@@ -1,7 +1,7 @@
 """Uniform Rayleigh and Timoshenko members: shear coefficients, exact dynamic stiffness,
 the clamped-clamped member count J0 and locking-free finite elements.
 
-Standalone numpy functions (not yet used by the solvers); docs/timoshenko.md has the
+Numpy functions used by the FEM and the exact method; docs/timoshenko.md has the
 derivations and the measured numbers.
 
 Equations and sign convention
@@ -98,7 +98,11 @@ __all__ = [
     "cutoff_frequency",
     "dynamic_stiffness",
     "element_matrices",
+    "long_basis",
+    "member_grid",
+    "parameters",
     "pinned_frequencies",
+    "transfer_matrix",
     "wave_roots",
 ]
 
@@ -472,6 +476,152 @@ def clamped_count(
     a, b = k[:, 1, 1], k[:, 1, 3]
     neg = (a + b < 0).astype(int) + (a - b < 0).astype(int)
     return j_pp.astype(np.int64) - neg
+
+
+# --------------------------------------------------------------------------- solver grids
+def member_grid(
+    ei: ArrayLike,
+    kga: ArrayLike,
+    rho_a: ArrayLike,
+    rho_i: ArrayLike,
+    length: ArrayLike,
+    omega: ArrayLike,
+) -> tuple[Array, NDArray[np.int64], Array]:
+    """`dynamic_stiffness` and `clamped_count` of m members at n frequencies at once.
+
+    Parameters
+    ----------
+    ei, kga, rho_a, rho_i, length : array_like, shape (m,)
+        Member properties as in `dynamic_stiffness`.
+    omega : array_like, shape (n,)
+        Circular frequencies [rad/s], >= 0.
+
+    Returns
+    -------
+    K : ndarray, shape (m, n, 4, 4)
+        Dynamic stiffness (the same numbers as `dynamic_stiffness` at each omega).
+    J0 : ndarray of int, shape (m, n)
+        Clamped-clamped counts (as `clamped_count`).
+    pole : ndarray, shape (m, n)
+        ``max(1, |S2|)^1.5 / max |K^_ij|``: about the relative distance of omega to the
+        nearest clamped-clamped frequency of the member where it is small (K has a
+        simple pole there), of order 0.1 .. 1 elsewhere.
+    """
+    ei_, kga_, ra, ri, le = _members(ei, kga, rho_a, rho_i, length)
+    om = np.asarray(omega, dtype=float).reshape(-1)
+    m, n = len(le), len(om)
+    shape = (m, n)
+    e2, k2, r2, i2, l2 = (np.broadcast_to(v[:, None], shape).ravel() for v in
+                          (ei_, kga_, ra, ri, le))
+    o2 = np.broadcast_to(om[None, :], shape).ravel()
+    g, h, lam = _parameters(e2, k2, r2, i2, l2, o2)  # type: ignore[arg-type]
+    s1, s2 = wave_roots(g, h, lam)
+    k = _dimensionless(g, h, lam)
+    above = (lam > 0) & (g * h > 1.0)
+    j_pp = np.floor(np.sqrt(-s2) / math.pi) + np.where(
+        above, 1.0 + np.floor(np.sqrt(np.where(above, -s1, 0.0)) / math.pi), 0.0
+    )
+    a, b = k[:, 1, 1], k[:, 1, 3]
+    neg = (a + b < 0).astype(int) + (a - b < 0).astype(int)
+    j0 = (j_pp.astype(np.int64) - neg).reshape(shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        size = np.max(np.abs(k.reshape(-1, 16)), axis=1)
+        pole = np.where(np.isfinite(size), np.maximum(1.0, -s2) ** 1.5 / size, 0.0)
+    sc = np.stack([np.ones_like(l2), l2, np.ones_like(l2), l2], axis=-1)
+    k = k * (e2 / l2**3)[:, None, None] * sc[:, :, None] * sc[:, None, :]
+    return k.reshape(m, n, 4, 4), j0, pole.reshape(shape)
+
+
+def _system(g: Array, h: Array, lam: Array) -> Array:
+    """The matrix A of ``y' = A y``, y = (w^, psi, Q^, M^), shape (n, 4, 4)."""
+    a = np.zeros((g.shape[0], 4, 4))
+    a[:, 0, 1] = 1.0
+    a[:, 0, 2] = g
+    a[:, 1, 3] = 1.0
+    a[:, 2, 0] = -lam
+    a[:, 3, 2] = -1.0
+    a[:, 3, 1] = -h
+    return a
+
+
+def transfer_matrix(g: ArrayLike, h: ArrayLike, lam: ArrayLike, xi: ArrayLike) -> Array:
+    """Non-dimensional transfer matrix ``exp(A xi)`` of y = (w^, psi, Q^, M^).
+
+    For ``|S2| xi^2 <= S_SERIES`` (the series serve there; entries of size <= e^2):
+    ``exp(A xi) = F(xi^2 A^2) + xi A G(xi^2 A^2)`` with the divided differences of the
+    module docstring, exact at omega = 0 and at S1 = S2.
+
+    Parameters
+    ----------
+    g, h, lam : array_like, shape (n,)
+        Non-dimensional member parameters (module docstring).
+    xi : array_like, shape (n,) or scalar
+        Position x / L in [0, 1].
+
+    Returns
+    -------
+    ndarray, shape (n, 4, 4)
+    """
+    g, h, lam = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (g, h, lam))
+    xi = np.broadcast_to(np.asarray(xi, dtype=float), g.shape)
+    s1, s2 = wave_roots(g, h, lam)
+    z1, z2 = s1 * xi * xi, s2 * xi * xi
+    a = _system(g, h, lam) * xi[:, None, None]
+    b = a @ a
+    eye = np.eye(4)
+    f2, g2 = _fg(z2)
+    fd, gd = _fg_divided(z1, z2)
+    b_shift = b - z2[:, None, None] * eye
+    return (f2[:, None, None] * eye + fd[:, None, None] * b_shift) + a @ (
+        g2[:, None, None] * eye + gd[:, None, None] * b_shift
+    )
+
+
+def long_basis(g: ArrayLike, h: ArrayLike, lam: ArrayLike, xi: ArrayLike) -> Array:
+    """States (w^, psi, Q^, M^) at xi of the four bounded solutions of `dynamic_stiffness`.
+
+    For S1 > 1: f = exp(-a xi), exp(-a (1 - xi)) (a = sqrt(S1)); otherwise F(S1 xi^2),
+    xi G(S1 xi^2) (cosh / cos and sinh / sin over the wavenumber, through the cut-off);
+    for S2: F(S2 xi^2), xi G(S2 xi^2). Each f gives ``(f', (S + lam g) f, -lam f,
+    (S + lam g) f')``; every entry stays bounded at any length and frequency.
+
+    Returns
+    -------
+    ndarray, shape (n, 4, 4)
+        Rows the state, columns the four functions.
+    """
+    g, h, lam = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (g, h, lam))
+    xi = np.broadcast_to(np.asarray(xi, dtype=float), g.shape)
+    s1, s2 = wave_roots(g, h, lam)
+    n = g.shape[0]
+    out = np.empty((n, 4, 4))
+
+    def column(j: int, s: Array, f: Array, df: Array) -> None:
+        c = s + lam * g
+        out[:, :, j] = np.stack([df, c * f, -lam * f, c * df], axis=-1)
+
+    hyper = s1 > 1.0
+    aa = np.sqrt(np.where(hyper, s1, 1.0))
+    e0, e1 = np.exp(-aa * xi), np.exp(-aa * (1.0 - xi))
+    z1 = np.where(hyper, 0.0, s1) * xi * xi
+    c1, g1 = _fg(z1)
+    column(0, s1, np.where(hyper, e0, c1), np.where(hyper, -aa * e0, s1 * xi * g1))
+    column(1, s1, np.where(hyper, e1, xi * g1), np.where(hyper, aa * e1, c1))
+    c2, g2 = _fg(s2 * xi * xi)
+    column(2, s2, c2, s2 * xi * g2)
+    column(3, s2, xi * g2, c2)
+    return out
+
+
+def parameters(
+    ei: ArrayLike, kga: ArrayLike, rho_a: ArrayLike, rho_i: ArrayLike, length: ArrayLike,
+    omega: ArrayLike,
+) -> tuple[Array, Array, Array]:
+    """Non-dimensional g, h, lam (module docstring), broadcast over members and omega."""
+    arrays = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in
+                                   (ei, kga, rho_a, rho_i, length, omega)))
+    e, k, r, i, le, om = (np.atleast_1d(v).astype(float) for v in arrays)
+    return _parameters(e, k, r, i, le, om)  # type: ignore[arg-type]
 
 
 # --------------------------------------------------------------------------- finite elements

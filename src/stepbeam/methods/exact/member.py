@@ -228,13 +228,48 @@ def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
 
 
 class Member:
-    """Geometry of the members of a chain: arrays of l [m], E I [N m^2], rho A [kg/m]."""
+    """Geometry of the members of a chain: arrays of l [m], E I [N m^2], rho A [kg/m].
 
-    def __init__(self, length: np.ndarray, stiffness: np.ndarray, mass: np.ndarray) -> None:
+    Rayleigh and Timoshenko members also have ``shear`` (kappa G A [N], inf for Rayleigh)
+    and ``rotary`` (rho I [kg m]); both are None for Euler-Bernoulli members.
+    """
+
+    def __init__(
+        self,
+        length: np.ndarray,
+        stiffness: np.ndarray,
+        mass: np.ndarray,
+        shear: np.ndarray | None = None,
+        rotary: np.ndarray | None = None,
+    ) -> None:
         self.length = np.asarray(length, dtype=float)
         self.stiffness = np.asarray(stiffness, dtype=float)
         self.mass = np.asarray(mass, dtype=float)
+        self.shear = None if shear is None else np.asarray(shear, dtype=float)
+        self.rotary = None if rotary is None else np.asarray(rotary, dtype=float)
         self.n = len(self.length)
+
+    @property
+    def timoshenko(self) -> bool:
+        """True for Rayleigh or Timoshenko members (shear and rotary inertia given)."""
+        return self.shear is not None
+
+    def rows(self) -> np.ndarray:
+        """(l, E I, rho A[, kappa G A, rho I]) of every member, shape (n, 3 or 5)."""
+        cols = [self.length, self.stiffness, self.mass]
+        if self.shear is not None and self.rotary is not None:
+            cols += [self.shear, self.rotary]
+        return np.column_stack(cols)
+
+    def take(self, index: np.ndarray | slice) -> Member:
+        """The members at ``index`` (e.g. ``slice(None, None, -1)``: reversed)."""
+        return Member(
+            self.length[index],
+            self.stiffness[index],
+            self.mass[index],
+            None if self.shear is None else self.shear[index],
+            None if self.rotary is None else self.rotary[index],
+        )
 
     def beta4(self, omega: np.ndarray) -> np.ndarray:
         """beta^4 = omega^2 rho A / (E I), shape (n_members, n_omega) [1/m^4]."""
@@ -244,3 +279,22 @@ class Member:
     def nu(self, omega: np.ndarray) -> np.ndarray:
         """nu = beta l, shape (n_members, n_omega)."""
         return self.length[:, None] * np.sqrt(np.sqrt(self.beta4(omega)))
+
+    def parameters(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Timoshenko g, h, lam (`stepbeam.methods._timoshenko`), each (n_members, n_omega)."""
+        assert self.shear is not None and self.rotary is not None
+        from .._timoshenko import parameters
+
+        om = np.asarray(omega, dtype=float)[None, :]
+        return parameters(self.stiffness[:, None], self.shear[:, None], self.mass[:, None],
+                          self.rotary[:, None], self.length[:, None], om)
+
+    def waves(self, omega: np.ndarray) -> np.ndarray:
+        """The member's largest wavenumber times its length, (n_members, n_omega):
+        nu for Euler-Bernoulli members, sqrt(|S2|) for Rayleigh and Timoshenko ones."""
+        if self.shear is None:
+            return self.nu(omega)
+        from .._timoshenko import wave_roots
+
+        _, s2 = wave_roots(*self.parameters(omega))
+        return np.sqrt(-s2)

@@ -39,6 +39,7 @@ import numpy as np
 
 from ...model import Beam
 from .._common import attachments_on_nodes
+from .._timoshenko import member_grid
 from .member import NU_TRANSFER, Member, clamped_count, stiffness_coefficients, transfer_phi
 
 __all__ = ["MemberChain", "SweepResult", "build_chain", "halved", "pole_distance", "sweep"]
@@ -72,6 +73,9 @@ class MemberChain:
     kinds : ndarray of int, shape (N,)
         Index of each member's (l, E I, rho A) in ``kind_members`` (repeated members
         are evaluated once).
+    theory : str
+        The beam theory; for Rayleigh and Timoshenko the rotation unknown is the section
+        rotation psi and the members carry kappa G A and rho I.
     """
 
     x: np.ndarray
@@ -83,6 +87,7 @@ class MemberChain:
     inertia: np.ndarray
     kinds: np.ndarray = field(repr=False)
     kind_members: Member = field(repr=False)
+    theory: str = "euler-bernoulli"
 
     @property
     def n_members(self) -> int:
@@ -97,9 +102,7 @@ class MemberChain:
         """The chain seen from its right end (x -> L - x; theta changes sign)."""
         return MemberChain(
             x=self.x[-1] - self.x[::-1],
-            members=Member(
-                self.members.length[::-1], self.members.stiffness[::-1], self.members.mass[::-1]
-            ),
+            members=self.members.take(slice(None, None, -1)),
             free=self.free[::-1],
             k_t=self.k_t[::-1],
             k_r=self.k_r[::-1],
@@ -107,6 +110,7 @@ class MemberChain:
             inertia=self.inertia[::-1],
             kinds=self.kinds[::-1],
             kind_members=self.kind_members,
+            theory=self.theory,
         )
 
 
@@ -122,10 +126,23 @@ def build_chain(beam: Beam) -> MemberChain:
     mass[~free[:, 0]] = 0.0
     k_r[~free[:, 1]] = 0.0
     inertia[~free[:, 1]] = 0.0
-    props = np.array(
-        [[s.length, s.bending_stiffness, s.mass_per_length] for s in split.segments], dtype=float
-    )
-    return _chain(x, props, free, k_t, k_r, mass, inertia)
+    theory = beam.theory
+    if theory == "euler-bernoulli":
+        props = np.array(
+            [[s.length, s.bending_stiffness, s.mass_per_length] for s in split.segments],
+            dtype=float,
+        )
+    else:
+        props = np.array(
+            [
+                [s.length, s.bending_stiffness, s.mass_per_length,
+                 s.shear_stiffness if theory == "timoshenko" else np.inf,
+                 s.rotary_inertia_per_length]
+                for s in split.segments
+            ],
+            dtype=float,
+        )
+    return _chain(x, props, free, k_t, k_r, mass, inertia, theory)
 
 
 def _chain(
@@ -136,18 +153,23 @@ def _chain(
     k_r: np.ndarray,
     mass: np.ndarray,
     inertia: np.ndarray,
+    theory: str = "euler-bernoulli",
 ) -> MemberChain:
     unique, kinds = np.unique(props, axis=0, return_inverse=True)
+    extra = props.shape[1] == 5
     return MemberChain(
         x=x,
-        members=Member(props[:, 0], props[:, 1], props[:, 2]),
+        members=Member(props[:, 0], props[:, 1], props[:, 2],
+                       props[:, 3] if extra else None, props[:, 4] if extra else None),
         free=free,
         k_t=k_t,
         k_r=k_r,
         mass=mass,
         inertia=inertia,
         kinds=np.asarray(kinds).reshape(-1),
-        kind_members=Member(unique[:, 0], unique[:, 1], unique[:, 2]),
+        kind_members=Member(unique[:, 0], unique[:, 1], unique[:, 2],
+                            unique[:, 3] if extra else None, unique[:, 4] if extra else None),
+        theory=theory,
     )
 
 
@@ -160,15 +182,16 @@ def halved(chain: MemberChain, kinds: frozenset[int]) -> MemberChain:
     """
     split = np.isin(chain.kinds, list(kinds))
     m = chain.members
+    member_rows = m.rows()
     props, xs, free, k_t, k_r, mass, inertia = [], [chain.x[0]], [chain.free[0]], [], [], [], []
     k_t.append(chain.k_t[0])
     k_r.append(chain.k_r[0])
     mass.append(chain.mass[0])
     inertia.append(chain.inertia[0])
     for i in range(m.n):
-        row = [m.length[i], m.stiffness[i], m.mass[i]]
+        row = list(member_rows[i])
         if split[i]:
-            half = [0.5 * row[0], row[1], row[2]]
+            half = [0.5 * row[0], *row[1:]]
             props += [half, half]
             xs.append(chain.x[i] + half[0])
             free.append(np.array([True, True]))
@@ -192,6 +215,7 @@ def halved(chain: MemberChain, kinds: frozenset[int]) -> MemberChain:
         np.array(k_r),
         np.array(mass),
         np.array(inertia),
+        chain.theory,
     )
 
 
@@ -211,6 +235,11 @@ class _Values:
 
     def __init__(self, chain: MemberChain, omega: np.ndarray) -> None:
         kinds = chain.kind_members
+        self.pole: np.ndarray | None = None
+        self._terms: _StepTerms | None = None
+        if kinds.timoshenko:
+            self._timoshenko(kinds, omega)
+            return
         b4 = kinds.beta4(omega)
         nu = kinds.length[:, None] * np.sqrt(np.sqrt(b4))
         k1, k2, k3, k4, k5, k6, d_scaled = stiffness_coefficients(nu)
@@ -240,7 +269,22 @@ class _Values:
             self.tf = length**3 * p3 / (6.0 * ei)
             self.tg = length * p1 / ei
             self.th = ei * ei * b4
-        self._terms: _StepTerms | None = None
+
+    def _timoshenko(self, kinds: Member, omega: np.ndarray) -> None:
+        """Rayleigh or Timoshenko members: the exact K and J0 of `.._timoshenko` (dofs
+        w, psi), always in the stiffness form."""
+        assert kinds.shear is not None and kinds.rotary is not None
+        k, j0, pole = member_grid(
+            kinds.stiffness, kinds.shear, kinds.mass, kinds.rotary, kinds.length, omega
+        )
+        self.j0 = j0
+        self.pole = pole
+        self.a, self.b, self.c = k[..., 0, 0], k[..., 0, 1], k[..., 1, 1]
+        self.pww, self.pwt = k[..., 0, 2], k[..., 0, 3]
+        self.ptw, self.ptt = k[..., 1, 2], k[..., 1, 3]
+        self.short = np.zeros(j0.shape, dtype=bool)
+        self.any_short = self.short.any(axis=1)
+        self.all_short = self.short.all(axis=1)
 
     def step_terms(self) -> _StepTerms:
         """The elimination-step terms of every member kind (built once, shared by the
@@ -608,6 +652,8 @@ def sweep(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     there the count is taken on a chain with the offending members halved (exact too).
     """
     omega = np.asarray(omega, dtype=float)
+    if chain.kind_members.timoshenko:
+        return _sweep_timoshenko(chain, omega)
     near = pole_distance(chain, omega) < POLE_ZONE  # (kinds, n)
     if not near.any():
         return _count(chain, omega)
@@ -632,10 +678,48 @@ def sweep(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     return result
 
 
-def _count(chain: MemberChain, omega: np.ndarray) -> SweepResult:
+def _sweep_timoshenko(chain: MemberChain, omega: np.ndarray, depth: int = 0) -> SweepResult:
+    """`sweep` for Rayleigh and Timoshenko members: the members near a pole are found
+    from the size of their K (`.._timoshenko.member_grid`) and halved (two levels)."""
     n = len(omega)
     chunk = max(1, _CHUNK // len(chain.x))
-    if n > chunk:
+    parts = []
+    for i in range(0, n, chunk):
+        om = omega[i : i + chunk]
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            values = _Values(chain, om)
+        assert values.pole is not None
+        result = _count(chain, om, values)
+        near = values.pole < POLE_ZONE
+        if near.any() and depth < 2:
+            groups: dict[frozenset[int], list[int]] = {}
+            for t in np.flatnonzero(near.any(axis=0)):
+                groups.setdefault(frozenset(np.flatnonzero(near[:, t]).tolist()), []).append(
+                    int(t)
+                )
+            for kinds, members in groups.items():
+                idx = np.array(members)
+                part = _sweep_timoshenko(halved(chain, kinds), om[idx], depth + 1)
+                result.count[idx] = part.count
+                result.j0[idx] = part.j0
+                result.twist[idx] = -1
+                if result.rating is not None and part.rating is not None:
+                    result.rating[idx] = part.rating
+        parts.append(result)
+    if len(parts) == 1:
+        return parts[0]
+    return SweepResult(
+        count=np.concatenate([p.count for p in parts]),
+        j0=np.concatenate([p.j0 for p in parts]),
+        twist=np.concatenate([p.twist for p in parts]),
+        rating=np.concatenate([_rating(p) for p in parts]),
+    )
+
+
+def _count(chain: MemberChain, omega: np.ndarray, values: _Values | None = None) -> SweepResult:
+    n = len(omega)
+    chunk = max(1, _CHUNK // len(chain.x))
+    if n > chunk and values is None:
         parts = [_count(chain, omega[i : i + chunk]) for i in range(0, n, chunk)]
         return SweepResult(
             count=np.concatenate([p.count for p in parts]),
@@ -646,7 +730,8 @@ def _count(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     # near-singular pivots give huge (even infinite) intermediate values by design; the
     # inertia they carry is still right, and the path choice avoids relying on them
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        values = _Values(chain, omega)
+        if values is None:
+            values = _Values(chain, omega)
         tw = twisted(chain, omega, values)
     j0 = values.j0[chain.kinds].sum(axis=0)
     # left pivots of nodes < k, right pivots of nodes > k, and gamma_k
