@@ -38,7 +38,10 @@ from .shape import ExactModeShape, mass_gram
 from .shoot import null_vectors, reference_length, short_mask
 from .sweep import MemberChain, build_chain
 
-__all__ = ["MAX_SECONDS", "estimate_bytes", "estimate_seconds", "solve"]
+__all__ = ["MAX_SECONDS", "THEORIES", "estimate_bytes", "estimate_seconds", "solve"]
+
+#: the beam theories the method models (`stepbeam.model.Beam.theory`)
+THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
 
 #: the largest run accepted, in seconds of the measured cost model of `estimate_seconds`
 MAX_SECONDS = 60.0
@@ -94,7 +97,7 @@ def solve(
     """
     from .._common import check_theory  # the one theory check of the methods
 
-    check_theory(beam, "exact", {"euler-bernoulli"})
+    check_theory(beam, "exact", THEORIES)
     n_modes = check_count("n_modes", n_modes)
     check_choice("normalization", normalization, ("max", "mass"))
     if (

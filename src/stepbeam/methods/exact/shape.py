@@ -11,13 +11,14 @@ beta h = 2, exact to rounding) plus the point masses and rotary inertias.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
 
-from ...results import ModeShape
+from ...results import ModeShape, Normalization
 from .member import transfer_phi
+from .shoot import member_states
 from .sweep import MemberChain
 
 __all__ = ["ExactModeShape", "mass_gram"]
@@ -48,9 +49,12 @@ class ExactModeShape(ModeShape):
         return m.mass / m.stiffness * self.omega**2
 
     def _states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(w, theta, M, V) of the raw shape at x [m]."""
+        """(w, theta, M, V) of the raw shape at x [m] (Rayleigh, Timoshenko: theta is
+        the section rotation psi and V = -Q = -kappa G A (w' - psi))."""
         x = np.asarray(x, dtype=float)
         chain = self.chain
+        if chain.kind_members.timoshenko:
+            return self._timoshenko_states(x)
         members = chain.members
         m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
         xi = np.clip(x - chain.x[m], 0.0, members.length[m])
@@ -92,11 +96,50 @@ class ExactModeShape(ModeShape):
             v[s] = e_s * beta**3 * (a_ * sn - b_ * c - c_ * em + e_ * ep)
         return w, th, mo, v
 
+    def _timoshenko_states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
+        chain = self.chain
+        members = chain.members
+        shape = x.shape
+        x = x.ravel()
+        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
+        le = members.length[m]
+        xi = np.clip((x - chain.x[m]) / le, 0.0, 1.0)
+        g, h, lam = (v[m] for v in self._parameters)
+        z = member_states(g, h, lam, le, members.stiffness[m], self.reference[m], self.short[m],
+                          xi)
+        values = np.einsum("pij,pj->pi", z, self.coefficients[m])
+        return tuple(values[:, i].reshape(shape) for i in range(4))
+
+    @cached_property
+    def _parameters(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Timoshenko g, h, lam of every member at this omega, each (N,)."""
+        g, h, lam = self.chain.members.parameters(np.array([self.omega]))
+        return g[:, 0], h[:, 0], lam[:, 0]
+
     def _deflection(self, x: np.ndarray) -> np.ndarray:
         return self._states(x)[0]
 
     def _slope(self, x: np.ndarray) -> np.ndarray:
-        return self._states(x)[1]
+        states = self._states(x)
+        if self.chain.kind_members.timoshenko:  # w' = psi + Q / (kappa G A)
+            return self._shear_slope(x, states)
+        return states[1]
+
+    def _shear_slope(self, x: np.ndarray, states: tuple[np.ndarray, ...]) -> np.ndarray:
+        shear = self.chain.members.shear
+        assert shear is not None
+        m = self._member_of(x)
+        return states[1] - states[3] / shear[m]
+
+    def _member_of(self, x: np.ndarray) -> np.ndarray:
+        chain = self.chain
+        return np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, chain.members.n - 1)
+
+    def rotation(self, x: float | np.ndarray) -> np.ndarray:
+        """Section rotation psi(x) [rad per unit of w] at ``x`` [m], scaled like
+        `deflection` (the slope w' for Euler-Bernoulli beams)."""
+        at = self._at(x)
+        return self.scale * self._states(at)[1]
 
     def _bending_moment(self, x: np.ndarray) -> np.ndarray:
         return self._states(x)[2]
@@ -113,7 +156,11 @@ class ExactModeShape(ModeShape):
         """Sample points plus the extrema of w found from them (Newton on w' = 0)."""
         chain = self.chain
         members = chain.members
-        nu = members.length * np.sqrt(np.sqrt(self._beta4))
+        timoshenko = chain.kind_members.timoshenko
+        if timoshenko:
+            nu = members.waves(np.array([self.omega]))[:, 0]
+        else:
+            nu = members.length * np.sqrt(np.sqrt(self._beta4))
         counts = np.maximum(3, np.ceil(nu * _SAMPLES_PER_RADIAN).astype(int) + 2)
         xs = _spread(chain.x[:-1], members.length, counts, np.linspace(0.0, 1.0, 1))
         w = self._deflection(xs)
@@ -128,8 +175,13 @@ class ExactModeShape(ModeShape):
         m = np.clip(np.searchsorted(chain.x, x, side="right") - 1, 0, members.n - 1)
         lo, hi = chain.x[m], chain.x[m + 1]
         for _ in range(4):
-            _, th, mo, _ = self._states(x)
+            w_, th, mo, v_ = self._states(x)
             curvature = mo / members.stiffness[m]
+            if timoshenko:  # w' = psi + Q / kGA, w'' = M / EI - rho A omega^2 w / kGA
+                shear = members.shear
+                assert shear is not None
+                th = th - v_ / shear[m]
+                curvature = curvature - members.mass[m] * self.omega**2 * w_ / shear[m]
             with np.errstate(divide="ignore", invalid="ignore"):
                 step = np.where(curvature != 0.0, th / curvature, 0.0)
             x = np.clip(x - step, lo, hi)
@@ -137,6 +189,20 @@ class ExactModeShape(ModeShape):
 
     def _sample_points(self) -> np.ndarray:
         return self._peaks
+
+    def normalized(self, normalization: Normalization) -> ModeShape:
+        """As `ModeShape.normalized`; a mode without deflection (|w| below 1e-8 of
+        L max |psi|: the w = 0, psi = const mode of a pinned-pinned Timoshenko member at
+        its cut-off frequency) is scaled by ``"max"`` to max |psi| = 1 instead."""
+        if normalization == "max" and self.chain.kind_members.timoshenko:
+            xs = self._sample_points()
+            w = np.abs(self._deflection(xs))
+            psi = self._states(xs)[1]
+            span = self.chain.x[-1] - self.chain.x[0]
+            if w.max() <= 1e-8 * span * np.abs(psi).max():
+                k = int(np.flatnonzero(np.abs(psi) >= (1 - 1e-9) * np.abs(psi).max())[-1])
+                return replace(self, scale=1.0 / float(psi[k]))
+        return super().normalized(normalization)
 
     @property
     def points(self) -> tuple[np.ndarray, np.ndarray]:
@@ -165,7 +231,10 @@ def _spread(
 def _quadrature(chain: MemberChain, omega: float) -> tuple[np.ndarray, np.ndarray]:
     """Composite Gauss-Legendre points [m] and weights [kg] for int rho A f dx."""
     members = chain.members
-    nu = members.length * (members.mass / members.stiffness * omega**2) ** 0.25
+    if members.timoshenko:
+        nu = members.waves(np.array([omega]))[:, 0]
+    else:
+        nu = members.length * (members.mass / members.stiffness * omega**2) ** 0.25
     panels = np.maximum(1, np.ceil(nu / 2.0).astype(int))
     x = _spread(chain.x[:-1], members.length, panels, 0.5 * (_GAUSS_X + 1.0))
     h = np.repeat(members.length / panels * members.mass, panels)
@@ -185,4 +254,9 @@ def mass_gram(shapes: list[ExactModeShape]) -> np.ndarray:
     tn = np.array([st[1] for st in states])
     gram = (w * weight) @ w.T
     gram += (wn * chain.mass) @ wn.T + (tn * chain.inertia) @ tn.T
+    if chain.members.rotary is not None:  # rho I psi^2 (Rayleigh, Timoshenko)
+        rotary = chain.members.rotary / chain.members.mass
+        member = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, chain.members.n - 1)
+        psi = np.array([s._states(x)[1] for s in shapes])
+        gram += (psi * weight * rotary[member]) @ psi.T
     return gram

@@ -23,6 +23,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.linalg import lapack
 
+from .._timoshenko import S_SERIES, long_basis, transfer_matrix
 from .member import NU_TRANSFER, transfer_phi
 from .sweep import MemberChain
 
@@ -35,6 +36,8 @@ _CHUNK = 2_000_000  # banded entries built at once
 
 def short_mask(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     """Which member kinds use the transfer (short) basis at ``omega``, shape (kinds, n)."""
+    if chain.kind_members.timoshenko:  # |S2| <= S_SERIES: exp(A) has entries <= e^2
+        return chain.kind_members.waves(np.asarray(omega, dtype=float)) ** 2 <= S_SERIES
     return chain.kind_members.nu(np.asarray(omega, dtype=float)) <= NU_TRANSFER
 
 
@@ -49,6 +52,10 @@ class Basis:
     def __init__(self, chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> None:
         kinds = chain.kind_members
         omega = np.asarray(omega, dtype=float)
+        if kinds.timoshenko:
+            e0, el = timoshenko_states(chain, omega, short, None)
+            self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
+            return
         length = kinds.length[None, :]
         ei = kinds.stiffness[None, :]
         b4 = kinds.beta4(omega).T  # (n, kinds)
@@ -83,8 +90,75 @@ def reference_length(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     for members far shorter than a wavelength.
     """
     with np.errstate(divide="ignore"):
-        inverse_beta = 1.0 / np.sqrt(np.sqrt(chain.kind_members.beta4(omega)))
+        if chain.kind_members.timoshenko:  # 1 / the largest wavenumber
+            inverse_beta = chain.kind_members.length[:, None] / chain.kind_members.waves(
+                np.asarray(omega, dtype=float)
+            )
+        else:
+            inverse_beta = 1.0 / np.sqrt(np.sqrt(chain.kind_members.beta4(omega)))
     return np.minimum(inverse_beta, chain.x[-1] - chain.x[0])
+
+
+def timoshenko_states(
+    chain: MemberChain, omega: np.ndarray, short: np.ndarray, xi: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rayleigh and Timoshenko bases: SI states (w, psi, M, V = -Q) of every member
+    kind's four basis functions at x = 0 and x = l, each (n, kinds, 4, 4).
+
+    Short kinds (|S2| <= S_SERIES): the coefficients are the scaled left-end state
+    (w0, psi0 s, M0 s^2/EI, V0 s^3/EI), carried by ``exp(A)`` (`.._timoshenko.
+    transfer_matrix`); the others: the four bounded solutions of `.._timoshenko.
+    long_basis`. (``xi`` is unused: the states are at the member ends.)
+    """
+    kinds = chain.kind_members
+    length = kinds.length[:, None]
+    ei = kinds.stiffness[:, None]
+    g, h, lam = kinds.parameters(omega)  # (kinds, n)
+    ref = reference_length(chain, omega)
+    shape = g.shape
+    flat = [np.broadcast_to(v, shape).ravel() for v in (g, h, lam, length, ei, ref, short)]
+    e0, el = member_states(*flat[:6], flat[6], 0.0), member_states(*flat[:6], flat[6], 1.0)
+    e0 = e0.reshape(*shape, 4, 4).swapaxes(0, 1)
+    el = el.reshape(*shape, 4, 4).swapaxes(0, 1)
+    return e0, el
+
+
+def member_states(
+    g: np.ndarray,
+    h: np.ndarray,
+    lam: np.ndarray,
+    length: np.ndarray,
+    ei: np.ndarray,
+    ref: np.ndarray,
+    short: np.ndarray,
+    xi: float | np.ndarray,
+) -> np.ndarray:
+    """SI states (w, psi, M, V) at ``xi`` = x / l of the four basis functions of
+    Rayleigh / Timoshenko members (one entry per row of the inputs), shape (n, 4, 4)."""
+    n = g.shape[0]
+    xi_ = np.broadcast_to(np.asarray(xi, dtype=float), (n,))
+    # y = (w/l, psi, Q l^2/EI, M l/EI) -> z = (w, psi, M, V = -Q): z = P y
+    p = np.zeros((n, 4, 4))
+    p[:, 0, 0] = length
+    p[:, 1, 1] = 1.0
+    p[:, 2, 3] = ei / length
+    p[:, 3, 2] = -ei / length**2
+    out = np.empty((n, 4, 4))
+    if short.any():
+        i = np.flatnonzero(short)
+        t = transfer_matrix(g[i], h[i], lam[i], xi_[i])
+        # coefficients c: z(0) = diag(1, 1/s, EI/s^2, EI/s^3) c; y(0) = P^-1 z(0)
+        s_, e_, l_ = ref[i], ei[i], length[i]
+        pinv_d = np.zeros((len(i), 4, 4))
+        pinv_d[:, 0, 0] = 1.0 / l_
+        pinv_d[:, 1, 1] = 1.0 / s_
+        pinv_d[:, 3, 2] = l_ / s_**2
+        pinv_d[:, 2, 3] = -(l_**2) / s_**3
+        out[i] = p[i] @ t @ pinv_d
+    if not short.all():
+        i = np.flatnonzero(~short)
+        out[i] = p[i] @ long_basis(g[i], h[i], lam[i], xi_[i])
+    return out
 
 
 def _short_states(
