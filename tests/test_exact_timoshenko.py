@@ -163,7 +163,6 @@ def test_euler_bernoulli_limit(theory):
 
 
 # --------------------------------------------------------------------------- stepped beams
-@pytest.mark.slow
 @pytest.mark.parametrize("theory", ["rayleigh", "timoshenko"])
 def test_stepped_beam_exact_equals_fem(theory):
     """Every support and attachment: exact = refined FEM + Richardson to 1e-8 (the FEM
@@ -211,23 +210,29 @@ def random_beam(seed: int, theory: str) -> Beam:
     return Beam(segments, left, right, masses=masses, springs=springs, theory=theory)
 
 
-@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::stepbeam.errors.AccuracyWarning")  # the FEM's advice
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("theory", ["rayleigh", "timoshenko"])
 def test_count_never_misses(theory, seed):
-    """Stubby random beams, 12 modes (above the cut-off for the stubbiest segments): at
-    the geometric mean of consecutive exact frequencies, a fine FEM (400 elements, an
-    upper bound converged to < 1e-4 here) has exactly as many eigenvalues below."""
+    """Stubby random beams, 24 modes (up to 1.25 .. 2.33 omega_c of the stubbiest segment
+    for Timoshenko): a fine FEM (600 elements; consistent mass, so an upper bound, here
+    converged to < 1e-2) has, at the geometric mean of consecutive exact frequencies,
+    exactly as many eigenvalues below as the exact list, wherever the gap exceeds the
+    FEM's error."""
     beam = random_beam(seed, theory)
-    exact = modal_analysis(beam, "exact", 12)
+    exact = modal_analysis(beam, "exact", 24)
     assert exact.info.warnings == ()
-    fem = modal_analysis(beam, "fem", 14, elements=400).omega
-    assert fem[:12] == pytest.approx(exact.omega, rel=1e-4)
+    fem = modal_analysis(beam, "fem", 26, elements=600).omega
+    error = fem[:24] / exact.omega - 1
+    assert np.all(error > -1e-10) and np.all(error < 1e-2)
     trials = np.sqrt(exact.omega[1:] * exact.omega[:-1])
     gaps = exact.omega[1:] / exact.omega[:-1] - 1
+    checked = 0
     for k, (t, gap) in enumerate(zip(trials, gaps, strict=True), start=1):
-        if gap > 1e-3:  # the FEM is resolved there
+        if gap > 4 * error[k]:  # the FEM is resolved there
             assert int(np.count_nonzero(fem < t)) == k
+            checked += 1
+    assert checked >= 20
 
 
 @pytest.mark.parametrize("theory", ["rayleigh", "timoshenko"])
@@ -292,7 +297,6 @@ def test_equations_and_orthogonality_on_a_stepped_beam():
 
 
 # --------------------------------------------------------------------------- the shaft
-@pytest.mark.slow
 def test_shaft_of_the_issue():
     """Steel shaft Ø40/Ø30/Ø20 mm over 200/150/100 mm, pinned-pinned, nu = 0.3: exact
     Timoshenko = FEM + Richardson to 1e-8, and it lowers modes 1-5 by 0.665, 2.191,

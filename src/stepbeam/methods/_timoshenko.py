@@ -109,7 +109,10 @@ __all__ = [
 #: Members with ``|S2| <= S_SERIES`` (sqrt(|S2|) <= 2) are evaluated by the series transfer
 #: matrix; the others by the bounded exponential/trigonometric basis.
 S_SERIES = 4.0
-_TERMS = 40  # series terms; 4^40 / 80! ~ 1e-95, converged far below eps for |S| <= 4
+_TERMS = 40  # series terms at most; 4^40 / 80! ~ 1e-95, converged far below eps for |S| <= 4
+#: a series stops once its next terms are below this (absolute; the values are >= 1e-2
+#: where they matter and summed with rounding 1e-16): about 15 terms at |S| = 4
+_NEGLIGIBLE = 1e-22
 
 Array = NDArray[np.float64]
 
@@ -268,10 +271,14 @@ def _fg(s: Array) -> tuple[Array, Array]:
     f = np.zeros_like(s)
     gg = np.zeros_like(s)
     term = np.ones_like(s)
+    z = np.where(small, s, 0.0)
+    top = float(np.max(np.abs(z))) if z.size else 0.0
     for k in range(_TERMS):
         f += term / _FACT[2 * k]
         gg += term / _FACT[2 * k + 1]
-        term = term * np.where(small, s, 0.0)
+        term = term * z
+        if top**k / _FACT[2 * k] < _NEGLIGIBLE:  # the rest cannot change a digit
+            break
     b = np.sqrt(np.where(small, 1.0, -s))
     return np.where(small, f, np.cos(b)), np.where(small, gg, np.sin(b) / b)
 
@@ -282,11 +289,14 @@ def _fg_divided(a: Array, b: Array) -> tuple[Array, Array]:
     bk = np.ones_like(a)
     fd = np.zeros_like(a)
     gd = np.zeros_like(a)
+    top = float(max(np.max(np.abs(a)), np.max(np.abs(b)))) if a.size else 0.0
     for k in range(1, _TERMS):
         fd += hk / _FACT[2 * k]
         gd += hk / _FACT[2 * k + 1]
         bk = bk * b
         hk = a * hk + bk
+        if k * top ** (k - 1) / _FACT[2 * k] < _NEGLIGIBLE:  # |h_{k-1}| <= k top^(k-1)
+            break
     return fd, gd
 
 

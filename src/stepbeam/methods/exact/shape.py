@@ -195,13 +195,16 @@ class ExactModeShape(ModeShape):
         L max |psi|: the w = 0, psi = const mode of a pinned-pinned Timoshenko member at
         its cut-off frequency) is scaled by ``"max"`` to max |psi| = 1 instead."""
         if normalization == "max" and self.chain.kind_members.timoshenko:
-            xs = self._sample_points()
-            w = np.abs(self._deflection(xs))
-            psi = self._states(xs)[1]
+            states = self._states(self._sample_points())
             span = self.chain.x[-1] - self.chain.x[0]
-            if w.max() <= 1e-8 * span * np.abs(psi).max():
-                k = int(np.flatnonzero(np.abs(psi) >= (1 - 1e-9) * np.abs(psi).max())[-1])
-                return replace(self, scale=1.0 / float(psi[k]))
+            values = states[0]
+            if np.abs(values).max() <= 1e-8 * span * np.abs(states[1]).max():
+                values = states[1]
+            # as ModeShape.normalized: the largest excursion, of near ties the rightmost
+            size = np.abs(values)
+            k = int(np.flatnonzero(size >= (1 - 1e-9) * size.max())[-1])
+            peak = float(values[k])
+            return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
         return super().normalized(normalization)
 
     @property
@@ -248,7 +251,8 @@ def mass_gram(shapes: list[ExactModeShape]) -> np.ndarray:
     omega = max(s.omega for s in shapes)
     x, weight = _quadrature(chain, omega)
     nodes = chain.x
-    w = np.array([s._deflection(x) for s in shapes])
+    along = [s._states(x) for s in shapes]
+    w = np.array([st[0] for st in along])
     states = [s._states(nodes) for s in shapes]
     wn = np.array([st[0] for st in states])
     tn = np.array([st[1] for st in states])
@@ -257,6 +261,6 @@ def mass_gram(shapes: list[ExactModeShape]) -> np.ndarray:
     if chain.members.rotary is not None:  # rho I psi^2 (Rayleigh, Timoshenko)
         rotary = chain.members.rotary / chain.members.mass
         member = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, chain.members.n - 1)
-        psi = np.array([s._states(x)[1] for s in shapes])
+        psi = np.array([st[1] for st in along])
         gram += (psi * weight * rotary[member]) @ psi.T
     return gram

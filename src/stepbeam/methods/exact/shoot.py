@@ -53,7 +53,7 @@ class Basis:
         kinds = chain.kind_members
         omega = np.asarray(omega, dtype=float)
         if kinds.timoshenko:
-            e0, el = timoshenko_states(chain, omega, short, None)
+            e0, el = timoshenko_states(chain, omega, short)
             self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
             return
         length = kinds.length[None, :]
@@ -100,7 +100,7 @@ def reference_length(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
 
 
 def timoshenko_states(
-    chain: MemberChain, omega: np.ndarray, short: np.ndarray, xi: np.ndarray | None
+    chain: MemberChain, omega: np.ndarray, short: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """Rayleigh and Timoshenko bases: SI states (w, psi, M, V = -Q) of every member
     kind's four basis functions at x = 0 and x = l, each (n, kinds, 4, 4).
@@ -108,7 +108,7 @@ def timoshenko_states(
     Short kinds (|S2| <= S_SERIES): the coefficients are the scaled left-end state
     (w0, psi0 s, M0 s^2/EI, V0 s^3/EI), carried by ``exp(A)`` (`.._timoshenko.
     transfer_matrix`); the others: the four bounded solutions of `.._timoshenko.
-    long_basis`. (``xi`` is unused: the states are at the member ends.)
+    long_basis`.
     """
     kinds = chain.kind_members
     length = kinds.length[:, None]
@@ -116,8 +116,11 @@ def timoshenko_states(
     g, h, lam = kinds.parameters(omega)  # (kinds, n)
     ref = reference_length(chain, omega)
     shape = g.shape
-    flat = [np.broadcast_to(v, shape).ravel() for v in (g, h, lam, length, ei, ref, short)]
-    e0, el = member_states(*flat[:6], flat[6], 0.0), member_states(*flat[:6], flat[6], 1.0)
+    gf, hf, lf, le, ef, rf = (np.broadcast_to(v, shape).ravel()
+                              for v in (g, h, lam, length, ei, ref))
+    sf = np.broadcast_to(short, shape).ravel()
+    e0 = member_states(gf, hf, lf, le, ef, rf, sf, 0.0)
+    el = member_states(gf, hf, lf, le, ef, rf, sf, 1.0)
     e0 = e0.reshape(*shape, 4, 4).swapaxes(0, 1)
     el = el.reshape(*shape, 4, 4).swapaxes(0, 1)
     return e0, el
@@ -148,7 +151,7 @@ def member_states(
         i = np.flatnonzero(short)
         t = transfer_matrix(g[i], h[i], lam[i], xi_[i])
         # coefficients c: z(0) = diag(1, 1/s, EI/s^2, EI/s^3) c; y(0) = P^-1 z(0)
-        s_, e_, l_ = ref[i], ei[i], length[i]
+        s_, l_ = ref[i], length[i]
         pinv_d = np.zeros((len(i), 4, 4))
         pinv_d[:, 0, 0] = 1.0 / l_
         pinv_d[:, 1, 1] = 1.0 / s_
