@@ -308,3 +308,15 @@ def test_shaft_of_the_issue():
     assert exact == pytest.approx(richardson(timo, 5, (32, 64, 128, 256)), rel=1e-8)
     lowering = 100 * (1 - exact / modal_analysis(eb, "exact", 5).omega)
     assert lowering == pytest.approx([0.665, 2.191, 4.805, 8.215, 11.526], abs=0.001)
+
+
+@pytest.mark.parametrize("theory", ["rayleigh", "timoshenko"])
+def test_many_short_members_keep_the_digits(theory):
+    """A cantilever cut into 300 identical members (L / r = 40) has the frequencies of
+    the uncut one to 1e-12 (measured <= 3e-14 for 10 .. 1000 pieces)."""
+    seg = Segment(0.3, Circle(0.03), STEEL)
+    one = modal_analysis(Beam([seg], "clamped", "free", theory=theory), "exact", 3).omega
+    piece = Segment(0.001, Circle(0.03), STEEL)
+    many = modal_analysis(Beam([piece] * 300, "clamped", "free", theory=theory), "exact", 3)
+    assert many.omega == pytest.approx(one, rel=1e-12)
+    assert many.info.warnings == ()

@@ -7,7 +7,8 @@ Files
     modes, warnings).
 ``member.py``
     Exact member dynamic stiffness of a uniform segment (scaled hyperbolic terms, series
-    for short members) and its clamped-clamped count J0.
+    for short members) and its clamped-clamped count J0 (Euler-Bernoulli; Rayleigh and
+    Timoshenko members come from ``methods/_timoshenko.py``).
 ``sweep.py``
     `MemberChain`: the beam as a chain of members; the block-tridiagonal count sweep.
 ``roots.py``

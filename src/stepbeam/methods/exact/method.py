@@ -9,7 +9,9 @@ mode, repeated ones included, with certainty. Each bracket holding one root is t
 refined on the determinant of the beam's banded multiple-shooting system
 (`.shoot`), which has no poles, overflow or cancellation at any frequency, and
 whose null vector gives the mode shape as exact member-local solutions
-(`.shape`). docs/exact.md explains the formulas and their numerics.
+(`.shape`). Rayleigh and Timoshenko beams use the members of `.._timoshenko` in the
+same machinery (rotation unknown psi). docs/exact.md explains the formulas and their
+numerics.
 
 References
 ----------
@@ -72,12 +74,14 @@ def solve(
     ----------
     beam : Beam
         Any number of segments, any end supports (springs 0, finite or inf), point masses
-        and intermediate springs or rigid supports.
+        and intermediate springs or rigid supports; any `THEORIES` (Rayleigh and
+        Timoshenko: exact member solutions with rho I and kappa G A, rotations psi).
     n_modes : int
         Number of modes, lowest first; rigid-body modes (omega = 0) come first.
     normalization : {"max", "mass"}
         Unit maximum deflection, or unit modal mass
-        (int rho A w^2 dx + sum m w^2 + sum J w'^2 = 1 kg).
+        (int rho A w^2 dx + sum m w^2 + sum J w'^2 = 1 kg; Rayleigh and Timoshenko:
+        int rho A w^2 + rho I psi^2 dx + sum m w^2 + sum J psi^2).
     tolerance : float
         Relative accuracy of omega asked of the root refinement, 1e-15 .. 1e-3.
 

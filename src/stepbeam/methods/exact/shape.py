@@ -35,6 +35,11 @@ class ExactModeShape(ModeShape):
     omega^2 rho A w (see the module docstring); deflection, slope, bending moment and
     shear force are exact at every x. ``points`` are the nodes (segment ends and
     attachment points) and their deflections.
+
+    Rayleigh and Timoshenko beams: the members' exact solutions of
+    `stepbeam.methods._timoshenko` (`.shoot.member_states`); `rotation` is the section
+    rotation psi, ``slope`` w' = psi + Q / kappa G A, ``bending_moment`` E I psi',
+    ``shear_force`` V = -Q = -kappa G A (w' - psi).
     """
 
     chain: MemberChain = field(repr=False, compare=False)
