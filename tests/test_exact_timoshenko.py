@@ -320,3 +320,44 @@ def test_many_short_members_keep_the_digits(theory):
     many = modal_analysis(Beam([piece] * 300, "clamped", "free", theory=theory), "exact", 3)
     assert many.omega == pytest.approx(one, rel=1e-12)
     assert many.info.warnings == ()
+
+
+@pytest.mark.parametrize("theory", ["rayleigh", "timoshenko"])
+def test_count_at_a_member_pole(theory):
+    """Two identical members, clamped-clamped: at (and within 1e-12 .. 1e-6 of) the
+    members' own clamped-clamped frequencies, poles of their dynamic stiffness, the count
+    equals the number of FEM eigenvalues below (400 elements, converged to < 1e-4)."""
+    from stepbeam.methods.exact.sweep import build_chain, sweep
+
+    seg = Segment(0.05, Circle(0.03), STEEL)
+    beam = Beam([seg, seg], "clamped", "clamped", theory=theory)
+    poles = modal_analysis(Beam([seg], "clamped", "clamped", theory=theory), "exact", 6).omega
+    fem = modal_analysis(beam, "fem", 14, elements=400).omega
+    exact = modal_analysis(beam, "exact", 12).omega
+    assert fem[:12] == pytest.approx(exact, rel=1e-4)
+    chain = build_chain(beam)
+    checked = 0
+    for pole in poles:
+        if np.min(np.abs(exact / pole - 1)) < 1e-3:  # a beam frequency in the way
+            continue
+        trials = pole * (1 + np.array([-1e-6, -1e-9, -1e-12, 0.0, 1e-12, 1e-9, 1e-6]))
+        expected = int(np.count_nonzero(fem < pole))
+        assert sweep(chain, trials).count.tolist() == [expected] * 7
+        checked += 1
+    assert checked >= 4
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_random_stepped_timoshenko_exact_equals_fem(seed):
+    """Random stepped Timoshenko beams (2-4 segments, L / d 1.5 .. 6, no interior
+    attachments, so the FEM meshes are nested): exact = FEM + Richardson to 1e-8."""
+    rng = np.random.default_rng(100 + seed)
+    segments = [Segment(float(d * rng.uniform(1.5, 6.0)), Circle(d), STEEL)
+                for d in rng.uniform(0.02, 0.05, size=int(rng.integers(2, 5)))]
+    ends = ["pinned", "clamped", Support(1e9, 1e5)]
+    left, right = (ends[int(i)] for i in rng.integers(0, 3, size=2))
+    beam = Beam(segments, left, right, theory="timoshenko")
+    exact = modal_analysis(beam, "exact", 4).omega
+    # elements per segment in proportion to its length: nested meshes
+    fem = richardson(beam, 4, (32, 64, 128, 256))
+    assert exact == pytest.approx(fem, rel=1e-8)
