@@ -136,12 +136,11 @@ def test_beam_file_theory_poisson_and_segment_override():
 
 def test_methods_without_the_theory_refuse_it_in_one_line():
     beam = beam_from_dict(tomllib.loads(SHAFT))
-    for method in ("exact", "rmb"):
-        with pytest.raises(BeamError) as info:
-            modal_analysis(beam, method, 3)
-        assert str(info.value) == (
-            f"method {method!r} does not model theory 'timoshenko' yet; use method='fem'"
-        )
+    with pytest.raises(BeamError) as info:
+        modal_analysis(beam, "rmb", 3)
+    assert str(info.value) == (
+        "method 'rmb' does not model theory 'timoshenko' yet; use method='exact' or method='fem'"
+    )
 
 
 def test_slenderness_warning_suggests_timoshenko_and_is_silent_in_it():
@@ -172,10 +171,10 @@ def test_cli_theory_overrides_the_file(tmp_path, capsys):
     expected = modal_analysis(beam.with_theory("timoshenko"), "fem", 2).omega
     assert f_t == pytest.approx(list(expected), rel=1e-12)
     assert all(t < e for t, e in zip(f_t, f_eb, strict=True))
-    assert main(["solve", str(path), "--method", "exact", "--theory", "timoshenko"]) == 2
+    assert main(["solve", str(path), "--method", "rmb", "--theory", "timoshenko"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["stepbeam: error: method 'exact' does not model theory 'timoshenko' yet; "
-                   "use method='fem'"]  # and no slenderness warning: the solved beam is Timoshenko
+    assert err == ["stepbeam: error: method 'rmb' does not model theory 'timoshenko' yet; "
+                   "use method='exact' or method='fem'"]  # and no slenderness warning: the solved beam is Timoshenko
 
 
 def test_a_derived_shear_modulus_is_not_written():

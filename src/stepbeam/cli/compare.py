@@ -93,6 +93,7 @@ def format_comparison(comparison: Comparison, form: str) -> str:
         "error = (lambda / lambda_exact - 1) * 100 %",
         "",
         summary,
+        *[f"{m}: not run ({why})" for m, why in comparison.skipped.items()],
         "",
         to_table(header, body, align="<"),
     ]

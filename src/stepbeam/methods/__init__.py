@@ -15,10 +15,17 @@ from collections.abc import Callable
 from ..results import ModalResult
 from . import exact, fem, rmb
 
-__all__ = ["METHODS"]
+__all__ = ["METHODS", "METHOD_THEORIES"]
 
 METHODS: dict[str, Callable[..., ModalResult]] = {
     "rmb": rmb.solve,
     "exact": exact.solve,
     "fem": fem.solve,
+}
+
+#: The beam theories each method models (`stepbeam.model.Theory`).
+METHOD_THEORIES: dict[str, frozenset[str]] = {
+    "rmb": rmb.THEORIES,
+    "exact": exact.THEORIES,
+    "fem": fem.THEORIES,
 }

@@ -220,12 +220,17 @@ def check_theory(beam: Beam, method: str, supported: frozenset[str] | set[str]) 
     Raises
     ------
     BeamError
-        ``method 'exact' does not model theory 'timoshenko' yet; use method='fem'``.
+        ``method 'rmb' does not model theory 'timoshenko' yet; use method='exact' or
+        method='fem'`` (the methods that do, from `stepbeam.methods.METHOD_THEORIES`).
     """
-    theory = getattr(beam, "theory", "euler-bernoulli")
+    theory = beam.theory
     if theory not in supported:
+        from . import METHOD_THEORIES  # the registry, complete once the methods are loaded
+
+        others = [m for m, theories in METHOD_THEORIES.items() if theory in theories]
         raise BeamError(
-            f"method {method!r} does not model theory {theory!r} yet; use method='fem'"
+            f"method {method!r} does not model theory {theory!r} yet; use "
+            + " or ".join(f"method={m!r}" for m in others)
         )
 
 

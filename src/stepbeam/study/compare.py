@@ -11,7 +11,7 @@ Salinic & Nikolic (2013) on the frequency coefficient,
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -19,6 +19,7 @@ import numpy as np
 from .._plain import error_percent, plain
 from ..analysis import method_options, modal_analysis
 from ..errors import BeamError
+from ..methods import METHOD_THEORIES
 from ..model import Beam
 from ..results import ModalResult
 
@@ -41,7 +42,10 @@ class Comparison:
     beam : Beam
         The beam.
     results : Mapping[str, ModalResult]
-        One result per method, keyed ``"exact"``, ``"rmb"``, ``"fem"``.
+        One result per method, keyed ``"exact"``, ``"rmb"``, ``"fem"``; a method that
+        does not model the beam's theory is left out.
+    skipped : Mapping[str, str]
+        The methods left out, with the reason.
 
     Examples
     --------
@@ -54,6 +58,7 @@ class Comparison:
 
     beam: Beam
     results: Mapping[str, ModalResult]
+    skipped: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def n_modes(self) -> int:
@@ -106,6 +111,7 @@ class Comparison:
             "n_modes": self.n_modes,
             "reference": "exact",
             "methods": methods,
+            "skipped": dict(self.skipped),
             "modes": modes,
         }
 
@@ -180,7 +186,18 @@ def compare_methods(
             raise BeamError(f"unknown option {name!r} for compare (options: {', '.join(known)})")
         for m in takers:
             per_method[m][name] = value
+    skipped = {
+        m: f"does not model theory {beam.theory!r}"
+        for m in METHOD_ORDER
+        if beam.theory not in METHOD_THEORIES[m]
+    }
     # The approximate methods first: a bad option fails before the reference is computed.
-    results = {m: modal_analysis(beam, m, n_modes, **per_method[m]) for m in ("rmb", "fem")}
+    results = {
+        m: modal_analysis(beam, m, n_modes, **per_method[m])
+        for m in ("rmb", "fem")
+        if m not in skipped
+    }
     results["exact"] = modal_analysis(beam, "exact", n_modes, **per_method["exact"])
-    return Comparison(beam=beam, results={m: results[m] for m in METHOD_ORDER})
+    return Comparison(
+        beam=beam, results={m: results[m] for m in METHOD_ORDER if m in results}, skipped=skipped
+    )

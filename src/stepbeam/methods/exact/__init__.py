@@ -21,7 +21,14 @@ Files
 See docs/exact.md for the formulas and their numerics.
 """
 
-from .method import MAX_SECONDS, estimate_bytes, estimate_seconds, solve
+from .method import MAX_SECONDS, THEORIES, estimate_bytes, estimate_seconds, solve
 from .sweep import MemberChain
 
-__all__ = ["MAX_SECONDS", "MemberChain", "estimate_bytes", "estimate_seconds", "solve"]
+__all__ = [
+    "MAX_SECONDS",
+    "THEORIES",
+    "MemberChain",
+    "estimate_bytes",
+    "estimate_seconds",
+    "solve",
+]

@@ -33,7 +33,14 @@ import numpy as np
 from ...errors import BeamError, SolverError
 from ...model import Beam
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
-from .._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
+from .._common import (
+    check_choice,
+    check_count,
+    check_theory,
+    require_memory,
+    rigid_modes,
+    soft_restraints,
+)
 from .member import NU_SERIES, NU_TRANSFER
 from .roots import Roots, find_roots
 from .shape import ExactModeShape, mass_gram
@@ -99,8 +106,6 @@ def solve(
     >>> [round(float(v), 5) for v in result.lam]
     [2.5101, 4.44542, 5.81961]
     """
-    from .._common import check_theory  # the one theory check of the methods
-
     check_theory(beam, "exact", THEORIES)
     n_modes = check_count("n_modes", n_modes)
     check_choice("normalization", normalization, ("max", "mass"))

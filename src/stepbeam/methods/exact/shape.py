@@ -11,12 +11,12 @@ beta h = 2, exact to rounding) plus the point masses and rotary inertias.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 
-from ...results import ModeShape, Normalization
+from ...results import ModeShape
 from .member import transfer_phi
 from .shoot import member_states
 from .sweep import MemberChain
@@ -195,22 +195,17 @@ class ExactModeShape(ModeShape):
     def _sample_points(self) -> np.ndarray:
         return self._peaks
 
-    def normalized(self, normalization: Normalization) -> ModeShape:
-        """As `ModeShape.normalized`; a mode without deflection (|w| below 1e-8 of
-        L max |psi|: the w = 0, psi = const mode of a pinned-pinned Timoshenko member at
-        its cut-off frequency) is scaled by ``"max"`` to max |psi| = 1 instead."""
-        if normalization == "max" and self.chain.kind_members.timoshenko:
-            states = self._states(self._sample_points())
-            span = self.chain.x[-1] - self.chain.x[0]
-            values = states[0]
-            if np.abs(values).max() <= 1e-8 * span * np.abs(states[1]).max():
-                values = states[1]
-            # as ModeShape.normalized: the largest excursion, of near ties the rightmost
-            size = np.abs(values)
-            k = int(np.flatnonzero(size >= (1 - 1e-9) * size.max())[-1])
-            peak = float(values[k])
-            return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
-        return super().normalized(normalization)
+    def _samples(self) -> np.ndarray:
+        """What ``"max"`` normalizes: the deflection at the sample points, or, for a mode
+        without deflection (|w| below 1e-8 of L max |psi|: the w = 0, psi = const mode of
+        a pinned-pinned Timoshenko member at its cut-off frequency), the rotation psi."""
+        if not self.chain.kind_members.timoshenko:
+            return super()._samples()
+        states = self._states(self._sample_points())
+        span = self.chain.x[-1] - self.chain.x[0]
+        if np.abs(states[0]).max() <= 1e-8 * span * np.abs(states[1]).max():
+            return np.asarray(states[1])
+        return np.asarray(states[0])
 
     @property
     def points(self) -> tuple[np.ndarray, np.ndarray]:

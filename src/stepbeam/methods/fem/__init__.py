@@ -18,6 +18,6 @@ Files
 See docs/fem.md for the element matrices, the solver and the measured errors.
 """
 
-from .method import FEMModeShape, memory_estimate, solve
+from .method import THEORIES, FEMModeShape, memory_estimate, solve
 
-__all__ = ["FEMModeShape", "memory_estimate", "solve"]
+__all__ = ["THEORIES", "FEMModeShape", "memory_estimate", "solve"]

@@ -44,7 +44,10 @@ from .mesh import (
 )
 from .shape import FEMModeShape
 
-__all__ = ["FEMModeShape", "memory_estimate", "solve"]
+__all__ = ["THEORIES", "FEMModeShape", "memory_estimate", "solve"]
+
+#: The beam theories the method models.
+THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
 
 EPS = float(np.finfo(float).eps)
 #: Largest eigenvalue of (K, M) times rho A h^4 / (E I): the element bound for the

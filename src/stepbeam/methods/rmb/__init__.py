@@ -18,6 +18,14 @@ See docs/rmb.md for the derivation and the measurements.
 """
 
 from .chain import Disposition, ParticleChain
-from .method import PAPER_LIMIT, Formulation, particle_chain, solve
+from .method import PAPER_LIMIT, THEORIES, Formulation, particle_chain, solve
 
-__all__ = ["PAPER_LIMIT", "Disposition", "Formulation", "ParticleChain", "particle_chain", "solve"]
+__all__ = [
+    "PAPER_LIMIT",
+    "THEORIES",
+    "Disposition",
+    "Formulation",
+    "ParticleChain",
+    "particle_chain",
+    "solve",
+]

@@ -41,12 +41,22 @@ import numpy as np
 from ...errors import BeamError, SolverError
 from ...model import Beam
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
-from .._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
+from .._common import (
+    check_choice,
+    check_count,
+    check_theory,
+    require_memory,
+    rigid_modes,
+    soft_restraints,
+)
 from .chain import Disposition, ParticleChain, RmbModeShape, build_chain
 from .fast import DENSE_LIMIT, compliance_check, solve_fast
 from .paper import TRUST_LIMIT, solve_paper
 
-__all__ = ["PAPER_LIMIT", "Formulation", "particle_chain", "solve"]
+__all__ = ["PAPER_LIMIT", "THEORIES", "Formulation", "particle_chain", "solve"]
+
+#: The beam theories the method models (shear and rotary inertia: not yet).
+THEORIES = frozenset({"euler-bernoulli"})
 
 Formulation = Literal["paper", "fast", "auto"]
 
@@ -113,9 +123,7 @@ def solve(
     >>> result.lam.round(5).tolist()
     [2.50994, 4.44279, 5.81369]
     """
-    from .._common import check_theory  # the one theory check of the methods
-
-    check_theory(beam, "rmb", {"euler-bernoulli"})
+    check_theory(beam, "rmb", THEORIES)
     n_modes = check_count("n_modes", n_modes)
     divisions = check_count("divisions", divisions)
     check_choice("disposition", disposition, ("paper", "simpson"))
