@@ -487,7 +487,7 @@ def clamped_count(
     k = _dimensionless(g, h, lam)
     a, b = k[:, 1, 1], k[:, 1, 3]
     neg = (a + b < 0).astype(int) + (a - b < 0).astype(int)
-    return j_pp.astype(np.int64) - neg
+    return np.asarray(j_pp.astype(np.int64) - neg)
 
 
 # --------------------------------------------------------------------------- solver grids
@@ -584,9 +584,10 @@ def transfer_matrix(g: ArrayLike, h: ArrayLike, lam: ArrayLike, xi: ArrayLike) -
     f2, g2 = _fg(z2)
     fd, gd = _fg_divided(z1, z2)
     b_shift = b - z2[:, None, None] * eye
-    return (f2[:, None, None] * eye + fd[:, None, None] * b_shift) + a @ (
+    exp_a: Array = (f2[:, None, None] * eye + fd[:, None, None] * b_shift) + a @ (
         g2[:, None, None] * eye + gd[:, None, None] * b_shift
     )
+    return exp_a
 
 
 def long_basis(g: ArrayLike, h: ArrayLike, lam: ArrayLike, xi: ArrayLike) -> Array:

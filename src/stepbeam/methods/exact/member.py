@@ -274,11 +274,11 @@ class Member:
     def beta4(self, omega: np.ndarray) -> np.ndarray:
         """beta^4 = omega^2 rho A / (E I), shape (n_members, n_omega) [1/m^4]."""
         omega = np.asarray(omega, dtype=float)
-        return (self.mass / self.stiffness)[:, None] * (omega * omega)[None, :]
+        return np.asarray((self.mass / self.stiffness)[:, None] * (omega * omega)[None, :])
 
     def nu(self, omega: np.ndarray) -> np.ndarray:
         """nu = beta l, shape (n_members, n_omega)."""
-        return self.length[:, None] * np.sqrt(np.sqrt(self.beta4(omega)))
+        return np.asarray(self.length[:, None] * np.sqrt(np.sqrt(self.beta4(omega))))
 
     def parameters(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Timoshenko g, h, lam (`stepbeam.methods._timoshenko`), each (n_members, n_omega)."""

@@ -112,7 +112,7 @@ class _Samples:
             width = x_hi - x_lo
             todo = ~narrow & ~stuck & ~(isolated if isolate else np.zeros_like(narrow))
             if not todo.any():
-                return isolated
+                return np.asarray(isolated)
             mid = (0.5 * (np.sqrt(x_lo[todo]) + np.sqrt(x_hi[todo]))) ** 2
             self.add(np.unique(mid))
         raise SolverError("exact: bisection on the Wittrick-Williams count did not converge")

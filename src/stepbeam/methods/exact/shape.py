@@ -51,7 +51,7 @@ class ExactModeShape(ModeShape):
     @cached_property
     def _beta4(self) -> np.ndarray:
         m = self.chain.members
-        return m.mass / m.stiffness * self.omega**2
+        return np.asarray(m.mass / m.stiffness * self.omega**2)
 
     def _states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
         """(w, theta, M, V) of the raw shape at x [m] (Rayleigh, Timoshenko: theta is
@@ -134,7 +134,7 @@ class ExactModeShape(ModeShape):
         shear = self.chain.members.shear
         assert shear is not None
         m = self._member_of(x)
-        return states[1] - states[3] / shear[m]
+        return np.asarray(states[1] - states[3] / shear[m])
 
     def _member_of(self, x: np.ndarray) -> np.ndarray:
         chain = self.chain
@@ -223,12 +223,12 @@ def _spread(
         pieces = counts - 1
         member = np.repeat(np.arange(len(start)), counts)
         index = np.arange(member.size) - np.repeat(np.cumsum(counts) - counts, counts)
-        return start[member] + length[member] * index / pieces[member]
+        return np.asarray(start[member] + length[member] * index / pieces[member])
     member = np.repeat(np.arange(len(start)), counts)
     piece = np.arange(member.size) - np.repeat(np.cumsum(counts) - counts, counts)
     left = start[member] + length[member] * piece / counts[member]
     h = (length / counts)[member]
-    return (left[:, None] + h[:, None] * unit[None, :]).ravel()
+    return np.asarray((left[:, None] + h[:, None] * unit[None, :]).ravel())
 
 
 def _quadrature(chain: MemberChain, omega: float) -> tuple[np.ndarray, np.ndarray]:
@@ -263,4 +263,4 @@ def mass_gram(shapes: list[ExactModeShape]) -> np.ndarray:
         member = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, chain.members.n - 1)
         psi = np.array([st[1] for st in along])
         gram += (psi * weight * rotary[member]) @ psi.T
-    return gram
+    return np.asarray(gram)

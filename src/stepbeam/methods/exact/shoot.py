@@ -96,7 +96,7 @@ def reference_length(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
             )
         else:
             inverse_beta = 1.0 / np.sqrt(np.sqrt(chain.kind_members.beta4(omega)))
-    return np.minimum(inverse_beta, chain.x[-1] - chain.x[0])
+    return np.asarray(np.minimum(inverse_beta, chain.x[-1] - chain.x[0]))
 
 
 def timoshenko_states(

@@ -620,7 +620,7 @@ def _gamma_bad(
         error = error + 2.0 * np.abs(b) * size_b[both]
         sign_a = np.where(det > 0.0, size_a[both] / np.abs(a), 1.0)
         bad[both] = np.maximum(error / np.abs(det), sign_a)
-    return np.maximum(bad, 1.0)
+    return np.asarray(np.maximum(bad, 1.0))
 
 
 #: trials with nu within this relative distance of a member's clamped-clamped frequency

@@ -97,7 +97,7 @@ class ParticleChain:
     @property
     def joints(self) -> np.ndarray:
         """Joint positions s_j [m]."""
-        return self.x[:-1] + self.half
+        return np.asarray(self.x[:-1] + self.half)
 
     @property
     def clamped_left(self) -> bool:
@@ -323,10 +323,10 @@ class RmbModeShape(ModeShape):
     def _deflection(self, x: np.ndarray) -> np.ndarray:
         w, theta = self._motion
         k = self._body(x)
-        return w[k] + theta[k] * (x - self.chain.x[k])
+        return np.asarray(w[k] + theta[k] * (x - self.chain.x[k]))
 
     def _slope(self, x: np.ndarray) -> np.ndarray:
-        return self._motion[1][self._body(x)]
+        return np.asarray(self._motion[1][self._body(x)])
 
     def _bending_moment(self, x: np.ndarray) -> np.ndarray:
         chain = self.chain
