@@ -40,6 +40,7 @@ import numpy as np
 from ...errors import BeamError
 from ...model import Beam
 from ...results import ModeShape
+from .._common import attachments_on_nodes
 
 __all__ = ["Attachment", "ParticleChain", "Disposition", "RmbModeShape", "Workspace", "build_chain"]
 
@@ -255,24 +256,13 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     mass = np.bincount(group, weights=m_all)
     inertia = np.zeros_like(mass)
 
-    def node_at(position: float, what: str) -> int:
-        k = int(np.clip(np.searchsorted(x, position), 1, len(x) - 1))
-        k = k if abs(x[k] - position) < abs(x[k - 1] - position) else k - 1
-        if abs(x[k] - position) > 1e-9 * length:  # pragma: no cover - guaranteed by the split
-            raise BeamError(f"{what}: position {position!r} is not on a node of the model")
-        return k
-
-    for number, pm in enumerate(beam.masses, start=1):
-        k = node_at(pm.position, f"mass {number}")
-        mass[k] += pm.mass
-        inertia[k] += pm.rotary_inertia
-
+    on = attachments_on_nodes(beam, x)
+    mass += on.mass
+    inertia += on.inertia
     stiff: dict[tuple[int, str], float] = {}
-    for position, k_t, k_r in beam.ground_springs():
-        k = node_at(position, "spring")
-        for kind, value in (("w", k_t), ("theta", k_r)):
-            if value > 0:
-                stiff[(k, kind)] = stiff.get((k, kind), 0.0) + value
+    for kind, finite, held in (("w", on.k_t, on.held_t), ("theta", on.k_r, on.held_r)):
+        for k in np.flatnonzero(held | (finite > 0)):
+            stiff[(int(k), kind)] = math.inf if held[k] else float(finite[k])
     attachments = tuple(
         Attachment(node, kind, value)  # type: ignore[arg-type]
         for (node, kind), value in sorted(stiff.items())
