@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from stepbeam import STEEL, Beam, Circle, Segment, beam_to_toml, load_beam, paper_beam
+from stepbeam import STEEL, Beam, Circle, Material, Segment, beam_to_toml, load_beam, paper_beam
 from stepbeam.cli import main
 from stepbeam.post import write_design_note, write_report, write_study_report
 from stepbeam.study import compare_methods, convergence_study
@@ -76,7 +76,20 @@ def test_a_stubby_segment_is_named_with_its_slenderness(tmp_path: Path) -> None:
     assert [p.name for p in written] == ["n.md", "n-beam.svg", "n-modes.svg"]
     text = out.read_text(encoding="utf-8")
     assert "| 1 | 0.2 | 50 | 4 | below 10: see note |" in text  # 0.2 m / 50 mm = 4
-    assert "Segment 1: L/depth below 10" in text and "not modelled yet" in text
+    assert "Segment 1: L/depth below 10" in text and "theory = 'timoshenko' models them" in text
+    assert "Euler–Bernoulli beam theory: plane sections stay plane" in text
+
+
+def test_a_timoshenko_design_note_names_its_theory(tmp_path: Path) -> None:
+    material = Material(STEEL.youngs_modulus, STEEL.density, poisson_ratio=0.3)
+    stubby = Beam([Segment(0.2, Circle(0.05), material), Segment(1.0, Circle(0.03), material)],
+                  "clamped", "free", title="stub", theory="timoshenko")
+    out = tmp_path / "t.md"
+    write_report(stubby, out, figures=False)
+    text = out.read_text(encoding="utf-8")
+    assert "A Timoshenko beam of length" in text
+    assert "Timoshenko beam theory: shear deformation" in text
+    assert "not modelled: the frequencies above are then too high" not in text
 
 
 def test_the_reports_take_results_and_compute_nothing(tmp_path: Path, monkeypatch) -> None:

@@ -10,6 +10,7 @@ from ._common import (
     OutputError,
     add_beam_argument,
     add_modes_argument,
+    add_theory_argument,
     beam_from_argument,
     check_output_file,
     fail,
@@ -34,6 +35,7 @@ def register(sub: Any) -> None:
         "the figures as SVG files beside it.",
     )
     add_beam_argument(parser)
+    add_theory_argument(parser)
     parser.add_argument("-o", "--output", required=True, metavar="FILE",
                         help="report file: .html or .md")
     add_modes_argument(parser)
@@ -79,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
             require_matplotlib()
         except ImportError as err:
             print(f"stepbeam: warning: the report has no figures: {err}", file=sys.stderr)
-    beam = beam_from_argument(args.beam)
+    beam = beam_from_argument(args.beam, args.theory)
     try:
         written = write_report(
             beam, args.output, kind=args.kind, source=args.beam,

@@ -205,13 +205,33 @@ def _compute_comparison(beam: Beam, n_modes: int, divisions: int, elements: int
     return out
 
 
+#: each beam theory: its name in a sentence, and what it assumes of the sections
+_THEORY_TEXT: dict[str, tuple[str, str]] = {
+    "euler-bernoulli": (
+        "Euler–Bernoulli",
+        "Euler–Bernoulli beam theory: plane sections stay plane and normal to the axis; "
+        "shear deformation and the rotary inertia of the sections are not modelled.",
+    ),
+    "rayleigh": (
+        "Rayleigh",
+        "Rayleigh beam theory: plane sections stay normal to the axis, with the rotary "
+        "inertia ρI of the sections; shear deformation is not modelled.",
+    ),
+    "timoshenko": (
+        "Timoshenko",
+        "Timoshenko beam theory: shear deformation (stiffness κGA, κ from Cowper 1966 unless "
+        "given) and the rotary inertia ρI of the sections are modelled.",
+    ),
+}
+
+
 # ---------------------------------------------------------------------------- sections
 def _beam_section(beam: Beam, figures: bool, number: int = 1) -> list[Block]:
     first = beam.segments[0]
     blocks: list[Block] = [
         Heading(f"{number}  The beam"),
         Paragraph(
-            f"An Euler–Bernoulli beam of length L = {beam.length:.6g} m made of "
+            f"A {_THEORY_TEXT[beam.theory][0]} beam of length L = {beam.length:.6g} m made of "
             f"{beam.n_segments} uniform segment{'s' if beam.n_segments > 1 else ''}, numbered "
             f"from the left end (x = 0); total mass {beam.total_mass:.5g} kg (segments and "
             "point masses). Each segment has a constant cross-section (area A, second moment of "
@@ -590,7 +610,7 @@ def _sha256(path: Path) -> str:
 
 
 _METHOD_TEXT = {
-    "exact": "exact: the transcendental solution of the Euler–Bernoulli equation on each "
+    "exact": "exact: the transcendental solution of the beam equations on each "
     "uniform segment (exact dynamic stiffness), roots bracketed by the Wittrick–Williams "
     "count, so that no frequency is missed",
     "rmb": "rigid multibody method of Šalinić & Nikolić (2013), an approximation that "
@@ -663,26 +683,32 @@ def _design_document(
     blocks += [
         Heading("3  Assumptions and limits"),
         Items([
-            "Euler–Bernoulli beam theory: plane sections stay plane and normal to the axis; "
-            "shear deformation and the rotary inertia of the sections are not modelled.",
+            _THEORY_TEXT[beam.theory][1],
             "Linear elastic material, small deflections; each segment uniform (constant "
             "section and material), the steps abrupt.",
             "Point masses are rigid (mass and rotary inertia at a point); supports and springs "
             "are linear.",
             "Not modelled: damping, axial force (prestress, gravity along the axis), elastic "
-            "foundations, large deflections, shear and rotary inertia of the sections.",
+            "foundations, large deflections"
+            + (", shear and rotary inertia of the sections." if beam.theory == "euler-bernoulli"
+               else (", shear deformation." if beam.theory == "rayleigh" else ".")),
         ]),
-        Table(["segment", "length L [m]", "depth [mm]", "L/depth [-]", "Euler–Bernoulli"],
+        Table(["segment", "length L [m]", "depth [mm]", "L/depth [-]", "Euler–Bernoulli?"],
               slender, caption="Table 3.1  Slenderness of each segment (depth: extent of the "
               "section in the plane of bending)", align="<>>><"),
     ]
-    if short:
+    if short and beam.theory == "timoshenko":
+        blocks.append(Paragraph(
+            "Segments with L/depth below 10 are modelled with their shear deformation and "
+            "rotary inertia (Timoshenko theory), which Euler–Bernoulli theory would leave out."))
+    elif short:
         listed = ", ".join(str(n) for n in short)
         blocks.append(Note(
             f"Segment{'s' if len(short) > 1 else ''} {listed}: L/depth below "
-            f"{SLENDERNESS_LIMIT:g}. Shear deformation and rotary inertia (Timoshenko theory), "
-            "which change the frequencies by more than about 1 % there, are not modelled yet: "
-            "the frequencies above are then too high."))
+            f"{SLENDERNESS_LIMIT:g}. Shear deformation (and, in Euler–Bernoulli theory, rotary "
+            "inertia), which change the frequencies by more than about 1 % there, are not "
+            "modelled: the frequencies above are then too high; theory = 'timoshenko' models "
+            "them."))
     else:
         blocks.append(Paragraph(
             f"Every segment has L/depth ≥ {SLENDERNESS_LIMIT:g}, where shear and rotary inertia "
