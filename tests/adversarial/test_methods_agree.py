@@ -35,10 +35,13 @@ BETA_H = 0.5
 MAX_FEM = 200  # elements per segment (coarse)
 MAX_RMB = 60  # divisions per piece (coarse)
 
+# the always-on subset runs a fixed sequence of examples everywhere (the default run must
+# not fail at random); the slow test explores new ones (derandomized only under CI)
 QUICK = settings(
-    max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow]
+    max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow],
+    derandomize=True, database=None,
 )
-BIG = settings(QUICK, max_examples=200)
+BIG = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 def _resolution(beam: Beam, omega_max: float) -> float:
