@@ -27,6 +27,10 @@ mm, steel, L = 1 m) for N = 10^3, 10^4, 10^5, and the growth exponent of the tim
 (least squares on log t = p log N + c): the count sweep and the determinant are O(N) per
 trial frequency, so p is about 1. ``--scaling`` prints this table alone.
 
+Table 5: 100 modes of the 100-segment beam in each beam theory (steel, nu = 0.3), the
+times measured in turn in one run, and their ratio to Euler-Bernoulli's. Target:
+Timoshenko within 2x. ``--theories`` prints this table alone.
+
 Table 3: relative error of the closed-form (cosh-scaled) member coefficients k1..k6 and of
 their power series in nu^4 against mpmath (50 digits), which sets NU_SERIES.
 """
@@ -195,18 +199,50 @@ def scaling_table(repeat: int) -> list[str]:
     return lines
 
 
+def theories_table(repeat: int) -> list[str]:
+    steel = Material(STEEL.youngs_modulus, STEEL.density, poisson_ratio=0.3)
+    base = hundred_segments()
+    base = Beam([Segment(s.length, s.section, steel) for s in base.segments])
+    lines = [
+        "",
+        "Table 5: 100 modes of the 100-segment beam per theory (median wall-clock)",
+        f"{'theory':>16} {'runs':>5} {'time [s]':>9} {'ratio':>6} {'dets':>6} {'f100 [Hz]':>12}",
+    ]
+    times: dict[str, list[float]] = {t: [] for t in ("euler-bernoulli", "rayleigh", "timoshenko")}
+    results = {}
+    for _ in range(repeat):  # the theories in turn, so that drift of the machine is shared
+        for theory in times:
+            beam = base.with_theory(theory)  # type: ignore[arg-type]
+            start = time.perf_counter()
+            results[theory] = modal_analysis(beam, "exact", 100)
+            times[theory].append(time.perf_counter() - start)
+    reference = float(np.median(times["euler-bernoulli"]))
+    for theory, ts in times.items():
+        t = float(np.median(ts))
+        r = results[theory]
+        lines.append(
+            f"{theory:>16} {repeat:>5} {t:>9.3f} {t / reference:>6.2f} "
+            f"{r.info.details['determinant_evaluations']:>6} {r.frequency[-1]:>12.2f}"
+        )
+    return lines
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats, no 1000 modes")
     parser.add_argument("--repeat", type=int, default=None, help="runs per timing (median)")
     parser.add_argument("--scaling", action="store_true", help="Table 4 only")
+    parser.add_argument("--theories", action="store_true", help="Table 5 only")
     args = parser.parse_args()
     repeat = args.repeat or (3 if args.quick else 7)
     if args.scaling:
         print("\n".join(scaling_table(repeat)))
         return
+    if args.theories:
+        print("\n".join(theories_table(repeat)))
+        return
     lines = (timing_table(repeat, args.quick) + short_members_table() + series_table()
-             + scaling_table(repeat))
+             + scaling_table(repeat) + theories_table(repeat))
     print("\n".join(lines))
 
 
