@@ -235,26 +235,33 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     beam = beam.split_at_attachments()
     offsets, fractions = (np.array(v) for v in _DISPOSITIONS[disposition])
     length = beam.length
+    rotary = beam.theory != "euler-bernoulli"
     positions = [np.zeros(1)]
     masses = [np.zeros(1)]
+    inertias = [np.zeros(1)]
     for seg, x0, x1 in zip(beam.segments, beam.boundaries[:-1], beam.boundaries[1:], strict=True):
         t = (np.arange(divisions)[:, None] + offsets[None, :]).ravel() / divisions
         xs = x0 + (x1 - x0) * t
         xs[t == 1.0] = x1
         positions.append(xs)
         masses.append(np.tile(fractions * seg.mass / divisions, divisions))
+        if rotary:  # each particle carries rho I times the length its mass stands for
+            share = seg.rotary_inertia_per_length * seg.length / divisions
+            inertias.append(np.tile(fractions * share, divisions))
     x_all = np.concatenate(positions)
     m_all = np.concatenate(masses)
+    j_all = np.concatenate(inertias) if rotary else None
     if np.any(x_all[1:] < x_all[:-1]):  # pragma: no cover - laid out in order already
         order = np.argsort(x_all, kind="stable")
         x_all, m_all = x_all[order], m_all[order]
+        j_all = None if j_all is None else j_all[order]
     # merge coincident points (Simpson's shared division ends, x = 0)
     tol = 1e-12 * length
     new = np.concatenate([[True], np.diff(x_all) > tol])
     group = np.cumsum(new) - 1
     x = x_all[new]
     mass = np.bincount(group, weights=m_all)
-    inertia = np.zeros_like(mass)
+    inertia = np.zeros_like(mass) if j_all is None else np.bincount(group, weights=j_all)
 
     on = attachments_on_nodes(beam, x)
     mass += on.mass
@@ -272,12 +279,17 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     mid = x[:-1] + a / 2
     segment = beam.segment_index(mid)
     ei = np.array([s.bending_stiffness for s in beam.segments])[segment]
+    if beam.theory == "timoshenko":  # the piece's shear flexibility in series with bending
+        kga = np.array([s.shear_stiffness for s in beam.segments])[segment]
+        c_t = 1.0 / (a**3 / (12.0 * ei) + a / kga)
+    else:
+        c_t = 12.0 * ei / a**3
     return ParticleChain(
         x=x,
         mass=mass,
         inertia=inertia,
         half=a / 2,
-        c_t=12.0 * ei / a**3,
+        c_t=c_t,
         c_r=ei / a,
         attachments=attachments,
         length=length,

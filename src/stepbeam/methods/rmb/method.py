@@ -55,8 +55,8 @@ from .paper import TRUST_LIMIT, solve_paper
 
 __all__ = ["PAPER_LIMIT", "THEORIES", "Formulation", "particle_chain", "solve"]
 
-#: The beam theories the method models (shear and rotary inertia: not yet).
-THEORIES = frozenset({"euler-bernoulli"})
+#: The beam theories the method models (Rayleigh and Timoshenko: formulation "fast" only).
+THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
 
 Formulation = Literal["paper", "fast", "auto"]
 
@@ -129,6 +129,10 @@ def solve(
     check_choice("disposition", disposition, ("paper", "simpson"))
     check_choice("formulation", formulation, ("paper", "fast", "auto"))
     check_choice("normalization", normalization, ("max", "mass"))
+    if formulation == "paper" and beam.theory != "euler-bernoulli":
+        raise BeamError(
+            "formulation 'paper' models Euler-Bernoulli beams only; use formulation='fast'"
+        )
 
     if formulation == "auto":
         formulation = "fast"
