@@ -16,6 +16,13 @@ prismatic joint (spring 12 E I / a^3) and a revolute joint (spring E I / a); the
 springs reproduce the piece's end-load flexibility exactly. For the paper's disposition
 the pieces are l/4, l/2, l/4 and the springs are the paper's eqs. (4)-(5).
 
+Rayleigh and Timoshenko beams (a rigid-finite-element model): every particle also carries
+rho I times the length its mass stands for (its mass fraction of the division times
+rho I l, so the rotary inertia of the beam, rho I L, is reproduced exactly) on the slope
+of its body, which is then the rotation of the sections; for Timoshenko the prismatic
+spring takes the shear flexibility of the piece in series, 1 / c_t = a^3/(12 E I) +
+a/(kappa G A), again exact for end loads. The revolute spring stays E I / a.
+
 The chain is stored as *nodes* 0..n (mass points, x_0 = 0 the left end) alternating with
 *joints* 0..n-1 (joint j at the middle of the piece between nodes j and j+1). Node k sits
 on rigid body k, which carries its deflection w_k and slope theta_k. Point masses and
@@ -71,11 +78,13 @@ class ParticleChain:
     x : ndarray, shape (n + 1,)
         Node positions [m]; x[0] = 0 is the left end, x[n] = L.
     mass, inertia : ndarray, shape (n + 1,)
-        Particle mass [kg] and rotary inertia [kg*m^2] on each node.
+        Particle mass [kg] and rotary inertia [kg*m^2] on each node (point masses', plus
+        the particles' share of rho I for Rayleigh and Timoshenko beams).
     half : ndarray, shape (n,)
         Half-length a/2 of the piece between nodes j and j+1 [m]; joint j is at x[j] + half[j].
     c_t, c_r : ndarray, shape (n,)
-        Prismatic (12 E I / a^3 [N/m]) and revolute (E I / a [N*m/rad]) joint springs.
+        Prismatic (12 E I / a^3 [N/m]; Timoshenko: 1 / (a^3/(12 E I) + a/(kappa G A)))
+        and revolute (E I / a [N*m/rad]) joint springs.
     attachments : tuple of Attachment
         Springs to the ground (supports, intermediate springs), merged per node and kind.
     length : float
@@ -226,7 +235,9 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     """The RMB chain of ``beam`` with ``divisions`` equal divisions per segment.
 
     Segments are first split at point masses and springs, so that every attachment
-    falls on a division end, where both dispositions have a particle.
+    falls on a division end, where both dispositions have a particle. ``beam.theory``
+    decides the rotary inertia of the particles (Rayleigh, Timoshenko) and the shear
+    flexibility of the prismatic springs (Timoshenko); see the module notes.
     """
     if disposition not in _DISPOSITIONS:
         raise BeamError(

@@ -95,7 +95,8 @@ def solve(
     Parameters
     ----------
     beam : Beam
-        Any supports, point masses and springs.
+        Any supports, point masses and springs; any theory (Rayleigh and Timoshenko
+        with the fast formulation only).
     n_modes : int
         Number of modes (rigid-body modes first).
     divisions : int
@@ -106,8 +107,8 @@ def solve(
         earlier m/6, 2m/3, m/6 at 0, l/2, l of its ref. [6].
     formulation : {"auto", "paper", "fast"}
         "paper": the dense eqs. (9)-(15), checked for rounding (it warns or refuses
-        where it loses digits); "fast": compliance sweeps and Lanczos, exact at any size;
-        "auto": "fast".
+        where it loses digits; Euler-Bernoulli beams only); "fast": compliance sweeps
+        and Lanczos, exact at any size; "auto": "fast".
     normalization : {"max", "mass"}
         Unit maximum deflection, or unit modal mass.
 
