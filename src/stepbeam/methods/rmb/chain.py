@@ -16,6 +16,13 @@ prismatic joint (spring 12 E I / a^3) and a revolute joint (spring E I / a); the
 springs reproduce the piece's end-load flexibility exactly. For the paper's disposition
 the pieces are l/4, l/2, l/4 and the springs are the paper's eqs. (4)-(5).
 
+Rayleigh and Timoshenko beams (a rigid-finite-element model): every particle also carries
+rho I times the length its mass stands for (its mass fraction of the division times
+rho I l, so the rotary inertia of the beam, rho I L, is reproduced exactly) on the slope
+of its body, which is then the rotation of the sections; for Timoshenko the prismatic
+spring takes the shear flexibility of the piece in series, 1 / c_t = a^3/(12 E I) +
+a/(kappa G A), again exact for end loads. The revolute spring stays E I / a.
+
 The chain is stored as *nodes* 0..n (mass points, x_0 = 0 the left end) alternating with
 *joints* 0..n-1 (joint j at the middle of the piece between nodes j and j+1). Node k sits
 on rigid body k, which carries its deflection w_k and slope theta_k. Point masses and
@@ -71,11 +78,13 @@ class ParticleChain:
     x : ndarray, shape (n + 1,)
         Node positions [m]; x[0] = 0 is the left end, x[n] = L.
     mass, inertia : ndarray, shape (n + 1,)
-        Particle mass [kg] and rotary inertia [kg*m^2] on each node.
+        Particle mass [kg] and rotary inertia [kg*m^2] on each node (point masses', plus
+        the particles' share of rho I for Rayleigh and Timoshenko beams).
     half : ndarray, shape (n,)
         Half-length a/2 of the piece between nodes j and j+1 [m]; joint j is at x[j] + half[j].
     c_t, c_r : ndarray, shape (n,)
-        Prismatic (12 E I / a^3 [N/m]) and revolute (E I / a [N*m/rad]) joint springs.
+        Prismatic (12 E I / a^3 [N/m]; Timoshenko: 1 / (a^3/(12 E I) + a/(kappa G A)))
+        and revolute (E I / a [N*m/rad]) joint springs.
     attachments : tuple of Attachment
         Springs to the ground (supports, intermediate springs), merged per node and kind.
     length : float
@@ -226,7 +235,9 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     """The RMB chain of ``beam`` with ``divisions`` equal divisions per segment.
 
     Segments are first split at point masses and springs, so that every attachment
-    falls on a division end, where both dispositions have a particle.
+    falls on a division end, where both dispositions have a particle. ``beam.theory``
+    decides the rotary inertia of the particles (Rayleigh, Timoshenko) and the shear
+    flexibility of the prismatic springs (Timoshenko); see the module notes.
     """
     if disposition not in _DISPOSITIONS:
         raise BeamError(
@@ -235,26 +246,33 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     beam = beam.split_at_attachments()
     offsets, fractions = (np.array(v) for v in _DISPOSITIONS[disposition])
     length = beam.length
+    rotary = beam.theory != "euler-bernoulli"
     positions = [np.zeros(1)]
     masses = [np.zeros(1)]
+    inertias = [np.zeros(1)]
     for seg, x0, x1 in zip(beam.segments, beam.boundaries[:-1], beam.boundaries[1:], strict=True):
         t = (np.arange(divisions)[:, None] + offsets[None, :]).ravel() / divisions
         xs = x0 + (x1 - x0) * t
         xs[t == 1.0] = x1
         positions.append(xs)
         masses.append(np.tile(fractions * seg.mass / divisions, divisions))
+        if rotary:  # each particle carries rho I times the length its mass stands for
+            share = seg.rotary_inertia_per_length * seg.length / divisions
+            inertias.append(np.tile(fractions * share, divisions))
     x_all = np.concatenate(positions)
     m_all = np.concatenate(masses)
+    j_all = np.concatenate(inertias) if rotary else None
     if np.any(x_all[1:] < x_all[:-1]):  # pragma: no cover - laid out in order already
         order = np.argsort(x_all, kind="stable")
         x_all, m_all = x_all[order], m_all[order]
+        j_all = None if j_all is None else j_all[order]
     # merge coincident points (Simpson's shared division ends, x = 0)
     tol = 1e-12 * length
     new = np.concatenate([[True], np.diff(x_all) > tol])
     group = np.cumsum(new) - 1
     x = x_all[new]
     mass = np.bincount(group, weights=m_all)
-    inertia = np.zeros_like(mass)
+    inertia = np.zeros_like(mass) if j_all is None else np.bincount(group, weights=j_all)
 
     on = attachments_on_nodes(beam, x)
     mass += on.mass
@@ -272,12 +290,17 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
     mid = x[:-1] + a / 2
     segment = beam.segment_index(mid)
     ei = np.array([s.bending_stiffness for s in beam.segments])[segment]
+    if beam.theory == "timoshenko":  # the piece's shear flexibility in series with bending
+        kga = np.array([s.shear_stiffness for s in beam.segments])[segment]
+        c_t = 1.0 / (a**3 / (12.0 * ei) + a / kga)
+    else:
+        c_t = 12.0 * ei / a**3
     return ParticleChain(
         x=x,
         mass=mass,
         inertia=inertia,
         half=a / 2,
-        c_t=12.0 * ei / a**3,
+        c_t=c_t,
         c_r=ei / a,
         attachments=attachments,
         length=length,

@@ -55,8 +55,8 @@ from .paper import TRUST_LIMIT, solve_paper
 
 __all__ = ["PAPER_LIMIT", "THEORIES", "Formulation", "particle_chain", "solve"]
 
-#: The beam theories the method models (shear and rotary inertia: not yet).
-THEORIES = frozenset({"euler-bernoulli"})
+#: The beam theories the method models (Rayleigh and Timoshenko: formulation "fast" only).
+THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
 
 Formulation = Literal["paper", "fast", "auto"]
 
@@ -95,7 +95,8 @@ def solve(
     Parameters
     ----------
     beam : Beam
-        Any supports, point masses and springs.
+        Any supports, point masses and springs; any theory (Rayleigh and Timoshenko
+        with the fast formulation only).
     n_modes : int
         Number of modes (rigid-body modes first).
     divisions : int
@@ -106,8 +107,8 @@ def solve(
         earlier m/6, 2m/3, m/6 at 0, l/2, l of its ref. [6].
     formulation : {"auto", "paper", "fast"}
         "paper": the dense eqs. (9)-(15), checked for rounding (it warns or refuses
-        where it loses digits); "fast": compliance sweeps and Lanczos, exact at any size;
-        "auto": "fast".
+        where it loses digits; Euler-Bernoulli beams only); "fast": compliance sweeps
+        and Lanczos, exact at any size; "auto": "fast".
     normalization : {"max", "mass"}
         Unit maximum deflection, or unit modal mass.
 
@@ -129,6 +130,10 @@ def solve(
     check_choice("disposition", disposition, ("paper", "simpson"))
     check_choice("formulation", formulation, ("paper", "fast", "auto"))
     check_choice("normalization", normalization, ("max", "mass"))
+    if formulation == "paper" and beam.theory != "euler-bernoulli":
+        raise BeamError(
+            "formulation 'paper' models Euler-Bernoulli beams only; use formulation='fast'"
+        )
 
     if formulation == "auto":
         formulation = "fast"
