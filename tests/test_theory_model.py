@@ -136,10 +136,11 @@ def test_beam_file_theory_poisson_and_segment_override():
 
 def test_methods_without_the_theory_refuse_it_in_one_line():
     beam = beam_from_dict(tomllib.loads(SHAFT))
+    # every method models every theory now; the paper's literal formulation of RMB does not
     with pytest.raises(BeamError) as info:
-        modal_analysis(beam, "rmb", 3)
+        modal_analysis(beam, "rmb", 3, formulation="paper")
     assert str(info.value) == (
-        "method 'rmb' does not model theory 'timoshenko' yet; use method='exact' or method='fem'"
+        "formulation 'paper' models Euler-Bernoulli beams only; use formulation='fast'"
     )
 
 
@@ -171,10 +172,12 @@ def test_cli_theory_overrides_the_file(tmp_path, capsys):
     expected = modal_analysis(beam.with_theory("timoshenko"), "fem", 2).omega
     assert f_t == pytest.approx(list(expected), rel=1e-12)
     assert all(t < e for t, e in zip(f_t, f_eb, strict=True))
-    assert main(["solve", str(path), "--method", "rmb", "--theory", "timoshenko"]) == 2
+    argv = ["solve", str(path), "--method", "rmb", "--formulation", "paper",
+            "--theory", "timoshenko"]
+    assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["stepbeam: error: method 'rmb' does not model theory 'timoshenko' yet; "
-                   "use method='exact' or method='fem'"]  # and no slenderness warning: the solved beam is Timoshenko
+    assert err == ["stepbeam: error: formulation 'paper' models Euler-Bernoulli beams only; "
+                   "use formulation='fast'"]  # and no slenderness warning: the solved beam is Timoshenko
 
 
 def test_a_derived_shear_modulus_is_not_written():
@@ -186,3 +189,24 @@ def test_a_derived_shear_modulus_is_not_written():
     assert beam_from_dict(tomllib.loads(text)) == beam
     given = Beam([Segment(1.0, Circle(0.01), Material(2e11, 7850.0, 0.3, 2e11 / 2.6 * (1 + 1e-10)))])
     assert beam_from_dict(tomllib.loads(beam_to_toml(given))) == given
+
+
+def test_a_method_without_a_theory_refuses_it_and_compare_leaves_it_out(monkeypatch):
+    """The one registry (METHOD_THEORIES) drives the refusal and the comparison; every
+    method models every theory today, so one is narrowed here."""
+    import stepbeam.methods as methods
+    import stepbeam.methods.rmb.method as rmb_method
+    from stepbeam.study import compare_methods
+
+    narrow = frozenset({"euler-bernoulli"})
+    monkeypatch.setattr(rmb_method, "THEORIES", narrow)
+    monkeypatch.setitem(methods.METHOD_THEORIES, "rmb", narrow)
+    beam = beam_from_dict(tomllib.loads(SHAFT))
+    with pytest.raises(BeamError) as info:
+        modal_analysis(beam, "rmb", 3)
+    assert str(info.value) == (
+        "method 'rmb' does not model theory 'timoshenko' yet; use method='exact' or method='fem'"
+    )
+    comparison = compare_methods(beam, 2, elements=20)
+    assert comparison.methods == ("exact", "fem")
+    assert comparison.skipped == {"rmb": "does not model theory 'timoshenko'"}
