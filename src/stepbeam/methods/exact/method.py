@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from ...errors import BeamError, SolverError
+from ...model import THEORIES as MODEL_THEORIES
 from ...model import Beam
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
 from .._common import (
@@ -50,7 +51,7 @@ from .sweep import MemberChain, build_chain
 __all__ = ["MAX_SECONDS", "THEORIES", "estimate_bytes", "estimate_seconds", "solve"]
 
 #: the beam theories the method models (`stepbeam.model.Beam.theory`)
-THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
+THEORIES = frozenset(MODEL_THEORIES)  # every theory of the model
 
 #: the largest run accepted, in seconds of the measured cost model of `estimate_seconds`
 MAX_SECONDS = 60.0

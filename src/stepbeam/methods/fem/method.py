@@ -28,6 +28,7 @@ from typing import get_args
 import numpy as np
 
 from ...errors import BeamError, SolverError
+from ...model import THEORIES as MODEL_THEORIES
 from ...model import Beam
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
 from .._common import check_choice, check_count, require_memory, rigid_modes, soft_restraints
@@ -47,7 +48,7 @@ from .shape import FEMModeShape
 __all__ = ["THEORIES", "FEMModeShape", "memory_estimate", "solve"]
 
 #: The beam theories the method models.
-THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
+THEORIES = frozenset(MODEL_THEORIES)  # every theory of the model
 
 EPS = float(np.finfo(float).eps)
 #: Largest eigenvalue of (K, M) times rho A h^4 / (E I): the element bound for the

@@ -39,6 +39,7 @@ from typing import Literal
 import numpy as np
 
 from ...errors import BeamError, SolverError
+from ...model import THEORIES as MODEL_THEORIES
 from ...model import Beam
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
 from .._common import (
@@ -56,7 +57,7 @@ from .paper import TRUST_LIMIT, solve_paper
 __all__ = ["PAPER_LIMIT", "THEORIES", "Formulation", "particle_chain", "solve"]
 
 #: The beam theories the method models (Rayleigh and Timoshenko: formulation "fast" only).
-THEORIES = frozenset({"euler-bernoulli", "rayleigh", "timoshenko"})
+THEORIES = frozenset(MODEL_THEORIES)  # every theory of the model
 
 Formulation = Literal["paper", "fast", "auto"]
 
