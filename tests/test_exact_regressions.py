@@ -165,3 +165,22 @@ def test_loads_far_below_the_stiffness_are_refused(load: str) -> None:
     beam = beam.with_segment(1, **{load: value})
     with pytest.raises(BeamError, match=f"{load} l\\^. / E I = .* is outside the range"):
         modal_analysis(beam, "exact", 3)
+
+
+def test_roots_to_the_last_digits():
+    """Brent's last bracket is finished by its secant: the frequencies are the roots of
+    the transfer determinant (mpmath, 60 digits, `tests/reference.py`) to a few ulps.
+    Brent's best iterate alone was 1.1e-15 off on the paper's beam and 5.6e-14 on this
+    20-segment cantilever, within the tolerance asked (1e-12) but short of what the
+    determinant resolves."""
+    from stepbeam import STEEL as steel
+    from stepbeam import paper_beam
+
+    from reference import refine_transfer_roots
+
+    alternating = Beam([Segment(0.05, Circle(0.02 if i % 2 == 0 else 0.025), steel)
+                        for i in range(20)])
+    for beam in (paper_beam(), alternating):
+        lam = modal_analysis(beam, "exact", 3).lam
+        exact = refine_transfer_roots(beam, lam, dps=60)
+        assert np.all(np.abs(lam / exact - 1.0) <= 8 * np.finfo(float).eps), lam / exact - 1.0

@@ -455,12 +455,10 @@ def frequencies(d: Designs, n_modes: int, tolerance: float) -> tuple[np.ndarray,
     lab, sab = log_det(d, np.concatenate([design, design]), np.concatenate([a, b]),
                        np.concatenate([short, short]))
     ref, fa, fb, changes = bracket_values(lab[:m], sab[:m], lab[m:], sab[m:])
-    b, c, fb, _ = brent(
+    b, lower, upper_b, _ = brent(
         a, b, fa, fb, ref, changes, tolerance,
         lambda x, act: log_det(d, design[act], x, short[act]),
     )
-    c = np.where(fb == 0.0, b, c)
-    lower, upper_b = np.minimum(b, c), np.maximum(b, c)
     bad = ~changes | ~np.isfinite(b)
     # the count on both sides of every root (`.roots.find_roots`, its first check)
     rows = np.flatnonzero(run.ok)

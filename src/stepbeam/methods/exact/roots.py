@@ -252,10 +252,12 @@ def brent(
 
     Returns
     -------
-    b, c : ndarray
-        The root estimate and the other end of its final bracket [b, c].
-    fb : ndarray
-        The scaled determinant at b.
+    root : ndarray
+        The secant of the final bracket [b, c] (the determinant is linear there to
+        rounding; it is as good as the best iterate b, or better), or b where the
+        determinant is zero; ``b`` as given where ``changes`` is False.
+    lower, upper : ndarray
+        The final bracket (a zero determinant brackets its root by itself).
     evaluations : int
         Determinant evaluations (trials).
     """
@@ -305,7 +307,14 @@ def brent(
         lx, sx = evaluate(b[act], act)
         evaluations += len(act)
         fb[act] = sx * np.exp(np.clip(lx - ref[act], -700.0, 700.0))
-    return b, c, fb, evaluations
+    flip = fb * fc > 0  # the last step's bracket, as at the top of the loop
+    c, fc = np.where(flip, a, c), np.where(flip, fa, fc)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        secant = b - fb * (c - b) / (fc - fb)
+    inside = np.isfinite(secant) & (secant >= np.minimum(b, c)) & (secant <= np.maximum(b, c))
+    root = np.where(changes & inside & (fb != 0.0), secant, b)
+    c = np.where(fb == 0.0, b, c)
+    return root, np.minimum(b, c), np.maximum(b, c), evaluations
 
 
 Seeds = tuple[np.ndarray, np.ndarray, np.ndarray | None]
@@ -409,17 +418,15 @@ def _refine(
             fa[sel] = swa[good] * np.exp(lwa[good] - ref[sel])
             fb[sel] = swb[good] * np.exp(lwb[good] - ref[sel])
             changes[sel] = True
-        b, c, fb, used = brent(
+        root, low, high, used = brent(
             a, b, fa, fb, ref, changes, tolerance,
             lambda x, act: log_det(chain, x, short[:, act]),
         )
         determinants += used
-        # the root is b; [b, c] brackets it (a zero determinant brackets it by itself)
-        c = np.where(fb == 0.0, b, c)
         done = idx[changes]
-        omega[done] = b[changes]
-        lower[done] = np.minimum(b, c)[changes]
-        upper_b[done] = np.maximum(b, c)[changes]
+        omega[done] = root[changes]
+        lower[done] = low[changes]
+        upper_b[done] = high[changes]
         refined[done] = True
         # no sign change of the determinant (should not happen): bisect on the count
         rest = idx[~changes]
