@@ -40,7 +40,7 @@ def relative_error(approximate: Any, exact: Any) -> np.ndarray:
 
 def error_percent(approximate: Any, exact: Any) -> np.ndarray:
     """The paper's eq. (16): (approximate / exact - 1) * 100 [%] (see `relative_error`)."""
-    return relative_error(approximate, exact) * 100.0
+    return np.asarray(relative_error(approximate, exact) * 100.0)
 
 
 def plain(value: Any) -> Any:

@@ -65,7 +65,7 @@ class DesignResults:
     @property
     def frequency(self) -> np.ndarray:
         """(n_designs, n_modes) natural frequencies [Hz]."""
-        return self.omega / (2.0 * math.pi)
+        return np.asarray(self.omega / (2.0 * math.pi))
 
     @property
     def ok(self) -> np.ndarray:

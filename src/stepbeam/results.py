@@ -121,19 +121,19 @@ class ModeShape:
 
     def deflection(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """Deflection w at ``x`` [m], 0 <= x <= L."""
-        return self.scale * self._deflection(self._at(x))
+        return np.asarray(self.scale * self._deflection(self._at(x)))
 
     def slope(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """Slope w' at ``x`` [m], 0 <= x <= L."""
-        return self.scale * self._slope(self._at(x))
+        return np.asarray(self.scale * self._slope(self._at(x)))
 
     def bending_moment(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """Bending moment M = E I w'' at ``x`` [m], 0 <= x <= L."""
-        return self.scale * self._bending_moment(self._at(x))
+        return np.asarray(self.scale * self._bending_moment(self._at(x)))
 
     def shear_force(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """Shear force V = dM/dx at ``x`` [m], 0 <= x <= L."""
-        return self.scale * self._shear_force(self._at(x))
+        return np.asarray(self.scale * self._shear_force(self._at(x)))
 
     @property
     def modal_mass(self) -> float:
@@ -174,7 +174,7 @@ class RigidModeShape(ModeShape):
     rigid: bool = True
 
     def _deflection(self, x: np.ndarray) -> np.ndarray:
-        return self.a + self.b * x
+        return np.asarray(self.a + self.b * x)
 
     def _slope(self, x: np.ndarray) -> np.ndarray:
         return np.full_like(x, self.b)

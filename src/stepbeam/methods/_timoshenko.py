@@ -417,7 +417,7 @@ def dynamic_stiffness(
     g, h, lam = _parameters(ei_, kga_, ra, ri, le, _omega(omega))
     k = _dimensionless(g, h, lam)
     s = np.stack([np.ones_like(le), le, np.ones_like(le), le], axis=-1)
-    return k * (ei_ / le**3)[:, None, None] * s[:, :, None] * s[:, None, :]
+    return np.asarray(k * (ei_ / le**3)[:, None, None] * s[:, :, None] * s[:, None, :])
 
 
 # --------------------------------------------------------------------------- counts

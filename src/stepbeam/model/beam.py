@@ -513,7 +513,7 @@ class Beam:
 
     def omega_from_coefficient(self, lam: float | np.ndarray) -> np.ndarray:
         """Angular frequency [rad/s] for a frequency coefficient lambda."""
-        return (np.asarray(lam, dtype=float) / self.coefficient_scale) ** 2
+        return np.asarray((np.asarray(lam, dtype=float) / self.coefficient_scale) ** 2)
 
     # ------------------------------------------------------------------ derived beams
     def split_at(self, positions: Iterable[float]) -> Beam:

@@ -229,7 +229,7 @@ def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
     j = np.floor(nu / np.pi)
     parity = 1.0 - 2.0 * (j % 2)
     sign = np.where(d_scaled >= 0, 1.0, -1.0)
-    return (j - (1.0 - parity * sign) / 2.0).astype(np.int64)
+    return np.asarray(j - (1.0 - parity * sign) / 2.0).astype(np.int64)
 
 
 class StiffnessBlocks(NamedTuple):

@@ -184,7 +184,7 @@ class ExactModeShape(ModeShape):
         """Section rotation psi(x) [rad per unit of w] at ``x`` [m], scaled like
         `deflection` (the slope w' for Euler-Bernoulli beams)."""
         at = self._at(x)
-        return self.scale * self._states(at)[1]
+        return np.asarray(self.scale * self._states(at)[1])
 
     def _bending_moment(self, x: np.ndarray) -> np.ndarray:
         return self._states(x)[2]

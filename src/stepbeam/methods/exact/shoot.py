@@ -56,7 +56,7 @@ _EPS = float(np.finfo(float).eps)
 def short_mask(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     """Which member kinds use the transfer (short) basis at ``omega``, shape (kinds, n)."""
     if chain.kind_members.timoshenko:  # |S2| <= S_SERIES: exp(A) has entries <= e^2
-        return chain.kind_members.waves(np.asarray(omega, dtype=float)) ** 2 <= S_SERIES
+        return np.asarray(chain.kind_members.waves(np.asarray(omega, dtype=float)) ** 2 <= S_SERIES)
     return chain.kind_members.nu(np.asarray(omega, dtype=float)) <= NU_TRANSFER
 
 
