@@ -254,3 +254,23 @@ def test_million_divisions_stay_exact(beam):
     exact = modal_analysis(beam, "exact", 3, tolerance=1e-14).lam
     result = modal_analysis(beam, "rmb", 3, divisions=1_000_000)
     assert result.lam == pytest.approx(exact, rel=1e-12)
+
+
+@pytest.mark.parametrize("method", ["exact", "fem", "rmb"])
+def test_attachment_just_off_the_clamp(method):
+    """A point mass just over the model's node tolerance from the clamped end gets a
+    segment of its own, 2.0000002e-12 m long; RMB merged that segment's particles and its
+    end node into x = 0 and then found no node for the mass. A mass there moves by
+    (x / L)^2 ~ 1e-24 of the tip's motion: every method gives its frequencies without it."""
+    from dataclasses import replace
+
+    from stepbeam import PointMass, modal_analysis, paper_beam
+    from stepbeam.model.beam import NODE_TOLERANCE
+
+    beam = paper_beam()
+    at = NODE_TOLERANCE * beam.length * 1.0000001
+    loaded = replace(beam, masses=(PointMass(at, 0.1),))
+    assert len(loaded.split_at_attachments().segments) == len(beam.segments) + 1
+    alone = modal_analysis(beam, method, 3).omega
+    with_mass = modal_analysis(loaded, method, 3).omega
+    assert np.allclose(with_mass, alone, rtol=1e-12, atol=0.0)
