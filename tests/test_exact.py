@@ -371,3 +371,23 @@ def test_max_normalization_finds_the_peak_next_to_a_step(method):
     for shape in result.shapes:
         peak = np.abs(shape.deflection(x)).max()
         assert 1 - 1e-6 < peak < 1 + 1e-9
+
+
+@pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
+def test_peaks_found_together_equal_one_by_one(theory):
+    """The "max" normalization finds the peaks of all of a solve's shapes in one search
+    (`find_peaks`); each shape's points and deflections equal its own search, bit for
+    bit, so the scale of every shape is the one-shape scale."""
+    from stepbeam import Circle, Material, Segment
+    from stepbeam.methods.exact.shape import find_peaks
+
+    steel = Material(2.1e11, 7850.0, poisson_ratio=0.3)
+    beam = Beam([Segment(0.3, Circle(0.04), steel), Segment(0.2, Circle(0.025), steel)],
+                theory=theory)
+    shapes = list(modal_analysis(beam, "exact", 6).shapes)
+    together = find_peaks(shapes)
+    for shape, (x, w) in zip(shapes, together, strict=True):
+        alone_x, alone_w = find_peaks([shape])[0]
+        np.testing.assert_array_equal(x, alone_x)
+        np.testing.assert_array_equal(w, alone_w)
+        assert abs(shape.scale) * np.abs(w).max() == pytest.approx(1.0, abs=1e-12)

@@ -45,7 +45,7 @@ from .._common import (
 )
 from .member import NU_SERIES, NU_TRANSFER
 from .roots import Roots, find_roots
-from .shape import ExactModeShape, mass_gram
+from .shape import ExactModeShape, mass_gram, prime_peaks
 from .shoot import null_vectors, reference_length, short_mask
 from .sweep import MemberChain, build_chain, count_trials
 
@@ -431,7 +431,7 @@ def _shapes(
     factor kept as the shape's ``trial``.
     """
     buckling = chain.members.buckling
-    out: list[ModeShape] = []
+    elastic: list[ExactModeShape] = []
     groups = _groups(roots)
     omega = np.array([np.mean(roots.omega[g]) for g in groups])
     short_kinds = short_mask(chain, omega)
@@ -474,8 +474,10 @@ def _shapes(
                 )
                 for i, s in enumerate(raw)
             ]
-        out += [s.normalized(normalization) for s in raw]
-    return out
+        elastic += raw
+    if normalization == "max" and len(elastic) > 1:  # every shape's peak in one search
+        prime_peaks(elastic)
+    return [s.normalized(normalization) for s in elastic]
 
 
 def _warnings(chain: MemberChain, roots: Roots, n_rigid: int, tolerance: float) -> list[str]:

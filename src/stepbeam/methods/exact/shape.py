@@ -21,7 +21,7 @@ from .member import transfer_phi
 from .shoot import member_states
 from .sweep import MemberChain
 
-__all__ = ["ExactModeShape", "mass_gram"]
+__all__ = ["ExactModeShape", "find_peaks", "mass_gram", "prime_peaks"]
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(10)
 _SAMPLES_PER_RADIAN = 4.0 / np.pi  # 8 samples per half wave when looking for the peak
@@ -70,46 +70,10 @@ class ExactModeShape(ModeShape):
         chain = self.chain
         if chain.kind_members.timoshenko:
             return self._timoshenko_states(x)
-        members = chain.members
-        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, members.n - 1)
-        xi = np.clip(x - chain.x[m], 0.0, members.length[m])
-        ei = members.stiffness[m]
-        b4 = self._beta4[m]
-        coef = self.coefficients[m]
-        short = self.short[m]
-        w = np.zeros_like(xi)
-        th = np.zeros_like(xi)
-        mo = np.zeros_like(xi)
-        v = np.zeros_like(xi)
-        if short.any():
-            s = short
-            ref = self.reference[m][s]
-            e_s, b_s, xs = ei[s], b4[s], xi[s]
-            w0 = coef[s, 0]
-            t0 = coef[s, 1] / ref
-            m0 = coef[s, 2] * e_s / ref**2
-            v0 = coef[s, 3] * e_s / ref**3
-            p0, p1, p2, p3 = transfer_phi(b_s * xs**4)
-            x2, x3 = xs * xs, xs**3
-            w[s] = p0 * w0 + xs * p1 * t0 + x2 * p2 / (2 * e_s) * m0 + x3 * p3 / (6 * e_s) * v0
-            th[s] = b_s * x3 * p3 / 6 * w0 + p0 * t0 + xs * p1 / e_s * m0 + x2 * p2 / (2 * e_s) * v0
-            mo[s] = e_s * b_s * (x2 * p2 / 2 * w0 + x3 * p3 / 6 * t0) + p0 * m0 + xs * p1 * v0
-            v[s] = e_s * b_s * (xs * p1 * w0 + x2 * p2 / 2 * t0) + b_s * x3 * p3 / 6 * m0 + p0 * v0
-        long_ = ~short
-        if long_.any():
-            s = long_
-            beta = np.sqrt(np.sqrt(b4[s]))
-            bx = beta * xi[s]
-            rest = beta * (members.length[m][s] - xi[s])
-            c, sn = np.cos(bx), np.sin(bx)
-            em, ep = np.exp(-bx), np.exp(-rest)
-            a_, b_, c_, e_ = coef[s, 0], coef[s, 1], coef[s, 2], coef[s, 3]
-            e_s = ei[s]
-            w[s] = a_ * c + b_ * sn + c_ * em + e_ * ep
-            th[s] = beta * (-a_ * sn + b_ * c - c_ * em + e_ * ep)
-            mo[s] = e_s * beta**2 * (-a_ * c - b_ * sn + c_ * em + e_ * ep)
-            v[s] = e_s * beta**3 * (a_ * sn - b_ * c - c_ * em + e_ * ep)
-        return w, th, mo, v
+        m = self._member_of(x)
+        xi = np.clip(x - chain.x[m], 0.0, chain.members.length[m])
+        return _euler_states(chain, m, xi, self._beta4[m], self.coefficients[m],
+                             self.short[m], self.reference[m])
 
     def _timoshenko_states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
         chain = self.chain
@@ -199,47 +163,8 @@ class ExactModeShape(ModeShape):
     @cached_property
     def _peaks(self) -> tuple[np.ndarray, np.ndarray]:
         """Sample points plus the extrema of w found from them (Newton on w' = 0), and
-        the raw deflection at all of them."""
-        chain = self.chain
-        members = chain.members
-        timoshenko = chain.kind_members.timoshenko
-        if timoshenko:
-            nu = members.waves(np.array([self._trial]))[:, 0]
-        else:
-            nu = members.length * np.sqrt(np.sqrt(self._beta4))
-        counts = np.maximum(3, np.ceil(nu * _SAMPLES_PER_RADIAN).astype(int) + 2)
-        xs = _spread(chain.x[:-1], members.length, counts, np.linspace(0.0, 1.0, 1))
-        w = self._deflection(xs)
-        size = np.abs(w)
-        interior = np.flatnonzero((size[1:-1] >= size[:-2]) & (size[1:-1] >= size[2:])) + 1
-        if len(interior) == 0:
-            return xs, w
-        top = interior[np.argsort(size[interior])[-4:]]
-        # Newton from both sides of each sampled peak: a peak sampled at a node may lie
-        # in either member next to it
-        x = np.concatenate([(xs[top] + xs[top - 1]) / 2, (xs[top] + xs[top + 1]) / 2])
-        m = np.clip(np.searchsorted(chain.x, x, side="right") - 1, 0, members.n - 1)
-        lo, hi = chain.x[m], chain.x[m + 1]
-        for _ in range(_NEWTON_STEPS):
-            w_, th, mo, v_ = self._states(x)
-            curvature = mo / members.stiffness[m]
-            if timoshenko:  # w' = psi + Q / kGA, w'' = M / EI - rho A omega^2 w / kGA
-                shear = members.shear
-                assert shear is not None
-                th = th - v_ / shear[m]
-                if chain.kind_members.loaded:  # w'' = c M / EI + (k - rho A w^2) w / (kGA + P)
-                    curvature = self._loaded_curvature(m, w_, curvature)
-                else:
-                    curvature = curvature - members.mass[m] * self.omega**2 * w_ / shear[m]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                step = np.where(curvature != 0.0, th / curvature, 0.0)
-            moved = np.clip(x - step, lo, hi)
-            if np.all(np.abs(moved - x) <= _CONVERGED * (hi - lo)):
-                # converged (or held at a member's end): w there is w at the extremum to
-                # (_CONVERGED nu)^2, relative
-                return np.concatenate([xs, x]), np.concatenate([w, w_])
-            x = moved
-        return np.concatenate([xs, x]), np.concatenate([w, self._deflection(x)])
+        the raw deflection at all of them (`find_peaks`)."""
+        return find_peaks([self])[0]
 
     def _loaded_curvature(
         self, m: np.ndarray, w: np.ndarray, bending: np.ndarray
@@ -273,6 +198,186 @@ class ExactModeShape(ModeShape):
         """Node positions [m] (segment ends and attachments) and their deflections."""
         x = self.chain.x
         return x, self.scale * self._deflection(x)
+
+
+def find_peaks(shapes: list[ExactModeShape]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """`ExactModeShape._peaks` of shapes of one chain, found together.
+
+    Per shape: the deflection at 8 samples per half wave (at least 3 per member), then
+    Newton's method on w' = 0 from both sides of its 4 largest sampled extrema, each
+    shape stopping when its own steps are below `_CONVERGED` of the member (or after
+    `_NEWTON_STEPS`). The points of every shape are evaluated in one call per step.
+
+    Returns
+    -------
+    list of (ndarray, ndarray)
+        Per shape: the sample points and extrema [m], and the raw deflection there.
+    """
+    chain = shapes[0].chain
+    members = chain.members
+    timoshenko = chain.kind_members.timoshenko
+    evaluate = _Evaluation(shapes)
+    out: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(shapes)
+    samples: list[np.ndarray] = []
+    for shape in shapes:
+        if timoshenko:
+            nu = members.waves(np.array([shape._trial]))[:, 0]
+        else:
+            nu = members.length * np.sqrt(np.sqrt(shape._beta4))
+        counts = np.maximum(3, np.ceil(nu * _SAMPLES_PER_RADIAN).astype(int) + 2)
+        samples.append(_spread(chain.x[:-1], members.length, counts, np.linspace(0.0, 1.0, 1)))
+    owner = np.repeat(np.arange(len(shapes)), [len(xs) for xs in samples])
+    w_all = evaluate.states(owner, np.concatenate(samples))[0]
+    sampled = np.split(w_all, np.cumsum([len(xs) for xs in samples])[:-1])
+    starts: list[np.ndarray] = []
+    for i, (xs, w) in enumerate(zip(samples, sampled, strict=True)):
+        size = np.abs(w)
+        interior = np.flatnonzero((size[1:-1] >= size[:-2]) & (size[1:-1] >= size[2:])) + 1
+        if len(interior) == 0:
+            out[i] = (xs, w)
+            starts.append(np.zeros(0))
+            continue
+        top = interior[np.argsort(size[interior])[-4:]]
+        # Newton from both sides of each sampled peak: a peak sampled at a node may lie
+        # in either member next to it
+        starts.append(np.concatenate([(xs[top] + xs[top - 1]) / 2, (xs[top] + xs[top + 1]) / 2]))
+    owner = np.repeat(np.arange(len(shapes)), [len(x) for x in starts])
+    x = np.concatenate(starts)
+    m = np.clip(np.searchsorted(chain.x, x, side="right") - 1, 0, members.n - 1)
+    lo, hi = chain.x[m], chain.x[m + 1]
+    open_ = np.array([o is None for o in out])
+    for _ in range(_NEWTON_STEPS):
+        here = open_[owner]
+        if not here.any():
+            break
+        o, xh, mh = owner[here], x[here], m[here]
+        w_, th, mo, v_ = evaluate.states(o, xh)
+        curvature = mo / members.stiffness[mh]
+        if timoshenko:  # w' = psi + Q / kGA, w'' = M / EI - rho A omega^2 w / kGA
+            shear = members.shear
+            assert shear is not None
+            th = th - v_ / shear[mh]
+            curvature = evaluate.shear_curvature(o, mh, w_, curvature)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(curvature != 0.0, th / curvature, 0.0)
+        moved = np.clip(xh - step, lo[here], hi[here])
+        still = np.abs(moved - xh) > _CONVERGED * (hi[here] - lo[here])
+        for j in map(int, np.flatnonzero(open_)):
+            mine = o == j
+            if not still[mine].any():
+                # converged (or held at a member's end): w there is w at the extremum to
+                # (_CONVERGED nu)^2, relative
+                out[j] = (np.concatenate([samples[j], xh[mine]]),
+                          np.concatenate([sampled[j], w_[mine]]))
+                open_[j] = False
+        x[here] = moved
+    for j in map(int, np.flatnonzero(open_)):
+        xj = x[owner == j]
+        out[j] = (np.concatenate([samples[j], xj]),
+                  np.concatenate([sampled[j], shapes[j]._deflection(xj)]))
+    return [o for o in out if o is not None]
+
+
+def prime_peaks(shapes: list[ExactModeShape]) -> None:
+    """Fill the ``_peaks`` cache of shapes of one chain from one `find_peaks` call."""
+    for shape, peaks in zip(shapes, find_peaks(shapes), strict=True):
+        shape.__dict__["_peaks"] = peaks  # where the cached_property keeps its value
+
+
+class _Evaluation:
+    """The states of several shapes of one chain at points that each belong to one."""
+
+    def __init__(self, shapes: list[ExactModeShape]) -> None:
+        self.shapes = shapes
+        chain = shapes[0].chain
+        self.batched = len(shapes) > 1 and not chain.kind_members.timoshenko
+        if self.batched:
+            self.b4 = np.array([s._beta4 for s in shapes])
+            self.coef = np.array([s.coefficients for s in shapes])
+            self.short = np.array([s.short for s in shapes])
+            self.ref = np.array([s.reference for s in shapes])
+
+    def states(self, owner: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(w, theta, M, V) of ``shapes[owner[p]]`` at ``x[p]`` [m]."""
+        if not self.batched:
+            parts = [np.empty_like(x) for _ in range(4)]
+            for i in np.unique(owner):
+                mine = owner == i
+                for q, value in enumerate(self.shapes[i]._states(x[mine])):
+                    parts[q][mine] = value
+            return tuple(parts)
+        chain = self.shapes[0].chain
+        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, chain.members.n - 1)
+        xi = np.clip(x - chain.x[m], 0.0, chain.members.length[m])
+        return _euler_states(chain, m, xi, self.b4[owner, m], self.coef[owner, m],
+                             self.short[owner, m], self.ref[owner, m])
+
+    def shear_curvature(
+        self, owner: np.ndarray, m: np.ndarray, w: np.ndarray, bending: np.ndarray
+    ) -> np.ndarray:
+        """w'' of Rayleigh / Timoshenko shapes from w and M / E I (``bending``)."""
+        members = self.shapes[0].chain.members
+        out = np.empty_like(w)
+        for i in np.unique(owner):
+            mine = owner == i
+            shape = self.shapes[i]
+            if shape.chain.kind_members.loaded:  # w'' = c M / EI + (k - rho A w^2) w / (kGA + P)
+                out[mine] = shape._loaded_curvature(m[mine], w[mine], bending[mine])
+            else:
+                shear = members.shear
+                assert shear is not None
+                out[mine] = bending[mine] - members.mass[m[mine]] * shape.omega**2 * w[
+                    mine] / shear[m[mine]]
+        return out
+
+
+def _euler_states(
+    chain: MemberChain,
+    m: np.ndarray,
+    xi: np.ndarray,
+    b4: np.ndarray,
+    coef: np.ndarray,
+    short: np.ndarray,
+    ref: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(w, theta, M, V) at points ``xi`` [m] from the left end of members ``m``, each
+    point with its own beta^4 [1/m^4], coefficients (P, 4), basis and scale s [m]
+    (`ExactModeShape`; points of several shapes of one chain can be evaluated at once)."""
+    members = chain.members
+    ei = members.stiffness[m]
+    w = np.zeros_like(xi)
+    th = np.zeros_like(xi)
+    mo = np.zeros_like(xi)
+    v = np.zeros_like(xi)
+    if short.any():
+        s = short
+        r_s = ref[s]
+        e_s, b_s, xs = ei[s], b4[s], xi[s]
+        w0 = coef[s, 0]
+        t0 = coef[s, 1] / r_s
+        m0 = coef[s, 2] * e_s / r_s**2
+        v0 = coef[s, 3] * e_s / r_s**3
+        p0, p1, p2, p3 = transfer_phi(b_s * xs**4)
+        x2, x3 = xs * xs, xs**3
+        w[s] = p0 * w0 + xs * p1 * t0 + x2 * p2 / (2 * e_s) * m0 + x3 * p3 / (6 * e_s) * v0
+        th[s] = b_s * x3 * p3 / 6 * w0 + p0 * t0 + xs * p1 / e_s * m0 + x2 * p2 / (2 * e_s) * v0
+        mo[s] = e_s * b_s * (x2 * p2 / 2 * w0 + x3 * p3 / 6 * t0) + p0 * m0 + xs * p1 * v0
+        v[s] = e_s * b_s * (xs * p1 * w0 + x2 * p2 / 2 * t0) + b_s * x3 * p3 / 6 * m0 + p0 * v0
+    long_ = ~short
+    if long_.any():
+        s = long_
+        beta = np.sqrt(np.sqrt(b4[s]))
+        bx = beta * xi[s]
+        rest = beta * (members.length[m][s] - xi[s])
+        c, sn = np.cos(bx), np.sin(bx)
+        em, ep = np.exp(-bx), np.exp(-rest)
+        a_, b_, c_, e_ = coef[s, 0], coef[s, 1], coef[s, 2], coef[s, 3]
+        e_s = ei[s]
+        w[s] = a_ * c + b_ * sn + c_ * em + e_ * ep
+        th[s] = beta * (-a_ * sn + b_ * c - c_ * em + e_ * ep)
+        mo[s] = e_s * beta**2 * (-a_ * c - b_ * sn + c_ * em + e_ * ep)
+        v[s] = e_s * beta**3 * (a_ * sn - b_ * c - c_ * em + e_ * ep)
+    return w, th, mo, v
 
 
 def _spread(
