@@ -27,6 +27,7 @@ __all__ = [
     "check_choice",
     "check_theory",
     "check_count",
+    "has_soft_springs",
     "require_memory",
     "rigid_mass_matrix",
     "rigid_modes",
@@ -245,6 +246,22 @@ def check_choice(name: str, value: object, choices: tuple[S, ...]) -> S:
     raise BeamError(f"{name} must be one of {', '.join(map(repr, choices))}, got {value!r}")
 
 
+def _soft_limits(beam: Beam) -> tuple[float, float]:
+    """`SOFT` times E I_min / L^3 [N/m] and E I_min / L [N m/rad]."""
+    ei = min(s.bending_stiffness for s in beam.segments)
+    length = beam.length
+    return SOFT * ei / length**3, SOFT * ei / length
+
+
+def has_soft_springs(beam: Beam) -> bool:
+    """Whether a spring of ``beam`` (supports included) is `SOFT` (`soft_restraints`)."""
+    springs = beam.ground_springs()
+    if not any(0.0 < k < math.inf for _, kt, kr in springs for k in (kt, kr)):
+        return False  # nothing that could be soft
+    limit_t, limit_r = _soft_limits(beam)
+    return any(0.0 < kt < limit_t or 0.0 < kr < limit_r for _, kt, kr in springs)
+
+
 def soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, list[ModeShape]]:
     """The beam without its `SOFT` springs, and the modes those springs alone restrain.
 
@@ -252,9 +269,10 @@ def soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, lis
     restrain, with omega^2 from the springs' stiffness and the rigid-body mass in that
     subspace (first-order perturbation: exact to ~`SOFT` relative).
     """
-    ei = min(s.bending_stiffness for s in beam.segments)
+    if not has_soft_springs(beam):
+        return beam, []
     length = beam.length
-    limit_t, limit_r = SOFT * ei / length**3, SOFT * ei / length
+    limit_t, limit_r = _soft_limits(beam)
 
     def soft(k: float, limit: float) -> bool:
         return 0.0 < k < limit
@@ -262,10 +280,6 @@ def soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, lis
     def keep(k: float, limit: float) -> float:
         return 0.0 if soft(k, limit) else k
 
-    if not any(
-        soft(kt, limit_t) or soft(kr, limit_r) for _, kt, kr in beam.ground_springs()
-    ):
-        return beam, []
     stiff = replace(
         beam,
         left=Support(keep(beam.left.translational, limit_t), keep(beam.left.rotational, limit_r)),

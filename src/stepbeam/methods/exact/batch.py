@@ -36,23 +36,26 @@ from __future__ import annotations
 
 import math
 from collections.abc import Hashable, Sequence
-from dataclasses import MISSING, dataclass, fields
-from functools import cache
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from ...model import Beam, PointMass, Segment, Spring, Support
-from ...model.beam import THEORIES
-from .._common import SOFT
+from ...errors import BeamError
+from ...model import Beam
+from .._batch import plain
+from .._common import has_soft_springs
 from .._timoshenko import S_SERIES, parameters, wave_roots
 from .member import NU_TRANSFER
-from .method import _CLUSTER, _LOG_RANGE
+from .method import _CLUSTER, _LOG_RANGE, MAX_SECONDS, check_options, estimate_seconds
 from .roots import _JITTER, VERIFY, bisect, bracket_values, brent
 from .shoot import dense, dense_log_det, euler_states, node_scales, timoshenko_end_states
 from .sweep import LEAN_RATING, _Values, chain_arrays, left_count
 
-__all__ = ["MAX_MEMBERS", "Designs", "batchable", "design_rows", "frequencies", "stack"]
+__all__ = [
+    "MAX_MEMBERS", "Designs", "batchable", "design_row", "design_rows", "frequencies",
+    "settings", "solve_rows", "stack",
+]
 
 #: designs with more members than this (after the split at attachments) are solved one
 #: by one (their count is cheaper in the per-design sweep, their memory per pair large)
@@ -61,75 +64,22 @@ MAX_MEMBERS = 16
 _PAIRS = 16_384
 _DETERMINANTS = 4096
 _EPS = float(np.finfo(float).eps)
-#: the fields of the model this module knows; another field with a value other than its
-#: default (new physics) makes a beam not `batchable`
-_KNOWN = {
-    Beam: {"segments", "left", "right", "masses", "springs", "title", "theory", "_boundaries"},
-    Segment: {"length", "section", "material"},
-    PointMass: {"position", "mass", "rotary_inertia"},
-    Spring: {"position", "translational", "rotational"},
-    Support: {"translational", "rotational"},
-}
 Row = tuple[Hashable, tuple[Any, ...]]
-
-
-@cache
-def _unknown_fields(cls: Any) -> tuple[tuple[str, Any], ...] | None:
-    """The fields of ``cls`` this module does not know, with their defaults.
-
-    None if one of them has no default.
-    """
-    out = []
-    for f in fields(cls):
-        if f.name in _KNOWN[cls]:
-            continue
-        if f.default is not MISSING:
-            out.append((f.name, f.default))
-        elif f.default_factory is not MISSING:
-            out.append((f.name, f.default_factory()))
-        else:
-            return None
-    return tuple(out)
-
-
-def _only_known(value: object) -> bool:
-    """Every field of ``value`` that this module does not know holds its default."""
-    cls: Any = type(value)
-    unknown = _unknown_fields(cls)
-    return unknown is not None and all(getattr(value, n) == d for n, d in unknown)
 
 
 def batchable(beam: Beam) -> bool:
     """Whether ``beam`` can be solved with others of its topology (see the module doc).
 
-    False for anything this module does not model: a model class of another type than
-    the ones it knows (subclasses included), a field it does not know set to other than
-    its default, an unknown theory, more than `MAX_MEMBERS` members, and soft springs
-    (`.._common.soft_restraints`, which the per-design method takes out as their own
+    False for anything this module does not model (`.._batch.plain`: other model
+    classes, loads, new physics), more than `MAX_MEMBERS` members, and soft springs
+    (`.._common.has_soft_springs`, which the per-design method takes out as their own
     modes).
     """
-    if type(beam) is not Beam or beam.theory not in THEORIES or not _only_known(beam):
+    if not plain(beam):
         return False
-    parts: list[object] = [*beam.segments, *beam.masses, *beam.springs, beam.left, beam.right]
-    classes: set[Any] = {type(p) for p in parts}
-    for cls in classes:
-        if cls not in _KNOWN:
-            return False
-        unknown = _unknown_fields(cls)
-        if unknown is None:
-            return False
-        if unknown and not all(_only_known(p) for p in parts if type(p) is cls):
-            return False
     if beam.n_segments + len(beam.masses) + len(beam.springs) > MAX_MEMBERS:
         return False
-    springs = beam.ground_springs()
-    finite = [k for _, kt, kr in springs for k in (kt, kr) if 0.0 < k < math.inf]
-    if not finite:  # nothing that could be soft
-        return True
-    ei = min(s.bending_stiffness for s in beam.segments)
-    length = beam.length
-    limit_t, limit_r = SOFT * ei / length**3, SOFT * ei / length
-    return not any(0.0 < kt < limit_t or 0.0 < kr < limit_r for _, kt, kr in springs)
+    return not has_soft_springs(beam)
 
 
 def _rigid_count(beam: Beam) -> int:
@@ -485,3 +435,31 @@ def frequencies(d: Designs, n_modes: int, tolerance: float) -> tuple[np.ndarray,
     omega[rows[solved], n_low:] = root[solved]
     omega[~run.ok] = np.nan
     return omega, run.ok
+
+
+# --------------------------------------------------------------------------- batch entries
+def settings(options: dict[str, Any]) -> float | None:
+    """The tolerance of ``options`` (`.method.check_options`); None if they are invalid."""
+    try:
+        return check_options(
+            options.get("normalization", "max"), options.get("tolerance", 1e-12)
+        )
+    except BeamError:
+        return None
+
+
+def design_row(beam: Beam, tolerance: float, n_modes: int) -> Row | None:
+    """`design_rows` of a `batchable` beam whose solve fits the method's time limit."""
+    if not batchable(beam):
+        return None
+    row = design_rows(beam)
+    if estimate_seconds(n_modes, len(row[1][1])) > MAX_SECONDS:
+        return None
+    return row
+
+
+def solve_rows(
+    rows: Sequence[Row], n_modes: int, tolerance: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """`frequencies` of the designs of one key (rows of `design_row`)."""
+    return frequencies(stack(rows), n_modes, tolerance)

@@ -44,7 +44,9 @@ from ...model import Beam
 from .._common import mass_orthonormal
 from .mesh import Mesh, Model
 
-__all__ = ["Flexibility", "flexibility", "rigid_vectors"]
+__all__ = [
+    "Flexibility", "SupportSystem", "flexibility", "on_free", "rigid_vectors", "support_system",
+]
 
 EPS = float(np.finfo(float).eps)
 #: A support-system singular value below this is zero: the supports then allow a
@@ -62,30 +64,31 @@ def _sweep(
 
     Parameters
     ----------
-    force, moment : ndarray, shape (n_nodes, m)
-        Nodal forces [N] (along w) and moments [N*m] (conjugate to the slope).
+    force, moment : ndarray, shape (..., n_nodes, m)
+        Nodal forces [N] (along w) and moments [N*m] (conjugate to the slope); a leading
+        axis of designs goes with a mesh of many designs (`.batch`).
 
     Returns
     -------
-    w, theta : ndarray, shape (n_nodes, m)
+    w, theta : ndarray, shape (..., n_nodes, m)
         Deflection [m] and slope [rad] at the nodes.
-    m_end, v_end : ndarray, shape (m,)
+    m_end, v_end : ndarray, shape (..., m)
         Bending moment [N*m] and shear force [N] beyond the right end.
     """
-    h = mesh.length[:, None]
-    ei = mesh.stiffness[:, None]
-    shear = np.cumsum(force, axis=0)  # V just right of each node
-    bending = -np.cumsum(moment, axis=0)
-    bending[1:] += np.cumsum(shear[:-1] * h, axis=0)  # M just right of each node
-    m_e, v_e = bending[:-1], shear[:-1]
+    h = mesh.length[..., :, None]
+    ei = mesh.stiffness[..., :, None]
+    shear = np.cumsum(force, axis=-2)  # V just right of each node
+    bending = -np.cumsum(moment, axis=-2)
+    bending[..., 1:, :] += np.cumsum(shear[..., :-1, :] * h, axis=-2)  # M right of each node
+    m_e, v_e = bending[..., :-1, :], shear[..., :-1, :]
     theta = np.zeros_like(force)
-    theta[1:] = np.cumsum((m_e * h + v_e * (h * h / 2.0)) / ei, axis=0)
+    theta[..., 1:, :] = np.cumsum((m_e * h + v_e * (h * h / 2.0)) / ei, axis=-2)
     w = np.zeros_like(force)
-    increment = theta[:-1] * h + (m_e * (h * h / 2.0) + v_e * (h**3 / 6.0)) / ei
+    increment = theta[..., :-1, :] * h + (m_e * (h * h / 2.0) + v_e * (h**3 / 6.0)) / ei
     if mesh.shear_stiffness is not None:  # Timoshenko: w' = psi + Q / kGA, Q = -V
-        increment = increment - v_e * (h / mesh.shear_stiffness[:, None])
-    w[1:] = np.cumsum(increment, axis=0)
-    return w, theta, bending[-1], shear[-1]
+        increment = increment - v_e * (h / mesh.shear_stiffness[..., :, None])
+    w[..., 1:, :] = np.cumsum(increment, axis=-2)
+    return w, theta, bending[..., -1, :], shear[..., -1, :]
 
 
 def rigid_vectors(beam: Beam, model: Model) -> np.ndarray:
@@ -122,14 +125,8 @@ class Flexibility:
     model: Model
     rigid: np.ndarray
     smallest_singular_value: float
-    _nodes: np.ndarray
-    _dofs: np.ndarray
-    _fields_w: np.ndarray
-    _fields_t: np.ndarray
-    _solve: np.ndarray
+    _system: SupportSystem
     _mass_rigid: np.ndarray
-    _row: np.ndarray
-    _sensitive: np.ndarray
 
     def support_rounding(self, vectors: np.ndarray, omega2: np.ndarray) -> np.ndarray:
         """Estimated relative error of omega^2 that the support system's rounding causes.
@@ -149,7 +146,8 @@ class Flexibility:
         omega2 : ndarray, shape (k,)
             Their omega^2 [1/s^2].
         """
-        if self._sensitive.shape[1] == 0:
+        system = self._system
+        if system.sensitive.shape[1] == 0:
             return np.zeros(len(omega2))
         model = self.model
         mesh = model.mesh
@@ -158,29 +156,23 @@ class Flexibility:
         full[model.free] = load
         scale = mesh.slope_scale[:, None]
         w, theta, m_end, v_end = _sweep(mesh, full[0::2], full[1::2] * scale)
-        b = self._conditions(w, theta, m_end, v_end) / self._row[:, None]
+        b = system.conditions(w, theta, m_end, v_end) / system.row[:, None]
         size = np.linalg.norm(b, axis=0)  # [1] in the scaled system
         # (M x)^T times the field of each sensitive direction, divided by its singular value
-        fields = np.zeros((2 * len(mesh.nodes), self._sensitive.shape[1]))
-        fields[0::2] = self._fields_w @ self._sensitive
-        fields[1::2] = (self._fields_t @ self._sensitive) * scale
+        fields = np.zeros((2 * len(mesh.nodes), system.sensitive.shape[1]))
+        fields[0::2] = system.fields_w @ system.sensitive
+        fields[1::2] = (system.fields_t @ system.sensitive) * scale
         effect = np.abs(load.T @ fields[model.free])  # (k, n_directions)
         solve_error = EPS * omega2 * size * np.max(effect, axis=1)
         # the rounding of y = (particular solution) + (fields of the unknowns), which
         # cancel where a support's reactions form a near couple: eps times the sizes of
         # the summands, weighted by |M x|
-        unknowns = -self._solve @ (b * self._row[:, None])
+        unknowns = -system.solve @ (b * system.row[:, None])
         terms = np.zeros_like(full)
-        terms[0::2] = np.abs(w) + np.abs(self._fields_w) @ np.abs(unknowns)
-        terms[1::2] = (np.abs(theta) + np.abs(self._fields_t) @ np.abs(unknowns)) * scale
+        terms[0::2] = np.abs(w) + np.abs(system.fields_w) @ np.abs(unknowns)
+        terms[1::2] = (np.abs(theta) + np.abs(system.fields_t) @ np.abs(unknowns)) * scale
         sum_error = EPS * omega2 * np.einsum("ik,ik->k", np.abs(load), terms[model.free])
         return np.asarray(np.maximum(solve_error, sum_error))
-
-    def _conditions(
-        self, w: np.ndarray, theta: np.ndarray, m_end: np.ndarray, v_end: np.ndarray
-    ) -> np.ndarray:
-        at = np.where(self._dofs[:, None] == 0, w[self._nodes], theta[self._nodes])
-        return np.vstack([at, m_end[None, :], v_end[None, :]])
 
     def apply(self, load: np.ndarray) -> np.ndarray:
         """Displacements (w, phi) of the free unknowns under loads ``load``.
@@ -190,24 +182,11 @@ class Flexibility:
         load : ndarray, shape (n_free,) or (n_free, m)
             Generalized forces conjugate to the free unknowns (w, phi).
         """
-        model = self.model
-        mesh = model.mesh
         single = load.ndim == 1
-        f = load[:, None] if single else load
-        if self.rigid.shape[1]:
-            f = f - self._mass_rigid @ (self.rigid.T @ f)  # self-equilibrated part
-        full = np.zeros((2 * len(mesh.nodes), f.shape[1]))
-        full[model.free] = f
-        scale = mesh.slope_scale[:, None]
-        w, theta, m_end, v_end = _sweep(mesh, full[0::2], full[1::2] * scale)
-        unknowns = -self._solve @ self._conditions(w, theta, m_end, v_end)
-        w += self._fields_w @ unknowns
-        theta += self._fields_t @ unknowns
-        full[0::2] = w
-        full[1::2] = theta * scale
-        y = full[model.free]
-        if self.rigid.shape[1]:
-            y = y - self.rigid @ (self._mass_rigid.T @ y)
+        y = self._system.apply(
+            self.model.mesh, self.model.free, load[:, None] if single else load,
+            self.rigid, self._mass_rigid,
+        )
         return np.asarray(y[:, 0] if single else y)
 
 
@@ -221,7 +200,6 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
         ``beam.rigid_body_modes()`` finds.
     """
     mesh = model.mesh
-    n_nodes = len(mesh.nodes)
     # Ground springs, summed per node and unknown: (node, 0 = w | 1 = theta, k).
     springs: dict[tuple[int, int], float] = {}
     for x, k_t, k_r in beam.ground_springs():
@@ -233,38 +211,184 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
     nodes = np.array([n for n, _ in keys], dtype=int)
     dofs = np.array([d for _, d in keys], dtype=int)
     compliance = np.array([0.0 if math.isinf(springs[k]) else 1.0 / springs[k] for k in keys])
-    n_s = len(keys)
+    start = np.array(
+        [i for i, key in enumerate(keys) if key[0] == 0 and math.isinf(springs[key])], dtype=int
+    )
+    rigid = rigid_vectors(beam, model)
+    n_rigid = rigid.shape[1]
+    system = support_system(mesh, nodes, dofs, compliance, start, n_rigid)
+    if np.any(system.dropped > 1e-8):
+        raise SolverError(
+            f"fem: the supports and springs leave fewer rigid-body modes than the beam's "
+            f"{n_rigid} (singular values {', '.join(f'{v:.2g}' for v in system.dropped)})"
+        )
+    smallest = float(system.smallest)
+    if not smallest >= SINGULAR:
+        raise SolverError(
+            f"fem: the supports and springs leave more rigid-body modes than the beam's "
+            f"{n_rigid} (support system singular value {smallest:.1e}, numerically zero)"
+        )
+    return Flexibility(
+        model=model,
+        rigid=rigid,
+        smallest_singular_value=smallest,
+        _system=system,
+        _mass_rigid=np.asarray(model.mass @ rigid),
+    )
 
+
+@dataclass(frozen=True, eq=False)
+class SupportSystem:
+    """The support system of the sweep, solved: its unknowns' fields and inverse.
+
+    The unknowns are w(0), theta(0) and one reaction per ground spring; every array may
+    carry a leading axis of designs (`.batch`).
+
+    Attributes
+    ----------
+    nodes, dofs : ndarray of int, shape (n_springs,)
+        Node and unknown (0 = w, 1 = theta) of every ground spring.
+    fields_w, fields_t : ndarray, shape (..., n_nodes, 2 + n_springs)
+        Deflection [m] and slope [rad] of a unit value of each unknown.
+    solve : ndarray, shape (..., 2 + n_springs, n_springs + 2)
+        The unknowns from the conditions (`conditions`) of a sweep.
+    row : ndarray, shape (..., n_springs + 2)
+        The conditions' scales (with their equilibration).
+    sensitive : ndarray, shape (..., 2 + n_springs, rank)
+        Directions of the unknowns over their singular value.
+    dropped : ndarray, shape (..., n_rigid)
+        The singular values set aside for the rigid-body modes, relative to the largest
+        (all ~0 if the supports leave exactly those modes).
+    smallest : ndarray, shape (...)
+        The smallest singular value kept, relative to the largest.
+    """
+
+    nodes: np.ndarray
+    dofs: np.ndarray
+    fields_w: np.ndarray
+    fields_t: np.ndarray
+    solve: np.ndarray
+    row: np.ndarray
+    sensitive: np.ndarray
+    dropped: np.ndarray
+    smallest: np.ndarray
+
+    def conditions(
+        self, w: np.ndarray, theta: np.ndarray, m_end: np.ndarray, v_end: np.ndarray
+    ) -> np.ndarray:
+        """The conditions of a sweep: w or theta at each spring, M and V beyond the end.
+
+        Shapes (..., n_nodes, m) and (..., m) in, (..., n_springs + 2, m) out.
+        """
+        nodes, dofs = self.nodes, self.dofs
+        at = np.where(dofs[:, None] == 0, w[..., nodes, :], theta[..., nodes, :])
+        return np.concatenate([at, m_end[..., None, :], v_end[..., None, :]], axis=-2)
+
+    def apply(
+        self, mesh: Mesh, free: np.ndarray, f: np.ndarray, rigid: np.ndarray,
+        mass_rigid: np.ndarray,
+    ) -> np.ndarray:
+        """G f for columns ``f`` (..., n_free, m): the sweep, the supports, the rigid modes.
+
+        Parameters
+        ----------
+        mesh : Mesh
+            The mesh (arrays (..., n) for many designs, as this system's).
+        free : ndarray of int
+            The free unknowns (`Model.free`).
+        f : ndarray, shape (..., n_free, m)
+            Generalized forces conjugate to the free unknowns (w, phi).
+        rigid, mass_rigid : ndarray, shape (..., n_free, n_rigid)
+            M-orthonormal rigid-body modes R and M R, deflated (inertia relief).
+        """
+        if rigid.shape[-1]:
+            f = f - mass_rigid @ (np.swapaxes(rigid, -1, -2) @ f)  # self-equilibrated part
+        w, theta, conditions = self.sweep(mesh, free, f)
+        unknowns = -self.solve @ conditions
+        w += self.fields_w @ unknowns
+        theta += self.fields_t @ unknowns
+        y = on_free(mesh, free, w, theta)
+        if rigid.shape[-1]:
+            y = y - rigid @ (np.swapaxes(mass_rigid, -1, -2) @ y)
+        return y
+
+    def sweep(
+        self, mesh: Mesh, free: np.ndarray, f: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The sweep from w(0) = theta(0) = 0 under loads ``f`` (..., n_free, m) on the
+        free unknowns: w [m] and theta [rad] at the nodes, and its `conditions`."""
+        full = np.zeros(f.shape[:-2] + (2 * mesh.nodes.shape[-1], f.shape[-1]))
+        full[..., free, :] = f
+        scale = mesh.slope_scale[..., :, None]
+        w, theta, m_end, v_end = _sweep(mesh, full[..., 0::2, :], full[..., 1::2, :] * scale)
+        return w, theta, self.conditions(w, theta, m_end, v_end)
+
+
+def on_free(mesh: Mesh, free: np.ndarray, w: np.ndarray, theta: np.ndarray) -> np.ndarray:
+    """Nodal w [m] and theta [rad] (..., n_nodes, m) as the free unknowns (w, phi = s theta)."""
+    full = np.zeros(w.shape[:-2] + (2 * w.shape[-2], w.shape[-1]))
+    full[..., 0::2, :] = w
+    full[..., 1::2, :] = theta * mesh.slope_scale[..., :, None]
+    return full[..., free, :]
+
+
+def support_system(
+    mesh: Mesh,
+    nodes: np.ndarray,
+    dofs: np.ndarray,
+    compliance: np.ndarray,
+    start: np.ndarray,
+    n_rigid: int,
+) -> SupportSystem:
+    """The support system of the springs (``nodes``, ``dofs``: 0 = w, 1 = theta), solved.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The mesh (arrays (..., n) for many designs).
+    nodes, dofs : ndarray of int, shape (n_springs,)
+        Node and unknown of every ground spring, sorted.
+    compliance : ndarray, shape (..., n_springs)
+        1 / k of each spring [m/N, rad/(N m)], 0 where rigid.
+    start : ndarray of int
+        The springs that hold node 0 rigidly (their unknown is eliminated).
+    n_rigid : int
+        Rigid-body modes the supports leave (their singular values are set aside).
+    """
+    n_nodes = mesh.nodes.shape[-1]
+    lead = mesh.nodes.shape[:-1]
+    n_s = len(nodes)
     # Unknowns: w(0), theta(0), then one reaction per spring. Their fields:
-    fields_w = np.zeros((n_nodes, 2 + n_s))
-    fields_t = np.zeros((n_nodes, 2 + n_s))
-    fields_w[:, 0] = 1.0
-    fields_w[:, 1] = mesh.nodes
-    fields_t[:, 1] = 1.0
-    force = np.zeros((n_nodes, n_s))
-    moment = np.zeros((n_nodes, n_s))
-    force[nodes[dofs == 0], np.flatnonzero(dofs == 0)] = 1.0
-    moment[nodes[dofs == 1], np.flatnonzero(dofs == 1)] = 1.0
+    fields_w = np.zeros(lead + (n_nodes, 2 + n_s))
+    fields_t = np.zeros(lead + (n_nodes, 2 + n_s))
+    fields_w[..., 0] = 1.0
+    fields_w[..., 1] = mesh.nodes
+    fields_t[..., 1] = 1.0
+    force = np.zeros(lead + (n_nodes, n_s))
+    moment = np.zeros(lead + (n_nodes, n_s))
+    force[..., nodes[dofs == 0], np.flatnonzero(dofs == 0)] = 1.0
+    moment[..., nodes[dofs == 1], np.flatnonzero(dofs == 1)] = 1.0
     w, theta, m_end, v_end = _sweep(mesh, force, moment)
-    fields_w[:, 2:] = w
-    fields_t[:, 2:] = theta
-    ends = np.zeros((2, 2 + n_s))
-    ends[0, 2:], ends[1, 2:] = m_end, v_end
-    at = np.where(dofs[:, None] == 0, fields_w[nodes], fields_t[nodes])
-    system = np.vstack([at, ends])
-    system[np.arange(n_s), 2 + np.arange(n_s)] += compliance
+    fields_w[..., 2:] = w
+    fields_t[..., 2:] = theta
+    ends = np.zeros(lead + (2, 2 + n_s))
+    ends[..., 0, 2:], ends[..., 1, 2:] = m_end, v_end
+    at = np.where(dofs[:, None] == 0, fields_w[..., nodes, :], fields_t[..., nodes, :])
+    system = np.concatenate([at, ends], axis=-2)
+    system[..., np.arange(n_s), 2 + np.arange(n_s)] += compliance
 
     # Scale to metres: each unknown by its size, and each condition by its value, for a
     # deflection of 1 m (flexibility ~ integral of dx / (E I)), then equilibrate the rows.
     # The solution then has absolute errors ~ eps times the deflection, for every unknown.
-    length = mesh.nodes[-1]
-    flex_ref = float(np.sum(mesh.length / mesh.stiffness))  # [1/(N m)]
+    length = mesh.nodes[..., -1:]
+    flex_ref = np.sum(mesh.length / mesh.stiffness, axis=-1, keepdims=True)  # [1/(N m)]
     force_size, moment_size = 1.0 / (flex_ref * length**2), 1.0 / (flex_ref * length)
     col = np.concatenate(
-        [[1.0, 1.0 / length], np.where(dofs == 0, force_size, moment_size)]
+        [np.ones(lead + (1,)), 1.0 / length, np.where(dofs == 0, force_size, moment_size)],
+        axis=-1,
     )
     row = np.concatenate(
-        [np.where(dofs == 0, 1.0, 1.0 / length), [moment_size, force_size]]
+        [np.where(dofs == 0, 1.0, 1.0 / length), moment_size, force_size], axis=-1
     )
     # A rigid support at the start node fixes w(0) or theta(0) to exactly 0 (its row is
     # the unit row of that unknown): eliminate both, so that the sweep starts from the
@@ -273,51 +397,33 @@ def flexibility(beam: Beam, model: Model) -> Flexibility:
     # by 10^5 and more; a 1e-8 stiffness contrast then cost omega^2 1e-7 relative). The
     # rows are equilibrated after the elimination (a support near the clamp keeps only
     # its small reaction terms).
-    start = [i for i, key in enumerate(keys) if key[0] == 0 and math.isinf(springs[key])]
-    fixed = [int(dofs[i]) for i in start]  # column: 0 = w(0), 1 = theta(0)
-    keep_rows = np.setdiff1d(np.arange(len(row)), start)
-    keep_cols = np.setdiff1d(np.arange(len(col)), fixed)
-    scaled = system * col[None, :] / row[:, None]
-    reduced = scaled[np.ix_(keep_rows, keep_cols)]
-    peak = np.ones(len(row))
-    peak[keep_rows] = np.max(np.abs(reduced), axis=1, initial=0.0)
+    fixed = dofs[start]  # column: 0 = w(0), 1 = theta(0)
+    keep_rows = np.setdiff1d(np.arange(n_s + 2), start)
+    keep_cols = np.setdiff1d(np.arange(n_s + 2), fixed)
+    scaled = system * col[..., None, :] / row[..., :, None]
+    reduced = scaled[..., keep_rows, :][..., keep_cols]
+    peak = np.ones(lead + (n_s + 2,))
+    peak[..., keep_rows] = np.max(np.abs(reduced), axis=-1, initial=0.0)
     peak[peak == 0] = 1.0
     row = row * peak
-    u, sing, vt = np.linalg.svd(reduced / peak[keep_rows, None])
-    rigid = rigid_vectors(beam, model)
-    n_rigid = rigid.shape[1]
-    rank = len(sing) - n_rigid
-    top = sing[0] if len(sing) and sing[0] > 0 else 1.0
-    dropped = sing[rank:] / top
-    if np.any(dropped > 1e-8):
-        raise SolverError(
-            f"fem: the supports and springs leave fewer rigid-body modes than the beam's "
-            f"{n_rigid} (singular values {', '.join(f'{v:.2g}' for v in dropped)})"
+    u, sing, vt = np.linalg.svd(reduced / peak[..., keep_rows, None])
+    rank = sing.shape[-1] - n_rigid
+    top = sing[..., :1] if sing.shape[-1] else np.ones(lead + (1,))
+    top = np.where(top > 0, top, 1.0)
+    dropped = sing[..., rank:] / top
+    kept = sing[..., :rank]
+    smallest = kept[..., -1] / top[..., 0] if rank else np.ones(lead)
+    with np.errstate(divide="ignore", invalid="ignore"):  # zeros: refused by the caller
+        inverse = np.zeros(lead + (n_s + 2, n_s + 2))
+        part = (np.swapaxes(vt[..., :rank, :], -1, -2) / kept[..., None, :]) @ np.swapaxes(
+            u[..., :, :rank], -1, -2
         )
-    kept = sing[:rank]
-    smallest = float(kept[-1] / top) if rank else 1.0
-    if not smallest >= SINGULAR:
-        raise SolverError(
-            f"fem: the supports and springs leave more rigid-body modes than the beam's "
-            f"{n_rigid} (support system singular value {smallest:.1e}, numerically zero)"
-        )
-    inverse = np.zeros((len(col), len(row)))
-    inverse[np.ix_(keep_cols, keep_rows)] = (vt[:rank].T / kept) @ u[:, :rank].T
-    solve = inverse * col[:, None] / row[None, :]
-    # directions of the unknowns, in their units, divided by their singular value
-    directions = np.zeros((len(col), rank))
-    directions[keep_cols] = vt[:rank].T
-    sensitive = (directions * col[:, None]) / kept[None, :]
-    return Flexibility(
-        model=model,
-        rigid=rigid,
-        smallest_singular_value=smallest,
-        _nodes=nodes,
-        _dofs=dofs,
-        _fields_w=fields_w,
-        _fields_t=fields_t,
-        _solve=solve,
-        _mass_rigid=np.asarray(model.mass @ rigid),
-        _row=row,
-        _sensitive=sensitive,
+        inverse[..., keep_cols[:, None], keep_rows] = part
+        solve = inverse * col[..., :, None] / row[..., None, :]
+        # directions of the unknowns, in their units, divided by their singular value
+        directions = np.zeros(lead + (n_s + 2, rank))
+        directions[..., keep_cols, :] = np.swapaxes(vt[..., :rank, :], -1, -2)
+        sensitive = (directions * col[..., :, None]) / kept[..., None, :]
+    return SupportSystem(
+        nodes, dofs, fields_w, fields_t, solve, row, sensitive, dropped, np.asarray(smallest)
     )

@@ -39,6 +39,8 @@ __all__ = [
     "assemble",
     "assemble_elements",
     "build_mesh",
+    "element_band",
+    "element_entries",
     "lumped_element_mass",
 ]
 
@@ -108,25 +110,28 @@ class Mesh:
     def element_matrices(self) -> tuple[np.ndarray, np.ndarray]:
         """K and consistent M of every element in (w1, h psi1, w2, h psi2), (n_e, 4, 4).
 
-        Computed once per distinct element (a uniform run of elements shares them).
+        Computed once per distinct element (a uniform run of elements shares them). A
+        mesh of many designs (arrays (designs, n_e), `.batch`) gives (designs, n_e, 4, 4).
         """
+        shape = self.length.shape
         kga = self.shear_stiffness if self.shear_stiffness is not None else np.full(
-            self.n_elements, np.inf)
-        rho_i = self.rotary_inertia if self.rotary_inertia is not None else np.zeros(
-            self.n_elements)
-        props = np.stack([self.length, self.stiffness, kga, self.mass_per_length, rho_i], 1)
+            shape, np.inf)
+        rho_i = self.rotary_inertia if self.rotary_inertia is not None else np.zeros(shape)
+        props = np.stack(
+            [np.ravel(v) for v in (self.length, self.stiffness, kga, self.mass_per_length,
+                                   rho_i)], 1)
         unique, inverse = np.unique(props, axis=0, return_inverse=True)
         k, m = element_matrices(unique[:, 1], unique[:, 2], unique[:, 3], unique[:, 4],
                                 unique[:, 0])
         scale = np.array([1.0, 0.0, 1.0, 0.0])[None, :] + np.array(
             [0.0, 1.0, 0.0, 1.0])[None, :] / unique[:, 0:1]
         factor = scale[:, :, None] * scale[:, None, :]
-        inverse = np.asarray(inverse).reshape(-1)
+        inverse = np.asarray(inverse).reshape(shape)
         return (k * factor)[inverse], (m * factor)[inverse]
 
     @property
     def n_elements(self) -> int:
-        return len(self.length)
+        return int(self.length.shape[-1])
 
     def node_at(self, x: float) -> int:
         """Index of the node at ``x`` [m] (the nearest one)."""
@@ -241,9 +246,7 @@ def _element_values(
     element; phi = s theta, so h theta = (h / s) phi puts h / s on the slope rows
     and columns (1 inside a uniform run of elements, where no rounding enters).
     """
-    t = np.ones((4, mesh.n_elements))
-    t[1] = mesh.length / mesh.slope_scale[:-1]
-    t[3] = mesh.length / mesh.slope_scale[1:]
+    t = _slope_factors(mesh)
     for a in range(4):
         for b in range(4):
             if matrix[a, b] == 0.0:
@@ -259,12 +262,21 @@ def _element_values_each(
 ) -> Iterator[tuple[int, int, np.ndarray]]:
     """Like `_element_values` for one matrix per element, shape (n_e, 4, 4), in
     (w1, h psi1, w2, h psi2)."""
-    t = np.ones((4, mesh.n_elements))
-    t[1] = mesh.length / mesh.slope_scale[:-1]
-    t[3] = mesh.length / mesh.slope_scale[1:]
+    t = _slope_factors(mesh)
     for a in range(4):
         for b in range(4):
-            yield a, b, matrices[:, a, b] * (t[a] * t[b])
+            yield a, b, matrices[..., a, b] * (t[a] * t[b])
+
+
+def _slope_factors(mesh: Mesh) -> np.ndarray:
+    """(1, h / s_left, 1, h / s_right) of every element, shape (4, ..., n_e).
+
+    The mesh's arrays may carry a leading axis of designs (`.batch`).
+    """
+    t = np.ones((4,) + mesh.length.shape)
+    t[1] = mesh.length / mesh.slope_scale[..., :-1]
+    t[3] = mesh.length / mesh.slope_scale[..., 1:]
+    return t
 
 
 def assemble_elements(mesh: Mesh, matrices: np.ndarray, free: np.ndarray) -> sp.csr_array:
@@ -292,12 +304,11 @@ def assemble_elements(mesh: Mesh, matrices: np.ndarray, free: np.ndarray) -> sp.
 def lumped_element_mass(mesh: Mesh) -> np.ndarray:
     """Lumped element masses in (w1, h psi1, w2, h psi2), shape (n_e, 4, 4): rho A h / 2
     on each deflection and rho I h / 2 on each rotation (Rayleigh, Timoshenko)."""
-    n = mesh.n_elements
-    out = np.zeros((n, 4, 4))
+    out = np.zeros(mesh.length.shape + (4, 4))
     half = mesh.mass_per_length * mesh.length / 2.0
-    out[:, 0, 0] = out[:, 2, 2] = half
+    out[..., 0, 0] = out[..., 2, 2] = half
     if mesh.rotary_inertia is not None:
-        out[:, 1, 1] = out[:, 3, 3] = mesh.rotary_inertia / (2.0 * mesh.length)
+        out[..., 1, 1] = out[..., 3, 3] = mesh.rotary_inertia / (2.0 * mesh.length)
     return out
 
 
@@ -305,16 +316,54 @@ def _band_matrix(
     entries: Iterator[tuple[int, int, np.ndarray]], diagonal: np.ndarray, free: np.ndarray
 ) -> sp.csr_array:
     """Sum element entries on the interleaved unknowns as 7 diagonals, keep ``free``."""
+    band = element_band(entries, diagonal)
     n = len(diagonal)
-    band = np.zeros((7, n))  # band[3 + d, r] = A[r, r + d]
-    band[3] += diagonal
-    for a, b, values in entries:
-        band[3 + b - a, a : a + 2 * len(values) : 2] += values
     diagonals = [band[3 + d, : n - d] if d >= 0 else band[3 + d, -d:] for d in range(-3, 4)]
     matrix = sp.csr_array(sp.diags_array(diagonals, offsets=list(range(-3, 4))))
     matrix = matrix[free][:, free]
     matrix.eliminate_zeros()
     return matrix
+
+
+def element_band(
+    entries: Iterator[tuple[int, int, np.ndarray]], diagonal: np.ndarray
+) -> np.ndarray:
+    """Element entries summed on the interleaved unknowns (w, phi) as 7 diagonals.
+
+    Parameters
+    ----------
+    entries : iterator of (a, b, values)
+        Entry (a, b) of every element matrix (`_element_values`), ``values`` of shape
+        (..., n_elements).
+    diagonal : ndarray, shape (..., 2 n_nodes)
+        Added to the main diagonal first (springs, point masses).
+
+    Returns
+    -------
+    ndarray, shape (..., 7, 2 n_nodes)
+        ``band[..., 3 + d, r]`` = A[r, r + d].
+    """
+    n = diagonal.shape[-1]
+    band = np.zeros(diagonal.shape[:-1] + (7, n))
+    band[..., 3, :] += diagonal
+    for a, b, values in entries:
+        band[..., 3 + b - a, a : a + 2 * values.shape[-1] : 2] += values
+    return band
+
+
+def element_entries(mesh: Mesh, mass: MassKind) -> Iterator[tuple[int, int, np.ndarray]]:
+    """The entries of every element mass matrix, in the unknowns (w, phi) (`_element_values`)."""
+    if not mesh.hermite:
+        element_mass = (
+            mesh.element_matrices()[1] if mass == "consistent" else lumped_element_mass(mesh)
+        )
+        return _element_values_each(mesh, element_mass)
+    if mass == "consistent":
+        per_element = mesh.mass_per_length * mesh.length / 420.0
+        return _element_values(mesh, ELEMENT_MASS_CONSISTENT, per_element)
+    lumped = np.zeros((4, 4))
+    lumped[0, 0] = lumped[2, 2] = 0.5
+    return _element_values(mesh, lumped, mesh.mass_per_length * mesh.length)
 
 
 def assemble(beam: Beam, mesh: Mesh, mass: MassKind) -> Model:
@@ -335,18 +384,5 @@ def assemble(beam: Beam, mesh: Mesh, mass: MassKind) -> Model:
     node_mass += on.mass
     ratio = float(max(np.max(on.k_t / node_mass), np.max(on.k_r / (node_mass * s2)), 0.0))
     free = np.flatnonzero(~fixed)
-    if not mesh.hermite:
-        element_mass = (
-            mesh.element_matrices()[1] if mass == "consistent" else lumped_element_mass(mesh)
-        )
-        mass_matrix = _band_matrix(_element_values_each(mesh, element_mass), extra_m, free)
-        return Model(mesh, mass_matrix, free, extra_k, ratio, mass)
-    if mass == "consistent":
-        per_element = mesh.mass_per_length * mesh.length / 420.0
-        entries = _element_values(mesh, ELEMENT_MASS_CONSISTENT, per_element)
-    else:
-        lumped = np.zeros((4, 4))
-        lumped[0, 0] = lumped[2, 2] = 0.5
-        entries = _element_values(mesh, lumped, mesh.mass_per_length * mesh.length)
-    mass_matrix = _band_matrix(entries, extra_m, free)
+    mass_matrix = _band_matrix(element_entries(mesh, mass), extra_m, free)
     return Model(mesh, mass_matrix, free, extra_k, ratio, mass)

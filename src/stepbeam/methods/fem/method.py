@@ -326,11 +326,15 @@ def memory_estimate(beam: Beam, elements: int, n_modes: int, eigensolver: str = 
     return total
 
 
-def _check_range(mesh: Mesh) -> None:
-    """Refuse a mesh whose sizes do not fit in double precision (before any solve)."""
+def range_quantities(mesh: Mesh) -> dict[str, np.ndarray]:
+    """The sizes of the mesh that must fit in double precision, by name, per element.
+
+    The last axis is the elements' (a mesh of many designs, `.batch`, has a leading axis
+    of designs); `outside_range` says which values do not fit.
+    """
     h, ei, mu = mesh.length, mesh.stiffness, mesh.mass_per_length
     with np.errstate(all="ignore"):
-        checks = {
+        return {
             "element length h [m]": h,
             "bending stiffness E I [N*m^2]": ei,
             "mass per length rho A [kg/m]": mu,
@@ -338,10 +342,21 @@ def _check_range(mesh: Mesh) -> None:
             "element mass rho A h [kg]": mu * h,
             "flexibility h^3 / (E I) [m/N]": h**3 / ei,
             "element eigenvalue E I / (rho A h^4) [1/s^2]": ei / (mu * h**4),
-            "beam flexibility L^3 / (E I) [m/N]": np.array([np.sum(h) ** 3 / np.min(ei)]),
+            "beam flexibility L^3 / (E I) [m/N]": (
+                np.sum(h, axis=-1, keepdims=True) ** 3 / np.min(ei, axis=-1, keepdims=True)
+            ),
         }
-    for name, values in checks.items():
-        bad = ~np.isfinite(values) | (values <= 0) | (values < 1e-280) | (values > 1e280)
+
+
+def outside_range(values: np.ndarray) -> np.ndarray:
+    """Not finite, not positive, or beyond 1e+-280: outside what the solver can take."""
+    return np.asarray(~np.isfinite(values) | (values <= 0) | (values < 1e-280) | (values > 1e280))
+
+
+def _check_range(mesh: Mesh) -> None:
+    """Refuse a mesh whose sizes do not fit in double precision (before any solve)."""
+    for name, values in range_quantities(mesh).items():
+        bad = outside_range(values)
         if np.any(bad):
             i = int(np.flatnonzero(bad)[0])
             raise BeamError(
