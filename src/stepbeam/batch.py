@@ -21,17 +21,19 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from ._plain import frozen_array
 from .analysis import DEFAULT_METHOD, DEFAULT_MODES, checked_call, modal_analysis
 from .errors import AccuracyWarning, BeamError, SolverError
+from .methods._batch import Row
 from .methods.exact import batch as exact_batch
-from .methods.exact.method import MAX_SECONDS, check_options, estimate_seconds
+from .methods.fem import batch as fem_batch
+from .methods.rmb import batch as rmb_batch
 from .model import Beam
 
 __all__ = ["DesignResults", "evaluate_designs"]
@@ -124,10 +126,7 @@ def evaluate_designs(
     omega = np.full((len(designs), count), np.nan)
     messages = [""] * len(designs)
     failed = np.zeros(len(designs), dtype=bool)
-    rest: Sequence[int] = range(len(designs))
-    if method == "exact":
-        rest = _exact_together(designs, count, options, omega)
-    for i in rest:
+    for i in _together(method, designs, count, options, omega):
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", AccuracyWarning)
@@ -145,49 +144,49 @@ def evaluate_designs(
 _MAX_MODES_TOGETHER = 64
 
 
-def _batchable(beam: Beam) -> bool:
-    """Whether the exact method's vectorised path models ``beam``.
+class _Together(Protocol):
+    """A method's batch path (`stepbeam.methods._batch`: the three entries)."""
 
-    Anything it does not know (new physics on the model, soft springs, very many
-    members) goes to the per-design path (`stepbeam.methods.exact.batch.batchable`).
-    """
-    return exact_batch.batchable(beam)
+    def settings(self, options: dict[str, Any]) -> Any | None: ...
+
+    def design_row(self, beam: Beam, settings: Any, n_modes: int) -> Row | None: ...
+
+    def solve_rows(
+        self, rows: Sequence[Row], n_modes: int, settings: Any
+    ) -> tuple[np.ndarray, np.ndarray]: ...
 
 
-def _exact_together(
-    designs: list[Beam], n_modes: int, options: dict[str, Any], omega: np.ndarray
+#: the methods' batch paths
+_TOGETHER: dict[str, _Together] = {"exact": exact_batch, "fem": fem_batch, "rmb": rmb_batch}
+
+
+def _together(
+    method: str, designs: list[Beam], n_modes: int, options: dict[str, Any], omega: np.ndarray
 ) -> list[int]:
     """Solve the designs of each topology together, filling their rows of ``omega``.
 
-    Returns the designs left to the per-design path, in order.
+    Returns the designs left to the per-design path, in order: those the method's batch
+    path does not take (``design_row`` is None) or did not solve.
 
-    Invalid options, or more than ``_MAX_MODES_TOGETHER`` modes, leave every design to
-    the per-design path (which reports the options' error on every row).
+    Options the batch path does not take (or invalid ones), or more than
+    ``_MAX_MODES_TOGETHER`` modes, leave every design to the per-design path (which
+    reports an invalid option's error on every row).
     """
-    try:
-        tolerance = check_options(
-            options.get("normalization", "max"), options.get("tolerance", 1e-12)
-        )
-    except BeamError:
+    together = _TOGETHER[method]
+    settings = together.settings(options)
+    if settings is None or n_modes > _MAX_MODES_TOGETHER:
         return list(range(len(designs)))
-    if n_modes > _MAX_MODES_TOGETHER:
-        return list(range(len(designs)))
-    groups: dict[Any, list[tuple[int, exact_batch.Row]]] = {}
+    groups: dict[Hashable, list[tuple[int, Row]]] = {}
     rest: list[int] = []
     for i, beam in enumerate(designs):
-        if not _batchable(beam):
+        row = together.design_row(beam, settings, n_modes)
+        if row is None:
             rest.append(i)
-            continue
-        row = exact_batch.design_rows(beam)
-        if estimate_seconds(n_modes, len(row[1][1])) > MAX_SECONDS:
-            rest.append(i)
-            continue
-        groups.setdefault(row[0], []).append((i, row))
+        else:
+            groups.setdefault(row[0], []).append((i, row))
     for members in groups.values():
         index = np.array([i for i, _ in members])
-        found, solved = exact_batch.frequencies(
-            exact_batch.stack([row for _, row in members]), n_modes, tolerance
-        )
+        found, solved = together.solve_rows([row for _, row in members], n_modes, settings)
         omega[index[solved]] = found[solved]
         rest += index[~solved].tolist()
     return sorted(rest)

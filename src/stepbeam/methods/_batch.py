@@ -153,7 +153,7 @@ class Pieces:
         Per boundary: held w and theta; finite k_t and k_r > 0; mass and inertia > 0.
         """
         flags = np.concatenate([self.held, self.attached[:, [2, 3, 0, 1]] > 0], axis=1)
-        return tuple(tuple(bool(v) for v in row) for row in flags)
+        return tuple(map(tuple, flags.tolist()))
 
 
 def pieces(beam: Beam) -> Pieces:
@@ -168,14 +168,30 @@ def pieces(beam: Beam) -> Pieces:
          s.rotary_inertia_per_length if theory != "euler-bernoulli" else 0.0]
         for s in split.segments
     ]
-    on = attachments_on_nodes(beam, bounds)
+    n = len(bounds)
+    attached = np.zeros((n, 4))
+    held = np.zeros((n, 2), dtype=bool)
+    if beam.masses or beam.springs:
+        on = attachments_on_nodes(beam, bounds)
+        attached = np.stack([on.mass, on.inertia, on.k_t, on.k_r], axis=1)
+        held = np.stack([on.held_t, on.held_r], axis=1)
+    else:  # the supports alone, as `.._common.attachments_on_nodes` puts them
+        for node, support in ((0, beam.left), (n - 1, beam.right)):
+            for dof, k in enumerate((support.translational, support.rotational)):
+                if math.isinf(k):
+                    held[node, dof] = True
+                else:
+                    attached[node, 2 + dof] += k
+    # every rigid motion is held unless a support leaves one free (`Beam.rigid_body_modes`)
+    clamped = (held[0].all() or held[-1].all()) and not (beam.masses or beam.springs)
+    rigid = np.zeros((0, 2)) if clamped else np.asarray(beam.rigid_body_modes(), dtype=float)
     return Pieces(
         boundaries=np.array(bounds, dtype=float),
         props=np.array(rows, dtype=float),
         whole=np.array([beam.segments[int(i)].length for i in owner], dtype=float),
-        attached=np.stack([on.mass, on.inertia, on.k_t, on.k_r], axis=1),
-        held=np.stack([on.held_t, on.held_r], axis=1),
-        rigid=np.asarray(beam.rigid_body_modes(), dtype=float).reshape(-1, 2),
+        attached=attached,
+        held=held,
+        rigid=rigid.reshape(-1, 2),
         length=beam.length,
     )
 

@@ -303,14 +303,20 @@ class SupportSystem:
         """
         if rigid.shape[-1]:
             f = f - mass_rigid @ (np.swapaxes(rigid, -1, -2) @ f)  # self-equilibrated part
-        w, theta, conditions = self.sweep(mesh, free, f)
-        unknowns = -self.solve @ conditions
-        w += self.fields_w @ unknowns
-        theta += self.fields_t @ unknowns
-        y = on_free(mesh, free, w, theta)
+        y = self.combine(mesh, free, *self.sweep(mesh, free, f))
         if rigid.shape[-1]:
             y = y - rigid @ (np.swapaxes(mass_rigid, -1, -2) @ y)
         return y
+
+    def combine(
+        self, mesh: Mesh, free: np.ndarray, w: np.ndarray, theta: np.ndarray,
+        conditions: np.ndarray,
+    ) -> np.ndarray:
+        """The free unknowns of a `sweep` (its w, theta and conditions) on the supports."""
+        unknowns = -self.solve @ conditions
+        w += self.fields_w @ unknowns
+        theta += self.fields_t @ unknowns
+        return on_free(mesh, free, w, theta)
 
     def sweep(
         self, mesh: Mesh, free: np.ndarray, f: np.ndarray
