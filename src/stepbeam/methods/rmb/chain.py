@@ -50,7 +50,10 @@ from ...results import ModeShape
 from .._common import attachments_on_nodes
 from .loads import ChainLoads
 
-__all__ = ["Attachment", "ParticleChain", "Disposition", "RmbModeShape", "Workspace", "build_chain"]
+__all__ = [
+    "Attachment", "Disposition", "ParticleChain", "RmbModeShape", "Workspace", "build_chain",
+    "joint_forces", "node_motion",
+]
 
 Disposition = Literal["paper", "simpson"]
 
@@ -149,11 +152,7 @@ class ParticleChain:
             ``bending[j]`` = their moment about joint j, plus the moments [N*m].
         """
         if force.ndim > 1:
-            pairs = [
-                self.joint_forces(force[:, k], None if moment is None else moment[:, k])
-                for k in range(force.shape[1])
-            ]
-            return np.stack([p[0] for p in pairs], 1), np.stack([p[1] for p in pairs], 1)
+            return joint_forces(self.half, self._weights[2], force, moment)
         work = work or self.workspace()
         shear, bending, step = work.shear, work.bending, work.step
         f = force[1:]
@@ -187,8 +186,7 @@ class ParticleChain:
             Node deflections [m] and slopes [rad].
         """
         if q_t.ndim > 1:
-            pairs = [self.node_motion(q_t[:, k], q_r[:, k]) for k in range(q_t.shape[1])]
-            return np.stack([p[0] for p in pairs], 1), np.stack([p[1] for p in pairs], 1)
+            return node_motion(self.half, q_t, q_r)
         work = work or self.workspace()
         w, theta, step = work.w, work.theta, work.step
         theta[0] = 0.0
@@ -206,9 +204,9 @@ class ParticleChain:
         """Static response of the chain clamped at node 0: (w, theta, q_t, q_r).
 
         ``force`` and ``moment`` have shape (n + 1,) or (n + 1, batch); ``moment`` may be
-        None (no moments). Batches are swept one column at a time (faster than 2-D sums).
-        With a ``work`` space (1-D loads) the results are its arrays, overwritten by the
-        next sweep that uses it.
+        None (no moments). Batches are swept by `joint_forces` and `node_motion`, all
+        columns at once. With a ``work`` space (1-D loads) the results are its arrays,
+        overwritten by the next sweep that uses it.
         """
         inv_t, inv_r, _ = self._weights
         if force.ndim > 1:
@@ -221,6 +219,53 @@ class ParticleChain:
         q_r *= inv_r
         w, theta = self.node_motion(q_t, q_r, work)
         return w, theta, q_t, q_r
+
+
+def joint_forces(
+    half: np.ndarray, spacing: np.ndarray, force: np.ndarray, moment: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """`ParticleChain.joint_forces` of columns of loads, for one chain or a stack.
+
+    Parameters
+    ----------
+    half : ndarray, shape (..., n)
+        Half-lengths of the pieces [m].
+    spacing : ndarray, shape (..., n - 1)
+        The joint spacing half[j] + half[j + 1] [m].
+    force, moment : ndarray, shape (..., n + 1, m)
+        Node forces [N] and moments [N m] (or None), m columns of loads.
+
+    Returns
+    -------
+    shear, bending : ndarray, shape (..., n, m)
+        Shear [N] and moment [N m] in every joint, summed from the tip (the same
+        additions, in the same order, as the 1-D sweep).
+    """
+    f = force[..., 1:, :]
+    shear = np.cumsum(f[..., ::-1, :], axis=-2)[..., ::-1, :]
+    step = f * half[..., :, None]
+    if moment is not None:
+        step += moment[..., 1:, :]
+    # moment carried from joint j+1 to joint j by the shear beyond it
+    step[..., :-1, :] += shear[..., 1:, :] * spacing[..., :, None]
+    return shear, np.cumsum(step[..., ::-1, :], axis=-2)[..., ::-1, :]
+
+
+def node_motion(
+    half: np.ndarray, q_t: np.ndarray, q_r: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """`ParticleChain.node_motion` of columns of joint coordinates, one chain or a stack.
+
+    ``half`` has shape (..., n), ``q_t`` [m] and ``q_r`` [rad] (..., n, m); returns the
+    node deflections [m] and slopes [rad], (..., n + 1, m), with node 0 held.
+    """
+    shape = q_t.shape[:-2] + (q_t.shape[-2] + 1, q_t.shape[-1])
+    theta = np.zeros(shape)
+    theta[..., 1:, :] = np.cumsum(q_r, axis=-2)
+    step = (theta[..., :-1, :] + theta[..., 1:, :]) * half[..., :, None] + q_t
+    w = np.zeros(shape)
+    w[..., 1:, :] = np.cumsum(step, axis=-2)
+    return w, theta
 
 
 @dataclass(frozen=True, eq=False)
