@@ -30,9 +30,10 @@ This module holds the pieces the modules share:
 from __future__ import annotations
 
 import math
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import MISSING, dataclass, fields
 from functools import cache
+from operator import attrgetter
 from typing import Any
 
 import numpy as np
@@ -48,6 +49,7 @@ __all__ = [
     "mass_orthonormal_stack",
     "pieces",
     "plain",
+    "rigid_count",
     "stack_pieces",
 ]
 
@@ -66,29 +68,31 @@ _KNOWN = {
 
 
 @cache
-def _unknown_fields(cls: Any) -> tuple[tuple[str, Any], ...] | None:
-    """The fields of ``cls`` the batch paths do not know, with their defaults.
+def _unknown_fields(cls: Any) -> tuple[Callable[[Any], Any], tuple[Any, ...]] | None:
+    """A getter of the fields of ``cls`` the batch paths do not know, and their defaults.
 
     None if one of them has no default.
     """
-    out = []
+    names, defaults = [], []
     for f in fields(cls):
         if f.name in _KNOWN[cls]:
             continue
         if f.default is not MISSING:
-            out.append((f.name, f.default))
+            defaults.append(f.default)
         elif f.default_factory is not MISSING:
-            out.append((f.name, f.default_factory()))
+            defaults.append(f.default_factory())
         else:
             return None
-    return tuple(out)
+        names.append(f.name)
+    getter = attrgetter(*names) if names else (lambda value: ())
+    return (lambda value: (getter(value),)) if len(names) == 1 else getter, tuple(defaults)
 
 
 def _only_known(value: object) -> bool:
     """Every field of ``value`` that the batch paths do not know holds its default."""
     cls: Any = type(value)
     unknown = _unknown_fields(cls)
-    return unknown is not None and all(getattr(value, n) == d for n, d in unknown)
+    return unknown is not None and bool(unknown[0](value) == unknown[1])
 
 
 def plain(beam: Beam) -> bool:
@@ -102,15 +106,9 @@ def plain(beam: Beam) -> bool:
         return False
     parts: list[object] = [*beam.segments, *beam.masses, *beam.springs, beam.left, beam.right]
     classes: set[Any] = {type(p) for p in parts}
-    for cls in classes:
-        if cls not in _KNOWN:
-            return False
-        unknown = _unknown_fields(cls)
-        if unknown is None:
-            return False
-        if unknown and not all(_only_known(p) for p in parts if type(p) is cls):
-            return False
-    return True
+    if not all(cls in _KNOWN for cls in classes):
+        return False
+    return all(_only_known(p) for p in parts)
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,42 +154,55 @@ class Pieces:
         return tuple(map(tuple, flags.tolist()))
 
 
+def rigid_count(beam: Beam) -> int:
+    """Number of rigid-body modes (`Beam.rigid_body_modes`; by rule for end supports)."""
+    if beam.masses or beam.springs:
+        return len(beam.rigid_body_modes())
+    kt = beam.left.translational > 0, beam.right.translational > 0
+    kr = beam.left.rotational > 0 or beam.right.rotational > 0
+    if all(kt) or (any(kt) and kr):
+        return 0
+    return 1 if any(kt) or kr else 2
+
+
 def pieces(beam: Beam) -> Pieces:
     """`Pieces` of ``beam`` (any theory; its attachments on the pieces' boundaries)."""
-    split = beam.split_at_attachments() if beam.masses or beam.springs else beam
+    attachments = bool(beam.masses or beam.springs)
+    split = beam.split_at_attachments() if attachments else beam
     theory = beam.theory
     bounds = split.boundaries
-    owner = beam.segment_index((bounds[:-1] + bounds[1:]) / 2.0)
+    segments = split.segments
     rows = [
         [s.length, s.bending_stiffness, s.mass_per_length,
          s.shear_stiffness if theory == "timoshenko" else math.inf,
          s.rotary_inertia_per_length if theory != "euler-bernoulli" else 0.0]
-        for s in split.segments
+        for s in segments
     ]
     n = len(bounds)
-    attached = np.zeros((n, 4))
-    held = np.zeros((n, 2), dtype=bool)
-    if beam.masses or beam.springs:
+    if attachments:
+        owner = beam.segment_index((bounds[:-1] + bounds[1:]) / 2.0)
+        whole = [beam.segments[int(i)].length for i in owner]
         on = attachments_on_nodes(beam, bounds)
         attached = np.stack([on.mass, on.inertia, on.k_t, on.k_r], axis=1)
         held = np.stack([on.held_t, on.held_r], axis=1)
     else:  # the supports alone, as `.._common.attachments_on_nodes` puts them
+        whole = [s.length for s in segments]
+        attached = np.zeros((n, 4))
+        held = np.zeros((n, 2), dtype=bool)
         for node, support in ((0, beam.left), (n - 1, beam.right)):
             for dof, k in enumerate((support.translational, support.rotational)):
                 if math.isinf(k):
                     held[node, dof] = True
                 else:
                     attached[node, 2 + dof] += k
-    # every rigid motion is held unless a support leaves one free (`Beam.rigid_body_modes`)
-    clamped = (held[0].all() or held[-1].all()) and not (beam.masses or beam.springs)
-    rigid = np.zeros((0, 2)) if clamped else np.asarray(beam.rigid_body_modes(), dtype=float)
+    rigid = beam.rigid_body_modes() if rigid_count(beam) else np.zeros((0, 2))
     return Pieces(
         boundaries=np.array(bounds, dtype=float),
         props=np.array(rows, dtype=float),
-        whole=np.array([beam.segments[int(i)].length for i in owner], dtype=float),
+        whole=np.array(whole, dtype=float),
         attached=attached,
         held=held,
-        rigid=rigid.reshape(-1, 2),
+        rigid=np.asarray(rigid, dtype=float).reshape(-1, 2),
         length=beam.length,
     )
 

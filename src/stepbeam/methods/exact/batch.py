@@ -43,7 +43,7 @@ import numpy as np
 
 from ...errors import BeamError
 from ...model import Beam
-from .._batch import plain
+from .._batch import plain, rigid_count
 from .._common import has_soft_springs
 from .._timoshenko import S_SERIES, parameters, wave_roots
 from .member import NU_TRANSFER
@@ -82,17 +82,6 @@ def batchable(beam: Beam) -> bool:
     return not has_soft_springs(beam)
 
 
-def _rigid_count(beam: Beam) -> int:
-    """Number of rigid-body modes (`Beam.rigid_body_modes`; by rule for end supports)."""
-    if beam.masses or beam.springs:
-        return len(beam.rigid_body_modes())
-    kt = beam.left.translational > 0, beam.right.translational > 0
-    kr = beam.left.rotational > 0 or beam.right.rotational > 0
-    if all(kt) or (any(kt) and kr):
-        return 0
-    return 1 if any(kt) or kr else 2
-
-
 def design_rows(beam: Beam) -> Row:
     """The topology key of a `batchable` beam and its rows of `Designs` (`stack`).
 
@@ -103,7 +92,7 @@ def design_rows(beam: Beam) -> Row:
     theory = beam.theory
     if beam.masses or beam.springs:
         x, props, held, *attached = chain_arrays(beam)
-        key = (theory, len(props), tuple(map(tuple, held.tolist())), _rigid_count(beam))
+        key = (theory, len(props), tuple(map(tuple, held.tolist())), rigid_count(beam))
         return key, (x, props, *attached)
     # the chain of `.sweep.chain_arrays` without its general machinery
     segments = beam.segments
@@ -127,7 +116,7 @@ def design_rows(beam: Beam) -> Row:
     k_t = [ends[0][2], *inner, ends[1][2]]
     k_r = [ends[0][3], *inner, ends[1][3]]
     zeros = [0.0] * n
-    return (theory, n - 1, free, _rigid_count(beam)), (beam.boundaries, rows, k_t, k_r,
+    return (theory, n - 1, free, rigid_count(beam)), (beam.boundaries, rows, k_t, k_r,
                                                          zeros, zeros)
 
 

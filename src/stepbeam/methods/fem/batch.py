@@ -211,7 +211,7 @@ def _lower_transpose_times(l_bands: list[np.ndarray], x: np.ndarray) -> np.ndarr
     out = l_bands[0][:, :, None] * x
     for d in range(1, len(l_bands)):
         out[:, :-d] += l_bands[d][:, :, None] * x[:, d:]
-    return out
+    return np.asarray(out)
 
 
 def _times_lower(x: np.ndarray, l_bands: list[np.ndarray]) -> np.ndarray:
@@ -219,7 +219,7 @@ def _times_lower(x: np.ndarray, l_bands: list[np.ndarray]) -> np.ndarray:
     out = x * l_bands[0][:, None, :]
     for d in range(1, len(l_bands)):
         out[:, :, :-d] += x[:, :, d:] * l_bands[d][:, None, :]
-    return out
+    return np.asarray(out)
 
 
 def _solve(

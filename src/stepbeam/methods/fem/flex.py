@@ -321,8 +321,11 @@ class SupportSystem:
     def sweep(
         self, mesh: Mesh, free: np.ndarray, f: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The sweep from w(0) = theta(0) = 0 under loads ``f`` (..., n_free, m) on the
-        free unknowns: w [m] and theta [rad] at the nodes, and its `conditions`."""
+        """The sweep from w(0) = theta(0) = 0 under loads ``f`` on the free unknowns.
+
+        ``f`` has shape (..., n_free, m); returns w [m] and theta [rad] at the nodes,
+        (..., n_nodes, m), and the sweep's `conditions`.
+        """
         full = np.zeros(f.shape[:-2] + (2 * mesh.nodes.shape[-1], f.shape[-1]))
         full[..., free, :] = f
         scale = mesh.slope_scale[..., :, None]
