@@ -4,9 +4,12 @@
 a sequence of beams and returns one row of frequencies per design, a design that fails
 being a row of NaN with its message, never the end of the batch.
 
-With ``method="exact"`` the designs that share a topology are solved together with
-array operations across designs (`stepbeam.methods.exact.batch`); the other methods,
-and the designs the vectorised path does not take, are solved one by one.
+Designs that share a topology are solved together, with array operations across
+designs, by their method's batch path (`stepbeam.methods.exact.batch`,
+`stepbeam.methods.fem.batch`, `stepbeam.methods.rmb.batch`; the entries they share are
+in `stepbeam.methods._batch`); the designs a batch path does not take, or does not
+solve, are solved one by one by `stepbeam.modal_analysis`. `_together` holds the one
+grouping of designs for every method.
 
 >>> from stepbeam import paper_beam
 >>> from stepbeam.batch import evaluate_designs
@@ -104,13 +107,32 @@ def evaluate_designs(
 
     Notes
     -----
-    ``method="exact"``: designs of one topology (theory, members after the split at the
-    attachments, rigidly held DOFs, rigid-body modes) are solved together, with array
-    operations across designs (`stepbeam.methods.exact.batch`), frequencies only; a
-    design that path cannot take, or whose solution needs a step of the per-design
-    method that it does not take (repeated roots, a count near a member's pole, soft
-    springs, more than ``MAX_MEMBERS`` members, any physics it does not model), is
-    solved by `stepbeam.modal_analysis` alone. RMB and FEM designs are solved one by one.
+    Designs of one topology are solved together, with array operations across designs,
+    frequencies only; a design the method's batch path cannot take, or whose solution
+    needs a step of the per-design method that it does not take, or would give a
+    warning, is solved by `stepbeam.modal_analysis` alone (its message is then the
+    per-design one). Loads, soft springs and physics the batch paths do not model always
+    go one by one.
+
+    ``method="exact"`` (`stepbeam.methods.exact.batch`): the topology is the theory, the
+    members after the split at the attachments, the rigidly held DOFs and the rigid-body
+    modes; repeated roots, a count near a member's pole and more than ``MAX_MEMBERS``
+    members go one by one.
+
+    ``method="fem"`` (`stepbeam.methods.fem.batch`): the topology is the theory, the
+    mass, the elements of every piece and what each boundary holds and carries; the
+    stacked problem is the per-design compliance L^T K^-1 L (K^-1 by the same sweep),
+    dense, so models the per-design solver gives to Lanczos (more than ``DENSE_LIMIT``
+    unknowns with mass, ``eigensolver="sparse"``) go one by one.
+
+    ``method="rmb"`` (`stepbeam.methods.rmb.batch`): the fast formulation (the default;
+    ``formulation="paper"`` goes one by one), the topology as for FEM with the divisions
+    and disposition; heavy degrees of freedom, supports that need the chain rooted at
+    its right end and chains above ``MAX_DOF`` mass degrees of freedom go one by one.
+
+    The frequencies solved together equal the per-design ones to 1e-12 relative for the
+    lowest modes (within the per-design rounding estimate, eps omega_i^2 / omega_1^2,
+    for high ones).
 
     Raises
     ------

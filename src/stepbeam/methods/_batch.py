@@ -135,6 +135,9 @@ class Pieces:
         (`Beam.rigid_body_modes`).
     length : float
         The beam's length L [m].
+    pattern : tuple of tuple of bool
+        What sits on each boundary, for a topology key: held w and theta; finite k_t and
+        k_r > 0; mass and inertia > 0.
     """
 
     boundaries: np.ndarray
@@ -144,14 +147,7 @@ class Pieces:
     held: np.ndarray
     rigid: np.ndarray
     length: float
-
-    def pattern(self) -> tuple[tuple[bool, ...], ...]:
-        """What sits on each boundary, for a topology key.
-
-        Per boundary: held w and theta; finite k_t and k_r > 0; mass and inertia > 0.
-        """
-        flags = np.concatenate([self.held, self.attached[:, [2, 3, 0, 1]] > 0], axis=1)
-        return tuple(map(tuple, flags.tolist()))
+    pattern: tuple[tuple[bool, ...], ...]
 
 
 def rigid_count(beam: Beam) -> int:
@@ -185,16 +181,24 @@ def pieces(beam: Beam) -> Pieces:
         on = attachments_on_nodes(beam, bounds)
         attached = np.stack([on.mass, on.inertia, on.k_t, on.k_r], axis=1)
         held = np.stack([on.held_t, on.held_r], axis=1)
+        flags = np.concatenate([held, attached[:, [2, 3, 0, 1]] > 0], axis=1)
+        pattern = tuple(map(tuple, flags.tolist()))
     else:  # the supports alone, as `.._common.attachments_on_nodes` puts them
         whole = [s.length for s in segments]
         attached = np.zeros((n, 4))
         held = np.zeros((n, 2), dtype=bool)
+        ends = []
         for node, support in ((0, beam.left), (n - 1, beam.right)):
-            for dof, k in enumerate((support.translational, support.rotational)):
+            kt, kr = support.translational, support.rotational
+            ends.append((math.isinf(kt), math.isinf(kr), 0.0 < kt < math.inf,
+                         0.0 < kr < math.inf, False, False))
+            for dof, k in enumerate((kt, kr)):
                 if math.isinf(k):
                     held[node, dof] = True
                 else:
                     attached[node, 2 + dof] += k
+        inner = ((False,) * 6,) * (n - 2)
+        pattern = (ends[0], *inner, ends[1])
     rigid = beam.rigid_body_modes() if rigid_count(beam) else np.zeros((0, 2))
     return Pieces(
         boundaries=np.array(bounds, dtype=float),
@@ -204,6 +208,7 @@ def pieces(beam: Beam) -> Pieces:
         held=held,
         rigid=np.asarray(rigid, dtype=float).reshape(-1, 2),
         length=beam.length,
+        pattern=pattern,
     )
 
 

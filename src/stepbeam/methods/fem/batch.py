@@ -13,10 +13,12 @@ number of rigid-body modes) are stacked as arrays (designs, ...) and every step 
   stack; the square roots of the diagonal for a lumped mass);
 - the support system of `.flex.support_system` and its checks, the rigid-body modes
   (`.flex.rigid_vectors`, `.._batch.mass_orthonormal_stack`);
-- the flexibility G = K^-1 by the sweep of `.flex.SupportSystem` applied to the unit
-  loads, never a factorization of K, so that the compliance C = L^T G L keeps the digits
-  of the per-design solver (a stacked L^-1 K L^-T loses eps cond(K): 1e-9 relative on
-  the paper's beam at the default 10 elements per segment, 3e-6 at 100);
+- G L, the flexibility G = K^-1 applied to the columns of L by the sweep of
+  `.flex.SupportSystem` (as `.eigen.solve_eigen` applies it), never a factorization of
+  K, so that the compliance C = L^T G L keeps the digits of the per-design solver (a
+  stacked L^-1 K L^-T loses eps cond(K): 1e-9 relative on the paper's beam at the
+  default 10 elements per segment, 3e-6 at 100; C from a stacked Cholesky factor of K,
+  1e-11 and 5e-8);
 - the largest eigenvalues 1 / omega^2 of every C (`.._batch.largest_compliances`), the
   dense branch of `.._eigen.largest_eigenpairs` that `.eigen.solve_eigen` takes up to
   `.eigen.DENSE_LIMIT` unknowns.
@@ -31,9 +33,9 @@ omega^2 (`.method.ROUNDING`) is a function of the eigenvalues alone; the discret
 error is at least min over the elements of (beta h)^4 / 720 (the weights of its
 average are the elements' shares of the kinetic energy, 1 without point masses; with
 point masses their share is measured from the eigenvectors); the support rounding
-(`.flex.Flexibility.support_rounding`) is at most eps omega^2 lambda_max(M) times norms
-of the support system's maps (`_support_bound`). A design is solved here only where the
-bounds prove that neither a warning nor an error would be given.
+(`.flex.Flexibility.support_rounding`) is at most eps omega^2 times norms
+of the sweep's maps (`_support_bound`). A design is solved here only where the bounds
+prove that neither a warning nor an error would be given.
 
 `design_row` sends to the per-design path: beams that are not `.._batch.plain` (loads,
 new physics), soft springs (`.._common.has_soft_springs`), models the per-design solver
@@ -70,8 +72,10 @@ from .method import EPS, ROUNDING, SUPPORT_LIMIT, outside_range, range_quantitie
 
 __all__ = ["MAX_UNKNOWNS", "Settings", "design_row", "settings", "solve_rows"]
 
-#: designs with more unknowns with mass than this are solved one by one (dense
-#: per-design solver up to `.eigen.DENSE_LIMIT`; measured, bench/bench_batch.py)
+#: designs with more unknowns with mass than this are solved one by one; the per-design
+#: solver is dense up to `.eigen.DENSE_LIMIT` and the stacked path still faster there
+#: (measured on the paper's beam, 3 modes, batch against loop per design: 16x at 40
+#: unknowns, 4.5x at 80, 3.3x at 120, 2.3x at 160, 1.6x at 200)
 MAX_UNKNOWNS = DENSE_LIMIT
 #: doubles of one (designs, n, n) array of a chunk of designs solved at once
 _CHUNK = 2_000_000
@@ -123,7 +127,7 @@ def design_row(beam: Beam, settings: Settings, n_modes: int) -> Row | None:
         max(1, round(settings.elements * float(length) / float(whole)))
         for length, whole in zip(p.props[:, 0], p.whole, strict=True)
     )
-    pattern = p.pattern()
+    pattern = p.pattern
     n_rigid = len(p.rigid)
     n_nodes = sum(counts) + 1
     held = sum(int(t) + int(r) for t, r, *_ in pattern)
@@ -214,14 +218,6 @@ def _lower_transpose_times(l_bands: list[np.ndarray], x: np.ndarray) -> np.ndarr
     return np.asarray(out)
 
 
-def _times_lower(x: np.ndarray, l_bands: list[np.ndarray]) -> np.ndarray:
-    """X L for a lower-banded L given by its diagonals ``l_bands[d]`` = L[j + d, j]."""
-    out = x * l_bands[0][:, None, :]
-    for d in range(1, len(l_bands)):
-        out[:, :, :-d] += x[:, :, d:] * l_bands[d][:, None, :]
-    return np.asarray(out)
-
-
 def _solve(
     st: StackedPieces,
     theory: str,
@@ -280,26 +276,25 @@ def _solve(
     if wanted <= 0:
         return omega, ok
 
-    # G on the unit loads, self-equilibrated with rigid-body modes (`.flex.SupportSystem`)
-    eye = np.broadcast_to(np.eye(len(free)), m.shape)
+    # G L: the sweep of the columns of the mass factor (`.eigen.solve_eigen`), the loads
+    # self-equilibrated with rigid-body modes (`.flex.SupportSystem.apply`)
     with np.errstate(all="ignore"):
-        loads = eye - mass_rigid @ np.swapaxes(rigid, 1, 2) if n_rigid else eye
-        swept = system.sweep(mesh, free, loads)
-        needed = n_rigid and system.sensitive.shape[-1]  # the bound's loads are not projected
-        unloaded = system.sweep(mesh, free, eye) if needed else swept
-        support = _support_bound(mesh, system, free, m, *unloaded)
-        g = system.combine(mesh, free, *swept)
-        if n_rigid:
-            g = g - rigid @ (np.swapaxes(mass_rigid, 1, 2) @ g)
-        g = 0.5 * (g + np.swapaxes(g, 1, 2))
-        factor = _mass_factor(np.where(ok[:, None, None], m, np.eye(len(free))), mass)
+        n_free = len(free)
+        safe = m if ok.all() else np.where(ok[:, None, None], m, np.eye(n_free))
+        factor = _mass_factor(safe, mass)
         if factor is None:  # pragma: no cover - M is positive definite
             return omega, np.zeros(n_designs, dtype=bool)
-        if mass == "consistent":  # L is banded like M: L^T G L in a few products
+        loads = factor - mass_rigid @ (np.swapaxes(rigid, 1, 2) @ factor) if n_rigid else factor
+        swept = system.sweep(mesh, free, loads)
+        support = _support_bound(mesh, system, free, factor, *swept)
+        gl = system.combine(mesh, free, *swept)
+        if n_rigid:
+            gl = gl - rigid @ (np.swapaxes(mass_rigid, 1, 2) @ gl)
+        if mass == "consistent":  # L is banded like M: L^T (G L) in a few products
             bands = [np.diagonal(factor, -d, axis1=1, axis2=2) for d in range(_BAND + 1)]
-            c = _lower_transpose_times(bands, _times_lower(g, bands))
-        else:
-            c = np.swapaxes(factor, 1, 2) @ g @ factor
+            c = _lower_transpose_times(bands, gl)
+        else:  # a diagonal L
+            c = np.diagonal(factor, axis1=1, axis2=2)[:, :, None] * gl
         ok &= np.isfinite(c).all(axis=(1, 2))
         c[~ok] = 0.0
         mu, z, good = largest_compliances(c, wanted, vectors=bool(pattern[:, 4:].any()))
@@ -309,7 +304,7 @@ def _solve(
         omega[:, n_rigid:] = np.sqrt(omega2)
         share = np.zeros_like(mu)
         if z is not None:  # the point masses' share of the kinetic energy of each mode
-            x = (g @ (factor @ z)) / mu[:, None, :]  # x = G L z / mu, unit modal mass
+            x = (gl @ z) / mu[:, None, :]  # x = G L z / mu, unit modal mass
             point = np.einsum("dik,di,dik->dk", x, extra_m[:, free], x)
             share = point / np.einsum("dik,dij,djk->dk", x, m, x)
         ok &= _no_warning(mesh, omega2, share, support[:, None] * omega2)
@@ -363,35 +358,38 @@ def _support_bound(
     mesh: Mesh,
     system: SupportSystem,
     free: np.ndarray,
-    m: np.ndarray,
+    factor: np.ndarray,
     w: np.ndarray,
     theta: np.ndarray,
     conditions: np.ndarray,
 ) -> np.ndarray:
     """A bound on `.flex.Flexibility.support_rounding` of every mode over omega^2, (D,).
 
-    ``w``, ``theta`` and ``conditions`` are the sweep of the unit loads
-    (`.flex.SupportSystem.sweep`). For a mode x of unit modal mass the load is v = M x,
-    |v|^2 <= lambda_max(M) (at most M's largest absolute row sum). The estimate's two
-    terms are eps omega^2 |B v| max_j |v^T F_j| (B: the scaled conditions of the sweep,
-    F_j: the field of the j-th sensitive direction) and eps omega^2 |v|^T T |v| (T: the
-    absolute particular sweep plus the absolute fields times the absolute unknowns), so
-    over omega^2 they are at most eps lambda_max(M) times |B|_F max_j |F_j|, and times
-    (|T|_1 |T|_inf)^(1/2).
+    ``w``, ``theta`` and ``conditions`` are the sweep of the columns of the mass factor L
+    (`.flex.SupportSystem.sweep`; self-equilibrated loads with rigid-body modes, which
+    leave the loads of the elastic modes unchanged). A mode x of unit modal mass has the
+    load v = M x = L y with |y| = 1. The estimate's two terms are eps omega^2 |B v| max_j
+    |v^T F_j| (B: the scaled conditions of the sweep, F_j: the field of the j-th
+    sensitive direction) and eps omega^2 |v|^T T(v) (T: the absolute particular sweep plus
+    the absolute fields times the absolute unknowns); over omega^2 they are at most eps
+    |B L|_F max_j |L^T F_j| and eps (|Q|_1 |Q|_inf)^(1/2), Q = |L|^T T(L) (the sweep's
+    terms of every column of L, in absolute values).
     """
     if system.sensitive.shape[-1] == 0:
-        return np.zeros(m.shape[0])
+        return np.zeros(factor.shape[0])
     b_norm = np.linalg.norm(conditions / system.row[:, :, None], axis=(1, 2))
     fields = on_free(
         mesh, free, system.fields_w @ system.sensitive, system.fields_t @ system.sensitive
     )
-    f_norm = np.max(np.linalg.norm(fields, axis=1), axis=1)
+    f_norm = np.max(np.linalg.norm(np.swapaxes(factor, 1, 2) @ fields, axis=1), axis=1)
     unknowns = np.abs(system.solve @ conditions)
     terms = on_free(
         mesh, free,
         np.abs(w) + np.abs(system.fields_w) @ unknowns,
         np.abs(theta) + np.abs(system.fields_t) @ unknowns,
     )
-    t_norm = np.sqrt(np.max(terms.sum(axis=1), axis=1) * np.max(terms.sum(axis=2), axis=1))
-    m_max = np.max(np.abs(m).sum(axis=2), axis=1)
-    return np.asarray(EPS * m_max * np.maximum(b_norm * f_norm, t_norm) * (1.0 + 1e-6))
+    size = np.abs(factor)
+    rows = np.swapaxes(size, 1, 2) @ terms.sum(axis=2, keepdims=True)  # Q 1
+    columns = np.swapaxes(size.sum(axis=2, keepdims=True), 1, 2) @ terms  # 1^T Q
+    q_norm = np.sqrt(rows.max(axis=(1, 2)) * columns.max(axis=(1, 2)))
+    return np.asarray(EPS * np.maximum(b_norm * f_norm, q_norm) * (1.0 + 1e-6))

@@ -16,6 +16,12 @@ as arrays (designs, ...), every step of `.method.solve` taken for all of them to
   largest eigenvalues (`.._batch.largest_compliances`), the dense branch of
   `.._eigen.largest_eigenpairs`.
 
+Chains of more than `.fast.DENSE_LIMIT` mass degrees of freedom (Rayleigh and Timoshenko
+beams at the default 3 divisions: 72), which the per-design solver hands to Lanczos
+with a tolerance of zero, are solved densely here up to `MAX_DOF`: both give the
+eigenvalues to rounding (measured agreement 2e-14 on the layouts of
+tests/test_batch_fem_rmb.py).
+
 The paper's singular mass matrix is never formed: the fast formulation's operator has
 only the mass-carrying degrees of freedom (the massless ones are condensed by the
 compliance itself), so the stacked problems are the small symmetric ones of the
@@ -65,9 +71,12 @@ from .method import _WARN_ROUNDING, FORMULATIONS
 
 __all__ = ["MAX_DOF", "Settings", "design_row", "settings", "solve_rows"]
 
-#: chains with more mass degrees of freedom than this are solved one by one (measured,
-#: bench/bench_batch.py)
-MAX_DOF = 200
+#: chains with more mass degrees of freedom than this are solved one by one: the dense
+#: stacked problem costs n^3 per design, the per-design Lanczos about n (measured on the
+#: paper's beam, 3 modes, batch against loop per design: 9.9x at 36 degrees of freedom,
+#: 3.6x at 60, 2.8x at 96, 1.3x at 144, 1.0x at 192; Rayleigh 5.2x at 72, 1.4x at 192,
+#: 0.7x at 288)
+MAX_DOF = 150
 #: doubles of one (designs, n, n) array of a chunk of designs solved at once
 _CHUNK = 2_000_000
 _EPS = float(np.finfo(float).eps)
@@ -119,7 +128,7 @@ def design_row(beam: Beam, settings: Settings, n_modes: int) -> Row | None:
     if not plain(beam) or has_soft_springs(beam):
         return None
     p = pieces(beam)
-    pattern = p.pattern()
+    pattern = p.pattern
     n_rigid = len(p.rigid)
     _, n_nodes = _layout(settings, len(p.props))
     # mass degrees of freedom: every particle, and node 0 if something sits there
