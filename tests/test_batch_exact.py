@@ -18,6 +18,8 @@ from stepbeam import Beam, PointMass, Segment, Spring, Support, modal_analysis, 
 from stepbeam.batch import evaluate_designs
 from stepbeam.methods.exact import batch as exact_batch
 
+from conftest import variant
+
 RTOL = 1e-12
 
 
@@ -26,19 +28,6 @@ def _base() -> Beam:
     for s in range(beam.n_segments):
         beam = beam.with_material(s, poisson_ratio=0.3)  # a shear modulus for Timoshenko
     return beam
-
-
-def _variant(beam: Beam, rng: np.random.Generator) -> Beam:
-    """Segment lengths and diameters within +-10 %."""
-    segments = [
-        replace(
-            s,
-            length=s.length * rng.uniform(0.9, 1.1),
-            section=replace(s.section, diameter=s.section.diameter * rng.uniform(0.9, 1.1)),
-        )
-        for s in beam.segments
-    ]
-    return replace(beam, segments=tuple(segments))
 
 
 def _layouts(beam: Beam, rng: np.random.Generator) -> dict[str, Beam]:
@@ -71,7 +60,7 @@ def test_random_groups_solved_together_match_single_analyses(theory: str) -> Non
     base = _base().with_theory(theory)
     n_modes = 4
     for layout in _layouts(base, rng):
-        beams = [_layouts(_variant(base, rng), rng)[layout] for _ in range(6)]
+        beams = [_layouts(variant(base, rng), rng)[layout] for _ in range(6)]
         rows = [exact_batch.design_rows(b) for b in beams]
         assert all(exact_batch.batchable(b) for b in beams)
         assert len({key for key, _ in rows}) == 1, layout
@@ -86,7 +75,7 @@ def test_evaluate_designs_mixes_topologies_in_order() -> None:
     base = _base()
     beams = []
     for _ in range(4):
-        layouts = _layouts(_variant(base, rng), rng)
+        layouts = _layouts(variant(base, rng), rng)
         beams += [layouts["clamped-free"], layouts["elastic, mass, spring"],
                   layouts["free-free"].with_theory("rayleigh")]
     result = evaluate_designs(beams, "exact", 3)
@@ -102,7 +91,7 @@ def test_designs_the_vectorised_path_declines_are_solved_one_by_one(
     """A first bound below the modes (the per-design method grows it) sends every design
     to the per-design path, with the same frequencies."""
     rng = np.random.default_rng(2)
-    beams = [_variant(paper_beam(), rng) for _ in range(3)]
+    beams = [variant(paper_beam(), rng) for _ in range(3)]
     monkeypatch.setattr(exact_batch, "_weyl_upper", lambda d, n: np.full(d.n_designs, 1.0))
     omega, solved = exact_batch.frequencies(
         exact_batch.stack([exact_batch.design_rows(b) for b in beams]), 3, 1e-12

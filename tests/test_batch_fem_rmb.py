@@ -40,6 +40,8 @@ from stepbeam.batch import _TOGETHER, evaluate_designs
 from stepbeam.methods.fem import batch as fem_batch
 from stepbeam.methods.rmb import batch as rmb_batch
 
+from conftest import variant
+
 RTOL = 1e-12
 EPS = float(np.finfo(float).eps)
 
@@ -49,19 +51,6 @@ def _base(theory: str = "euler-bernoulli") -> Beam:
     for s in range(beam.n_segments):
         beam = beam.with_material(s, poisson_ratio=0.3)  # a shear modulus for Timoshenko
     return beam.with_theory(theory)  # type: ignore[arg-type]
-
-
-def _variant(beam: Beam, rng: np.random.Generator) -> Beam:
-    """Segment lengths and diameters within +-10 %."""
-    segments = [
-        replace(
-            s,
-            length=s.length * rng.uniform(0.9, 1.1),
-            section=replace(s.section, diameter=s.section.diameter * rng.uniform(0.9, 1.1)),
-        )
-        for s in beam.segments
-    ]
-    return replace(beam, segments=tuple(segments))
 
 
 LAYOUTS: dict[str, Callable[[Beam, np.random.Generator], Beam]] = {
@@ -122,7 +111,7 @@ def test_random_groups_solved_together_match_single_analyses(
     base = _base(theory)
     n_modes = 5
     for layout, make in LAYOUTS.items():
-        beams = [make(_variant(base, rng), rng) for _ in range(5)]
+        beams = [make(variant(base, rng), rng) for _ in range(5)]
         omega, solved = _solved_together(beams, method, n_modes, options)
         assert solved.all(), layout  # the batch path took every design
         single = _single(beams, method, n_modes, options)
@@ -137,7 +126,7 @@ def test_higher_modes_agree_within_the_per_design_rounding(method: str) -> None:
     within the per-design solver's rounding estimate of omega^2 (FEM: ``rounding_error``;
     RMB fast: 50 eps r), halved for omega, or 1e-12."""
     rng = np.random.default_rng(3)
-    beams = [make(_variant(_base(), rng), rng) for make in LAYOUTS.values() for _ in range(2)]
+    beams = [make(variant(_base(), rng), rng) for make in LAYOUTS.values() for _ in range(2)]
     n_modes = 10 if method == "fem" else 8
     omega, solved = _solved_together(beams, method, n_modes, {})
     assert solved.all()
@@ -159,7 +148,7 @@ def test_evaluate_designs_mixes_topologies_and_failures_in_order(method: str) ->
     rng = np.random.default_rng(5)
     beams: list[Beam] = []
     for _ in range(3):
-        base = _variant(_base(), rng)
+        base = variant(_base(), rng)
         beams += [LAYOUTS["clamped-free"](base, rng), LAYOUTS["elastic, mass, spring"](base, rng),
                   LAYOUTS["free-free"](base, rng).with_theory("rayleigh")]
     n_modes = 4
@@ -273,7 +262,7 @@ def test_fem_bounds_hold_the_per_design_estimates(layout: str) -> None:
     fem_batch._no_warning = spy  # type: ignore[assignment]
     try:
         for theory in THEORIES:
-            beams = [LAYOUTS[layout](_variant(_base(theory), rng), rng) for _ in range(3)]
+            beams = [LAYOUTS[layout](variant(_base(theory), rng), rng) for _ in range(3)]
             captured.clear()
             _solved_together(beams[:1], "fem", 4, {})
             support, low = captured[0]

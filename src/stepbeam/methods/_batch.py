@@ -21,7 +21,8 @@ This module holds the pieces the modules share:
 - `plain`: the beam is made of the model's own classes with no field the batch paths
   do not know (new physics, loads) away from its default;
 - `Pieces`: a design's segments after the split at its attachments, and what sits on
-  each boundary (the nodes every discrete model puts there);
+  each boundary (the nodes every discrete model puts there); `solve_in_chunks` stacks
+  them a chunk of designs at a time;
 - `largest_compliances`: the dense eigen-solution of `.._eigen.largest_eigenpairs` for
   a stack of compliance matrices;
 - `mass_orthonormal_stack`: `.._common.mass_orthonormal` for a stack of bases.
@@ -50,6 +51,7 @@ __all__ = [
     "pieces",
     "plain",
     "rigid_count",
+    "solve_in_chunks",
     "stack_pieces",
 ]
 
@@ -232,6 +234,49 @@ def stack_pieces(items: Sequence[Pieces]) -> StackedPieces:
         rigid=np.array([p.rigid for p in items]).reshape(len(items), -1, 2),
         length=np.array([p.length for p in items]),
     )
+
+
+#: doubles of one (designs, n, n) array of the designs solved at once
+CHUNK = 2_000_000
+
+
+def solve_in_chunks(
+    rows: Sequence[Row],
+    n_modes: int,
+    size: int,
+    solve: Callable[[StackedPieces], tuple[np.ndarray, np.ndarray]],
+) -> tuple[np.ndarray, np.ndarray]:
+    """The frequencies of designs of one key, their `Pieces` stacked a chunk at a time.
+
+    Parameters
+    ----------
+    rows : sequence of Row
+        Designs of one key, with `Pieces` as their values.
+    n_modes : int
+        Modes per design.
+    size : int
+        Entries of one design's largest square array (chunks hold about `CHUNK`).
+    solve : callable
+        ``solve(stacked)`` of a chunk: its frequencies (designs, n_modes) [rad/s] and
+        which designs it solved.
+
+    Returns
+    -------
+    omega : ndarray, shape (D, n_modes)
+        Lowest first, rigid-body modes (0) included; NaN where not solved.
+    solved : ndarray of bool, shape (D,)
+        The frequencies are the per-design solver's, which would give no warning (the
+        others are for the per-design method).
+    """
+    items: list[Pieces] = [r[1] for r in rows]
+    chunk = max(1, CHUNK // size)
+    omega = np.full((len(items), n_modes), np.nan)
+    solved = np.zeros(len(items), dtype=bool)
+    for start in range(0, len(items), chunk):
+        part = slice(start, start + chunk)
+        omega[part], solved[part] = solve(stack_pieces(items[part]))
+    omega[~solved] = np.nan
+    return omega, solved
 
 
 def largest_compliances(

@@ -55,14 +55,13 @@ from ...errors import BeamError
 from ...model import Beam
 from ...results import Normalization
 from .._batch import (
-    Pieces,
     Row,
     StackedPieces,
     largest_compliances,
     mass_orthonormal_stack,
     pieces,
     plain,
-    stack_pieces,
+    solve_in_chunks,
 )
 from .._common import check_choice, check_count, has_soft_springs
 from .eigen import DENSE_LIMIT, Eigensolver
@@ -77,8 +76,6 @@ __all__ = ["MAX_UNKNOWNS", "Settings", "design_row", "settings", "solve_rows"]
 #: (measured on the paper's beam, 3 modes, batch against loop per design: 16x at 40
 #: unknowns, 4.5x at 80, 3.3x at 120, 2.3x at 160, 1.6x at 200)
 MAX_UNKNOWNS = DENSE_LIMIT
-#: doubles of one (designs, n, n) array of a chunk of designs solved at once
-_CHUNK = 2_000_000
 #: the half-bandwidth of M in the unknowns (w, phi): an element couples two nodes
 _BAND = 3
 #: a bound must clear its limit by this factor (the bounds are computed in floating
@@ -150,30 +147,19 @@ def solve_rows(
 ) -> tuple[np.ndarray, np.ndarray]:
     """The ``n_modes`` lowest circular frequencies of designs of one key [rad/s].
 
-    Returns
-    -------
-    omega : ndarray, shape (D, n_modes)
-        Lowest first, rigid-body modes (0) included; NaN where not solved.
-    solved : ndarray of bool, shape (D,)
-        The frequencies are the per-design solver's, which would give no warning (the
-        others are for `.method.solve`).
+    As `.._batch.solve_in_chunks` returns them: NaN rows where not solved (those designs
+    are for `.method.solve`).
     """
     key = rows[0][0]
     assert isinstance(key, tuple)
     theory, mass, counts, pattern, n_rigid = key
-    items: list[Pieces] = [r[1] for r in rows]
     n = 2 * (sum(counts) + 1)
-    chunk = max(1, _CHUNK // (n * n))
-    omega = np.full((len(items), n_modes), np.nan)
-    solved = np.zeros(len(items), dtype=bool)
-    for start in range(0, len(items), chunk):
-        part = slice(start, start + chunk)
-        omega[part], solved[part] = _solve(
-            stack_pieces(items[part]), str(theory), mass, np.array(counts), np.array(pattern),
-            int(n_rigid), n_modes,
-        )
-    omega[~solved] = np.nan
-    return omega, solved
+
+    def solve(st: StackedPieces) -> tuple[np.ndarray, np.ndarray]:
+        return _solve(st, str(theory), mass, np.array(counts), np.array(pattern),
+                      int(n_rigid), n_modes)
+
+    return solve_in_chunks(rows, n_modes, n * n, solve)
 
 
 def _mesh(st: StackedPieces, theory: str, counts: np.ndarray) -> tuple[Mesh, np.ndarray]:

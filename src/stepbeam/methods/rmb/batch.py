@@ -54,14 +54,13 @@ from ...errors import BeamError
 from ...model import Beam
 from ...results import Normalization
 from .._batch import (
-    Pieces,
     Row,
     StackedPieces,
     largest_compliances,
     mass_orthonormal_stack,
     pieces,
     plain,
-    stack_pieces,
+    solve_in_chunks,
 )
 from .._common import check_choice, check_count, has_soft_springs
 from .chain import _DISPOSITIONS, Disposition, joint_forces, node_motion
@@ -77,8 +76,6 @@ __all__ = ["MAX_DOF", "Settings", "design_row", "settings", "solve_rows"]
 #: 3.6x at 60, 2.8x at 96, 1.3x at 144, 1.0x at 192; Rayleigh 5.2x at 72, 1.4x at 192,
 #: 0.7x at 288)
 MAX_DOF = 150
-#: doubles of one (designs, n, n) array of a chunk of designs solved at once
-_CHUNK = 2_000_000
 _EPS = float(np.finfo(float).eps)
 #: a bound must clear its limit by this factor
 _MARGIN = 0.5
@@ -150,28 +147,19 @@ def solve_rows(
 ) -> tuple[np.ndarray, np.ndarray]:
     """The ``n_modes`` lowest circular frequencies of designs of one key [rad/s].
 
-    Returns
-    -------
-    omega : ndarray, shape (D, n_modes)
-        Lowest first, rigid-body modes (0) included; NaN where not solved.
-    solved : ndarray of bool, shape (D,)
-        The frequencies are the per-design solver's, which would give no warning (the
-        others are for `.method.solve`).
+    As `.._batch.solve_in_chunks` returns them: NaN rows where not solved (those designs
+    are for `.method.solve`).
     """
     key = rows[0][0]
     assert isinstance(key, tuple)
     theory, _, _, pattern, n_rigid = key
-    items: list[Pieces] = [r[1] for r in rows]
     _, n_nodes = _layout(settings, len(pattern) - 1)
-    chunk = max(1, _CHUNK // (4 * n_nodes * n_nodes))
-    omega = np.full((len(items), n_modes), np.nan)
-    solved = np.zeros(len(items), dtype=bool)
-    for start in range(0, len(items), chunk):
-        part = slice(start, start + chunk)
-        chain = _Chains.build(stack_pieces(items[part]), str(theory), settings, np.array(pattern))
-        omega[part], solved[part] = _solve(chain, int(n_rigid), n_modes)
-    omega[~solved] = np.nan
-    return omega, solved
+
+    def solve(st: StackedPieces) -> tuple[np.ndarray, np.ndarray]:
+        chain = _Chains.build(st, str(theory), settings, np.array(pattern))
+        return _solve(chain, int(n_rigid), n_modes)
+
+    return solve_in_chunks(rows, n_modes, 4 * n_nodes * n_nodes, solve)
 
 
 @dataclass(frozen=True, eq=False)
