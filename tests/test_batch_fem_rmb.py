@@ -272,3 +272,22 @@ def test_fem_bounds_hold_the_per_design_estimates(layout: str) -> None:
             assert np.all(low[0, -n:] <= details["discretization_error"])
     finally:
         fem_batch._no_warning = original  # type: ignore[assignment]
+
+
+@pytest.mark.parametrize("method", ["fem", "rmb"])
+def test_a_failing_stacked_solve_leaves_its_designs_to_the_per_design_path(
+    method: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A LAPACK error in a stacked call (which fails for every design when one matrix
+    does) sends the chunk one by one, with the per-design answers."""
+    module = fem_batch if method == "fem" else rmb_batch
+
+    def refuse(*args: Any, **kwargs: Any) -> Any:
+        raise np.linalg.LinAlgError("refused")
+
+    monkeypatch.setattr(module, "largest_compliances", refuse)
+    rng = np.random.default_rng(8)
+    beams = [variant(paper_beam(), rng) for _ in range(3)]
+    _, solved = _solved_together(beams, method, 3, {})
+    assert not solved.any()
+    _one_by_one(beams, [False] * 3, method, 3)

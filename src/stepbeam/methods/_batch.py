@@ -258,7 +258,8 @@ def solve_in_chunks(
         Entries of one design's largest square array (chunks hold about `CHUNK`).
     solve : callable
         ``solve(stacked)`` of a chunk: its frequencies (designs, n_modes) [rad/s] and
-        which designs it solved.
+        which designs it solved. A `numpy.linalg.LinAlgError` leaves the chunk unsolved
+        (a stacked LAPACK call fails for all designs when one matrix fails).
 
     Returns
     -------
@@ -274,7 +275,10 @@ def solve_in_chunks(
     solved = np.zeros(len(items), dtype=bool)
     for start in range(0, len(items), chunk):
         part = slice(start, start + chunk)
-        omega[part], solved[part] = solve(stack_pieces(items[part]))
+        try:
+            omega[part], solved[part] = solve(stack_pieces(items[part]))
+        except np.linalg.LinAlgError:  # LAPACK refused a matrix: the chunk, one by one
+            solved[part] = False
     omega[~solved] = np.nan
     return omega, solved
 
