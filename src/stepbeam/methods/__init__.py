@@ -2,7 +2,7 @@
 
 ``rmb/``, ``exact/``, ``fem/``: each package's docstring maps its files; ``_common.py``
 holds what every method shares (rigid-body and soft-restraint modes, option and memory
-checks).
+checks), ``_batch.py`` what their batch paths share (`stepbeam.batch.evaluate_designs`).
 
 Each entry is a function ``solve(beam, n_modes, *, ...options) -> ModalResult``;
 `stepbeam.modal_analysis` is the front door that checks the options and times the run.

@@ -20,6 +20,9 @@ Files
     loaded stiffness (banded factorization refined with the sweep).
 ``buckle.py``
     `buckle`: critical load factors, (K_e + K_f) phi = lambda (-K_g) phi.
+``batch.py``
+    Many designs of one topology at once (frequencies only: the stacked compliances),
+    for `stepbeam.batch.evaluate_designs`.
 
 See docs/fem.md for the element matrices, the solver and the measured errors.
 """

@@ -22,6 +22,9 @@ Files
 ``buckling.py``
     `buckle`: critical load factors, (K + K_f) q = lambda (-K_g) q, by Lanczos in the
     inner product of K + K_f.
+``batch.py``
+    Many designs of one topology at once (frequencies only: the fast formulation's
+    stacked compliances), for `stepbeam.batch.evaluate_designs`.
 
 See docs/rmb.md for the derivation and the measurements.
 """
