@@ -236,8 +236,10 @@ def stack_pieces(items: Sequence[Pieces]) -> StackedPieces:
     )
 
 
-#: doubles of one (designs, n, n) array of the designs solved at once
-CHUNK = 2_000_000
+#: doubles of one (designs, n, n) array of the designs solved at once (measured on 2000
+#: designs of the paper's beam: the same time per design from 5e5 to 2e6, the peak memory
+#: 35 / 60 / 120 MB above the rest)
+CHUNK = 1_000_000
 
 
 def solve_in_chunks(
