@@ -18,6 +18,9 @@ grouping of designs for every method.
 >>> result = evaluate_designs(designs, "exact", 2)
 >>> result.omega.shape, result.ok.tolist()
 ((2, 2), [True, True])
+>>> fem = evaluate_designs(designs, "fem", 2)  # the same two designs, stacked
+>>> bool(abs(fem.omega[0, 0] / result.omega[0, 0] - 1) < 1e-7)
+True
 """
 
 from __future__ import annotations
