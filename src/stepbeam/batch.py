@@ -4,9 +4,12 @@
 a sequence of beams and returns one row of frequencies per design, a design that fails
 being a row of NaN with its message, never the end of the batch.
 
-With ``method="exact"`` the designs that share a topology are solved together with
-array operations across designs (`stepbeam.methods.exact.batch`); the other methods,
-and the designs the vectorised path does not take, are solved one by one.
+Designs that share a topology are solved together, with array operations across
+designs, by their method's batch path (`stepbeam.methods.exact.batch`,
+`stepbeam.methods.fem.batch`, `stepbeam.methods.rmb.batch`; the entries they share are
+in `stepbeam.methods._batch`); the designs a batch path does not take, or does not
+solve, are solved one by one by `stepbeam.modal_analysis`. `_together` holds the one
+grouping of designs for every method.
 
 >>> from stepbeam import paper_beam
 >>> from stepbeam.batch import evaluate_designs
@@ -15,23 +18,28 @@ and the designs the vectorised path does not take, are solved one by one.
 >>> result = evaluate_designs(designs, "exact", 2)
 >>> result.omega.shape, result.ok.tolist()
 ((2, 2), [True, True])
+>>> fem = evaluate_designs(designs, "fem", 2)  # the same two designs, stacked
+>>> bool(abs(fem.omega[0, 0] / result.omega[0, 0] - 1) < 1e-7)
+True
 """
 
 from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from ._plain import frozen_array
 from .analysis import DEFAULT_METHOD, DEFAULT_MODES, checked_call, modal_analysis
 from .errors import AccuracyWarning, BeamError, SolverError
+from .methods._batch import Row
 from .methods.exact import batch as exact_batch
-from .methods.exact.method import MAX_SECONDS, check_options, estimate_seconds
+from .methods.fem import batch as fem_batch
+from .methods.rmb import batch as rmb_batch
 from .model import Beam
 
 __all__ = ["DesignResults", "evaluate_designs"]
@@ -102,13 +110,32 @@ def evaluate_designs(
 
     Notes
     -----
-    ``method="exact"``: designs of one topology (theory, members after the split at the
-    attachments, rigidly held DOFs, rigid-body modes) are solved together, with array
-    operations across designs (`stepbeam.methods.exact.batch`), frequencies only; a
-    design that path cannot take, or whose solution needs a step of the per-design
-    method that it does not take (repeated roots, a count near a member's pole, soft
-    springs, more than ``MAX_MEMBERS`` members, any physics it does not model), is
-    solved by `stepbeam.modal_analysis` alone. RMB and FEM designs are solved one by one.
+    Designs of one topology are solved together, with array operations across designs,
+    frequencies only; a design the method's batch path cannot take, or whose solution
+    needs a step of the per-design method that it does not take, or would give a
+    warning, is solved by `stepbeam.modal_analysis` alone (its message is then the
+    per-design one). Loads, soft springs and physics the batch paths do not model always
+    go one by one.
+
+    ``method="exact"`` (`stepbeam.methods.exact.batch`): the topology is the theory, the
+    members after the split at the attachments, the rigidly held DOFs and the rigid-body
+    modes; repeated roots, a count near a member's pole and more than ``MAX_MEMBERS``
+    members go one by one.
+
+    ``method="fem"`` (`stepbeam.methods.fem.batch`): the topology is the theory, the
+    mass, the elements of every piece and what each boundary holds and carries; the
+    stacked problem is the per-design compliance L^T K^-1 L (K^-1 by the same sweep),
+    dense, so models the per-design solver gives to Lanczos (more than ``DENSE_LIMIT``
+    unknowns with mass, ``eigensolver="sparse"``) go one by one.
+
+    ``method="rmb"`` (`stepbeam.methods.rmb.batch`): the fast formulation (the default;
+    ``formulation="paper"`` goes one by one), the topology as for FEM with the divisions
+    and disposition; heavy degrees of freedom, supports that need the chain rooted at
+    its right end and chains above ``MAX_DOF`` mass degrees of freedom go one by one.
+
+    The frequencies solved together equal the per-design ones to 1e-12 relative for the
+    lowest modes (within the per-design rounding estimate, eps omega_i^2 / omega_1^2,
+    for high ones).
 
     Raises
     ------
@@ -124,10 +151,7 @@ def evaluate_designs(
     omega = np.full((len(designs), count), np.nan)
     messages = [""] * len(designs)
     failed = np.zeros(len(designs), dtype=bool)
-    rest: Sequence[int] = range(len(designs))
-    if method == "exact":
-        rest = _exact_together(designs, count, options, omega)
-    for i in rest:
+    for i in _together(method, designs, count, options, omega):
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", AccuracyWarning)
@@ -145,49 +169,49 @@ def evaluate_designs(
 _MAX_MODES_TOGETHER = 64
 
 
-def _batchable(beam: Beam) -> bool:
-    """Whether the exact method's vectorised path models ``beam``.
+class _Together(Protocol):
+    """A method's batch path (`stepbeam.methods._batch`: the three entries)."""
 
-    Anything it does not know (new physics on the model, soft springs, very many
-    members) goes to the per-design path (`stepbeam.methods.exact.batch.batchable`).
-    """
-    return exact_batch.batchable(beam)
+    def settings(self, options: dict[str, Any]) -> Any | None: ...
+
+    def design_row(self, beam: Beam, settings: Any, n_modes: int) -> Row | None: ...
+
+    def solve_rows(
+        self, rows: Sequence[Row], n_modes: int, settings: Any
+    ) -> tuple[np.ndarray, np.ndarray]: ...
 
 
-def _exact_together(
-    designs: list[Beam], n_modes: int, options: dict[str, Any], omega: np.ndarray
+#: the methods' batch paths
+_TOGETHER: dict[str, _Together] = {"exact": exact_batch, "fem": fem_batch, "rmb": rmb_batch}
+
+
+def _together(
+    method: str, designs: list[Beam], n_modes: int, options: dict[str, Any], omega: np.ndarray
 ) -> list[int]:
     """Solve the designs of each topology together, filling their rows of ``omega``.
 
-    Returns the designs left to the per-design path, in order.
+    Returns the designs left to the per-design path, in order: those the method's batch
+    path does not take (``design_row`` is None) or did not solve.
 
-    Invalid options, or more than ``_MAX_MODES_TOGETHER`` modes, leave every design to
-    the per-design path (which reports the options' error on every row).
+    Options the batch path does not take (or invalid ones), or more than
+    ``_MAX_MODES_TOGETHER`` modes, leave every design to the per-design path (which
+    reports an invalid option's error on every row).
     """
-    try:
-        tolerance = check_options(
-            options.get("normalization", "max"), options.get("tolerance", 1e-12)
-        )
-    except BeamError:
+    together = _TOGETHER[method]
+    settings = together.settings(options)
+    if settings is None or n_modes > _MAX_MODES_TOGETHER:
         return list(range(len(designs)))
-    if n_modes > _MAX_MODES_TOGETHER:
-        return list(range(len(designs)))
-    groups: dict[Any, list[tuple[int, exact_batch.Row]]] = {}
+    groups: dict[Hashable, list[tuple[int, Row]]] = {}
     rest: list[int] = []
     for i, beam in enumerate(designs):
-        if not _batchable(beam):
+        row = together.design_row(beam, settings, n_modes)
+        if row is None:
             rest.append(i)
-            continue
-        row = exact_batch.design_rows(beam)
-        if estimate_seconds(n_modes, len(row[1][1])) > MAX_SECONDS:
-            rest.append(i)
-            continue
-        groups.setdefault(row[0], []).append((i, row))
+        else:
+            groups.setdefault(row[0], []).append((i, row))
     for members in groups.values():
         index = np.array([i for i, _ in members])
-        found, solved = exact_batch.frequencies(
-            exact_batch.stack([row for _, row in members]), n_modes, tolerance
-        )
+        found, solved = together.solve_rows([row for _, row in members], n_modes, settings)
         omega[index[solved]] = found[solved]
         rest += index[~solved].tolist()
     return sorted(rest)
