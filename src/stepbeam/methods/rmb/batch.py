@@ -63,7 +63,7 @@ from .._batch import (
     solve_in_chunks,
 )
 from .._common import check_choice, check_count, has_soft_springs
-from .chain import _DISPOSITIONS, Disposition, joint_forces, node_motion
+from .chain import _DISPOSITIONS, COINCIDENT, Disposition, joint_forces, node_motion
 from .fast import _HEAVY_RATIO, _MAX_HEAVY, _REROOT_CONDITION
 from .loads import Geometric
 from .method import _WARN_ROUNDING, FORMULATIONS
@@ -213,7 +213,7 @@ class _Chains:
         # merge coincident points (Simpson's shared division ends, x = 0)
         new = np.concatenate(
             [np.ones((n_designs, 1), dtype=bool),
-             np.diff(x_all, axis=1) > 1e-12 * length[:, None]], axis=1
+             np.diff(x_all, axis=1) > COINCIDENT * length[:, None]], axis=1
         )
         ok = np.all(new == new[:1], axis=1)
         starts = np.flatnonzero(new[0])

@@ -55,6 +55,12 @@ __all__ = [
     "joint_forces", "node_motion",
 ]
 
+#: particles closer than this (relative to the beam) are one point (Simpson's shared
+#: division ends, x = 0): equal to rounding, so that the particles of a segment as short
+#: as the model allows (`NODE_TOLERANCE` of the beam) stay apart and the node at its end
+#: stays a node of its own
+COINCIDENT = 64.0 * float(np.finfo(float).eps)
+
 Disposition = Literal["paper", "simpson"]
 
 #: (offsets in units of l, masses in units of the division's mass)
@@ -315,10 +321,8 @@ def build_chain(beam: Beam, divisions: int, disposition: Disposition = "paper") 
         order = np.argsort(x_all, kind="stable")
         x_all, m_all = x_all[order], m_all[order]
         j_all = None if j_all is None else j_all[order]
-    # merge coincident points (Simpson's shared division ends, x = 0): equal to rounding,
-    # so that the particles of a segment as short as the model allows (`NODE_TOLERANCE`
-    # of the beam) stay apart, and the node at its end stays a node of its own
-    tol = 64.0 * float(np.finfo(float).eps) * length
+    # merge coincident points (Simpson's shared division ends, x = 0)
+    tol = COINCIDENT * length
     new = np.concatenate([[True], np.diff(x_all) > tol])
     group = np.cumsum(new) - 1
     x = x_all[new]
