@@ -34,6 +34,7 @@ from .spec import Study
 from .store import Chunk, Store, manifest_for
 
 __all__ = [
+    "LOCAL_CLUSTER_CONFIG",
     "MISSING_DASK",
     "SAME_FREQUENCY",
     "default_chunk_size",
@@ -256,6 +257,27 @@ def _serial(study: Study, designs: np.ndarray,
                                      study.modes, study.options, study.sensitivities)
 
 
+#: Dask settings of the embedded ``LocalCluster``, whose worker processes share the
+#: machine's cores with nothing but the calling process: one BLAS/OpenMP thread per
+#: worker (an environment variable of the user's shell still wins, as in Dask);
+#: glibc's own malloc thresholds (Dask's default ``MALLOC_TRIM_THRESHOLD_=65536`` also
+#: pins the mmap threshold at 128 KiB, so each large array of a chunk is a fresh mmap
+#: and its page faults: chunks took 1.3-1.5 times as long as in the calling process);
+#: no statistical profiler sampling each worker every 10 ms; and the event-loop,
+#: system and memory monitors polled every 0.5-2 s instead of every 20-500 ms (an idle
+#: 2-worker cluster took a tenth of a core, now a fiftieth).
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    "distributed.nanny.pre-spawn-environ.OMP_NUM_THREADS": 1,
+    "distributed.nanny.pre-spawn-environ.OPENBLAS_NUM_THREADS": 1,
+    "distributed.nanny.pre-spawn-environ.MKL_NUM_THREADS": 1,
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
 def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
     """A Dask client (and the local cluster it owns, or None)."""
     distributed = _dask()
@@ -264,10 +286,13 @@ def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
             return distributed.Client(scheduler, timeout="20s"), None
         except (OSError, TimeoutError, ValueError) as err:
             raise BeamError(f"scheduler: cannot connect to {scheduler!r} ({err})") from None
-    cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                       processes=True, dashboard_address=None,
-                                       silence_logs=logging.ERROR)
-    return distributed.Client(cluster), cluster
+    import dask.config
+
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):  # read as the servers are made
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                           processes=True, dashboard_address=None,
+                                           silence_logs=logging.ERROR)
+        return distributed.Client(cluster), cluster
 
 
 def _dask() -> Any:
