@@ -17,6 +17,7 @@ from __future__ import annotations
 import collections
 import concurrent.futures
 import importlib
+import importlib.util
 import logging
 import math
 import sys
@@ -313,6 +314,21 @@ def _dask() -> Any:
         raise ImportError(MISSING_DASK) from None
 
 
+def _check_dask() -> None:
+    """ImportError with `MISSING_DASK` unless dask.distributed is installed.
+
+    Without importing it: the import (half a second) is done by the thread that starts
+    a local cluster, while this process works through its first chunks.
+    """
+    try:
+        found = all(importlib.util.find_spec(name) is not None
+                    for name in ("distributed", "dask.distributed"))
+    except (ImportError, ValueError):
+        found = False
+    if not found:
+        raise ImportError(MISSING_DASK)
+
+
 class _Cluster:
     """A Dask client and the chunks handed to it once it is up.
 
@@ -474,7 +490,7 @@ def sweep(
                                    or not isinstance(chunk_size, int) or chunk_size < 1):
         raise BeamError(f"chunk_size: must be an integer >= 1, got {chunk_size!r}")
     if workers is not None or scheduler is not None:
-        _dask()
+        _check_dask()
     n = study.n_designs
     requested = chunk_size if chunk_size is not None else study.chunk_size
     store = None
