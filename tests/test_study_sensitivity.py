@@ -329,3 +329,161 @@ def test_rigid_body_modes_and_a_mismatch_of_the_solves(monkeypatch):
     assert np.all(np.isnan(shifted.sensitivity))
     assert shifted.messages[0].startswith(
         "sensitivities: not recorded, their solve's frequencies differ from the study's")
+
+
+#: A uniform steel cantilever, 1 m long, 20 mm across (SI)
+CANTILEVER = ROD.replace('left = "pinned"', 'left = "clamped"').replace(
+    'right = "pinned"', 'right = "free"')
+
+
+def cantilever_df1_dd(length: float, modulus: float, density: float) -> float:
+    """df1/dd of a uniform circular cantilever, Euler-Bernoulli: f1 = (b L)^2 / (2 pi L^2)
+    sqrt(E I / (rho A)) with cos(b L) cosh(b L) = -1 (Blevins 1979, Table 8-1) and
+    sqrt(I / A) = d / 4, so f1 = c d and df1/dd = c whatever d."""
+    from scipy.optimize import brentq
+
+    root = brentq(lambda x: 1 + math.cos(x) * math.cosh(x), 1.5, 2.5, xtol=1e-15)
+    return root**2 / (2 * math.pi * length**2) * math.sqrt(modulus / density) / 4
+
+
+def test_grid_summary_gives_the_range_and_the_exact_elasticities():
+    """A grid over the cantilever's diameter, length, modulus and density: (p/f) df/dp is
+    1, -2, 1/2, -1/2 at every design and mode (the scaling f ~ d sqrt(E/rho) / L^2), so
+    the summary's elasticity min and max are those numbers; df1/dd does not depend on d
+    and spans c(L, E, rho) over the other parameters' values."""
+    grid = {"segments[0].section.diameter": [0.01, 0.02, 0.03], "segments[0].length": [0.8, 1.0],
+            "material.youngs_modulus": [2.0e11, 2.1e11], "material.density": [7800.0, 7850.0]}
+    result = sweep(Study.from_dict(study_dict(CANTILEVER, grid, modes=2, sensitivities=True)))
+    summary = result.summary()
+    assert set(summary) == {"designs", "ok", "failed", "frequencies", "sensitivities"}
+    stats = summary["sensitivities"]
+    assert list(stats) == result.sensitivity_columns
+    expected = {"segments[0].section.diameter": 1.0, "segments[0].length": -2.0,
+                "material.youngs_modulus": 0.5, "material.density": -0.5}
+    for entry in stats.values():
+        assert entry["designs"] == 24 and math.isnan(entry["variance_share"])  # no law
+        # shape route: to the rounding ~3e-13; the length: a difference of frequencies,
+        # to its truncation and rounding (as in test_uniform_pinned_pinned_closed_forms)
+        tol = 1e-10 if entry["parameter"] == "segments[0].length" else 1e-12
+        for key in ("elasticity_min", "elasticity_max", "elasticity_mean"):
+            assert entry[key] == pytest.approx(expected[entry["parameter"]], abs=tol)
+        assert entry["elasticity_std"] == pytest.approx(0.0, abs=tol)
+    d = stats["df1_hz__segments[0].section.diameter"]
+    assert d["min"] == pytest.approx(cantilever_df1_dd(1.0, 2.0e11, 7850.0), rel=1e-11)
+    assert d["max"] == pytest.approx(cantilever_df1_dd(0.8, 2.1e11, 7800.0), rel=1e-11)
+    # the derivatives' own range against the columns
+    column = result.column("df2_hz__material.density")
+    assert stats["df2_hz__material.density"]["min"] == column.min()
+    assert stats["df2_hz__material.density"]["max"] == column.max()
+    assert stats["df2_hz__material.density"]["mode"] == 2
+
+
+def test_random_summary_gives_mean_spread_and_variance_shares():
+    """Monte Carlo over the cantilever's diameter, modulus and density: the elasticities
+    are exactly 1, 1/2, -1/2 at every design (mean; std at rounding level), and each
+    first-order variance share is (mean df/dp * std p)^2 normalised, here computed from
+    the closed-form derivatives f/d, f/(2E), -f/(2 rho) of the study's own rows."""
+    laws = {"segments[0].section.diameter": {"kind": "normal", "mean": 0.02, "std": 2e-4},
+            "material.youngs_modulus": {"kind": "normal", "mean": 2.1e11, "std": 4.2e9},
+            "material.density": {"kind": "uniform", "low": 7800.0, "high": 7900.0}}
+    data = {"beam": __import__("tomllib").loads(CANTILEVER), "modes": 2, "sensitivities": True,
+            "parameters": [{"path": p, "distribution": law} for p, law in laws.items()],
+            "sampling": {"kind": "random", "samples": 40, "seed": 3}}
+    result = sweep(Study.from_dict(data))
+    stats = result.summary()["sensitivities"]
+    d, e, rho = result.values.T
+    for k in range(2):
+        f = result.frequency[:, k]
+        closed = {"segments[0].section.diameter": (f / d, 1.0, d),
+                  "material.youngs_modulus": (f / (2 * e), 0.5, e),
+                  "material.density": (-f / (2 * rho), -0.5, rho)}
+        part = {p: (np.mean(df) * np.std(v, ddof=1)) ** 2 for p, (df, _, v) in closed.items()}
+        for path, (df, elasticity, _) in closed.items():
+            entry = stats[f"df{k + 1}_hz__{path}"]
+            assert entry["designs"] == 40
+            assert entry["elasticity_mean"] == pytest.approx(elasticity, abs=1e-12)
+            assert entry["elasticity_std"] == pytest.approx(0.0, abs=1e-12)
+            assert entry["mean"] == pytest.approx(np.mean(df), rel=1e-12)
+            # the spread is ~1 % of the mean: the columns' rounding ~3e-13 of the mean is
+            # ~3e-11 of it
+            assert entry["std"] == pytest.approx(np.std(df, ddof=1), rel=1e-9)
+            assert entry["variance_share"] == pytest.approx(
+                part[path] / sum(part.values()), rel=1e-11)
+    # f1 = c d: linear in d alone, so with d the only random parameter the first-order
+    # std mean(df1/dd) std(d) is the frequencies' own sample std
+    data["parameters"] = data["parameters"][:1]
+    alone = sweep(Study.from_dict(data))
+    entry = alone.summary()["sensitivities"]["df1_hz__segments[0].section.diameter"]
+    assert entry["variance_share"] == 1.0
+    assert entry["mean"] * np.std(alone.values[:, 0], ddof=1) == pytest.approx(
+        alone.summary()["frequencies"]["f1_hz"]["std"], rel=1e-12)
+
+
+def test_summary_skips_failed_designs_and_missing_derivatives():
+    """A failed design and a design without df/dp (a mass that cannot move past the end)
+    are left out of the statistics, and the count says how many designs each has."""
+    end = ROD + "[[masses]]\nposition = 1.0\nmass = 0.5\n"
+    result = sweep(Study.from_dict(study_dict(end, {
+        "masses[0].position": [1.0, 0.5, 0.25], "segments[0].section.diameter": [0.02, -0.02]},
+        modes=1, sensitivities=True)))
+    assert result.status.count("failed") == 3
+    stats = result.summary()["sensitivities"]
+    assert [stats[c]["designs"] for c in result.sensitivity_columns] == [2, 2]
+    column = result.column("df1_hz__masses[0].position")
+    assert stats["df1_hz__masses[0].position"]["mean"] == pytest.approx(
+        np.nanmean(column[~result.failed]), rel=1e-15)
+    without = sweep(Study.from_dict(study_dict(ROD, {"segments[0].length": [1.0]})))
+    assert "sensitivities" not in without.summary() and without.sensitivity_summary() == {}
+    with pytest.raises(BeamError, match="no sensitivities"):
+        without.elasticity()
+
+
+def test_the_cli_prints_the_sensitivities(tmp_path, capsys):
+    """A grid prints each derivative's range, a random study its mean, spread and share;
+    --json has the summary's numbers; the frequency table is as before."""
+    import json
+
+    grid = write_study(tmp_path, """
+modes = 1
+sensitivities = true
+[[parameters]]
+path = "segments[0].section.diameter"
+values = [0.01, 0.02]
+[[parameters]]
+path = "segments[0].length"
+values = [1.0]
+""", beam=CANTILEVER)
+    assert main(["sweep", str(grid)]) == 0
+    out = capsys.readouterr().out
+    assert "frequency  mean [Hz]  std [Hz]  min [Hz]" in out
+    header = next(line for line in out.splitlines() if line.startswith("derivative"))
+    assert header.split("  ")[:2] == ["derivative", "parameter"] and "elasticity max" in header
+    rows = {tuple(line.split()[:2]): line.split()[2:] for line in out.splitlines()
+            if line.startswith("df1/dp")}
+    assert [float(v) for v in rows["df1/dp", "segments[0].length"][2:]] == [-2.0, -2.0]
+    c = cantilever_df1_dd(1.0, 2.1e11, 7850.0)  # 5 digits printed
+    assert [float(v) for v in rows["df1/dp", "segments[0].section.diameter"][:2]] == (
+        pytest.approx([c, c], rel=1e-4))
+    random = write_study(tmp_path, """
+modes = 1
+sensitivities = true
+[[parameters]]
+path = "segments[0].section.diameter"
+distribution = { kind = "normal", mean = 0.02, std = 2e-4 }
+[sampling]
+kind = "random"
+samples = 5
+""", beam=CANTILEVER, name="mc.toml")
+    assert main(["sweep", str(random)]) == 0
+    out = capsys.readouterr().out
+    assert "elasticity mean" in out and "variance share [%]" in out
+    row = next(line for line in out.splitlines() if line.startswith("df1/dp")).split()
+    assert row[:2] == ["df1/dp", "segments[0].section.diameter"]
+    assert float(row[2]) == pytest.approx(c, rel=1e-4) and row[4] == "1" and row[6] == "100"
+    assert main(["sweep", str(random), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    entry = data["sensitivities"]["df1_hz__segments[0].section.diameter"]
+    assert entry["variance_share"] == 1.0 and entry["elasticity_mean"] == pytest.approx(1.0)
+    assert set(data["frequencies"]["f1_hz"]) == {"mean", "std", "min", "q05", "q50", "q95",
+                                                 "max"}
+    assert data["units"]["elasticity"] == "1"

@@ -84,6 +84,9 @@ def _json(result: StudyResult, name: str, elapsed: float) -> str:
         **result.summary(),
         "units": {"frequency": "Hz", "time": "s"},
     }
+    if result.sensitivity is not None:
+        data["units"].update({"sensitivity": "Hz per unit of the parameter in the beam "
+                              "file's units", "elasticity": "1", "variance_share": "1"})
     return to_json(data)
 
 
@@ -110,4 +113,38 @@ def _table(result: StudyResult, name: str, study: Study, elapsed: float) -> str:
          *(fmt(stats[k], 6) for k in ("mean", "std", "min", "q05", "q50", "q95", "max"))]
         for column, stats in summary["frequencies"].items()
     ]
-    return "\n".join(lines) + "\n\n" + to_table(header, rows, align="<")
+    text = "\n".join(lines) + "\n\n" + to_table(header, rows, align="<")
+    if "sensitivities" in summary:
+        text += "\n\n" + _sensitivity_table(summary["sensitivities"], summary["ok"],
+                                             result.sampling == "grid")
+    return text
+
+
+def _sensitivity_table(stats: dict[str, dict[str, Any]], solved: int, grid: bool) -> str:
+    """df/dp per mode and parameter: a grid's range, else the mean, spread and shares."""
+    if grid:
+        header = ["derivative", "parameter", "min [Hz/unit]", "max [Hz/unit]",
+                  "elasticity min", "elasticity max"]
+        keys = ("min", "max", "elasticity_min", "elasticity_max")
+    else:
+        header = ["derivative", "parameter", "mean [Hz/unit]", "std [Hz/unit]",
+                  "elasticity mean", "elasticity std", "variance share [%]"]
+        keys = ("mean", "std", "elasticity_mean", "elasticity_std")
+    rows = []
+    for entry in stats.values():
+        row = [f"df{entry['mode']}/dp", entry["parameter"],
+               *(fmt(entry[k], 5 if k in ("mean", "std", "min", "max") else 4) for k in keys)]
+        if not grid:
+            row.append(fmt(100 * entry["variance_share"], 3))
+        rows.append(row)
+    lines = [to_table(header, rows, align="<<"),
+             "df/dp per unit of p in the beam file's units; elasticity (p/f) df/dp: % of f "
+             "per % of p"]
+    if not grid:
+        lines.append("variance share: first-order part of the variance of f from p, "
+                     "(mean df/dp * std p)^2 over its sum over the parameters")
+    missing = sorted({solved - e["designs"] for e in stats.values()} - {0})
+    if missing:
+        lines.append(f"df/dp missing for up to {missing[-1]} solved designs (their "
+                     "messages say why); the statistics are over the others")
+    return "\n".join(lines)

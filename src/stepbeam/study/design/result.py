@@ -236,7 +236,7 @@ class StudyResult:
         return pd.DataFrame(data)
 
     def summary(self) -> dict[str, Any]:
-        """Statistics of each frequency over the designs that were solved.
+        """Statistics of each frequency (and sensitivity) over the designs that were solved.
 
         Returns
         -------
@@ -246,25 +246,96 @@ class StudyResult:
             ``q50``, ``q95`` (`numpy.quantile`, linear) and ``max`` [Hz], NaN where no
             design (or one, for ``std``) was solved. For random sampling these
             estimate the frequencies' law; for a grid they describe its range.
+
+            With sensitivities, also ``sensitivities``: per column ``df1_hz__PATH`` ...
+            (`sensitivity_summary`).
         """
         ok = self.frequency[~self.failed]
         stats: dict[str, dict[str, float]] = {}
         for k, name in enumerate(frequency_columns(self.n_modes)):
             column = ok[:, k]
             column = column[np.isfinite(column)]
-            if column.size == 0:
-                stats[name] = {key: math.nan for key in
-                               ("mean", "std", "min", "q05", "q50", "q95", "max")}
-                continue
-            q05, q50, q95 = (float(v) for v in np.quantile(column, QUANTILES))
-            stats[name] = {
-                "mean": float(column.mean()),
-                "std": float(column.std(ddof=1)) if column.size > 1 else math.nan,
-                "min": float(column.min()), "q05": q05, "q50": q50, "q95": q95,
-                "max": float(column.max()),
-            }
-        return {"designs": self.n_designs, "ok": int((~self.failed).sum()),
-                "failed": int(self.failed.sum()), "frequencies": stats}
+            moments = _moments(column)
+            q05, q50, q95 = ((float(v) for v in np.quantile(column, QUANTILES))
+                             if column.size else (math.nan,) * 3)
+            stats[name] = {"mean": moments["mean"], "std": moments["std"],
+                           "min": moments["min"], "q05": q05, "q50": q50, "q95": q95,
+                           "max": moments["max"]}
+        out: dict[str, Any] = {"designs": self.n_designs, "ok": int((~self.failed).sum()),
+                               "failed": int(self.failed.sum()), "frequencies": stats}
+        if self.sensitivity is not None:
+            out["sensitivities"] = self.sensitivity_summary()
+        return out
+
+    def elasticity(self) -> np.ndarray:
+        """(n_designs, n_modes, n_parameters) (p_j / f_k) df_k/dp_j per design [-].
+
+        The normalised sensitivity: the % change of f_k per % change of p_j, comparable
+        across parameters of different units (1 for a uniform cantilever's f1 and its
+        circle's diameter, -2 for its length). NaN where df/dp is, and where f_k = 0
+        (a rigid-body mode).
+
+        Raises
+        ------
+        BeamError
+            A study without sensitivities.
+        """
+        if self.sensitivity is None:
+            raise BeamError("this study has no sensitivities (sensitivities = true)")
+        f = self.frequency[:, :, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = self.values[:, None, :] * self.sensitivity / f
+        return np.where(np.isfinite(ratio) & (f != 0), ratio, np.nan)
+
+    def sensitivity_summary(self) -> dict[str, dict[str, Any]]:
+        """Statistics of each sensitivity column over the solved designs that have it.
+
+        Returns
+        -------
+        dict
+            Per column ``df1_hz__PATH`` ... (`sensitivity_columns`): ``mode`` (1, 2, ...),
+            ``parameter`` (its path), ``designs`` (the solved designs with a finite df/dp);
+            ``mean``, ``std`` (ddof = 1), ``min``, ``max`` of df/dp [Hz per unit of p, in
+            the beam file's units]; ``elasticity_mean``, ``elasticity_std``,
+            ``elasticity_min``, ``elasticity_max`` of (p/f) df/dp [-] (`elasticity`); and
+            ``variance_share``, for the random sampling kinds, the first-order share of the
+            variance of f_k that comes from p_j: (mean df/dp_j * std p_j)^2 over its sum
+            over the parameters (the linearised law of f_k for independent parameters,
+            as the random kinds draw them), NaN for a grid (whose values are no law).
+            NaN where no design (or one, for ``std``) has the value.
+            {} for a study without sensitivities.
+        """
+        if self.sensitivity is None:
+            return {}
+        ok = ~self.failed
+        derivative = self.sensitivity[ok]
+        elasticity = self.elasticity()[ok]
+        values = self.values[ok]
+        d = len(self.parameters)
+        out: dict[str, dict[str, Any]] = {}
+        for c, name in enumerate(self.sensitivity_columns):
+            k, j = divmod(c, d)
+            entry: dict[str, Any] = {"mode": k + 1, "parameter": self.parameters[j]}
+            column = derivative[:, k, j]
+            column = column[np.isfinite(column)]
+            entry["designs"] = int(column.size)
+            entry.update(_moments(column))
+            entry.update({f"elasticity_{key}": value for key, value in _moments(
+                elasticity[:, k, j][np.isfinite(elasticity[:, k, j])]).items()})
+            out[name] = entry
+        for k in range(self.n_modes):
+            names = self.sensitivity_columns[k * d:(k + 1) * d]
+            if self.sampling == "grid":
+                share = np.full(d, math.nan)
+            else:
+                spread = np.array([float(np.std(values[:, j], ddof=1)) if len(values) > 1
+                                   else math.nan for j in range(d)])
+                part = (np.array([out[n]["mean"] for n in names]) * spread) ** 2
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    share = part / part.sum()
+            for name, value in zip(names, share, strict=True):
+                out[name]["variance_share"] = float(value)
+        return out
 
     def plot(self, y: str = "f1", *, x: str | None = None, kind: str | None = None,
              ax: Any = None) -> Figure:
@@ -273,3 +344,12 @@ class StudyResult:
 
         fig: Figure = sweep_plot(self, y, x=x, kind=kind, ax=ax)
         return fig
+
+
+def _moments(column: np.ndarray) -> dict[str, float]:
+    """``mean``, ``std`` (ddof = 1), ``min``, ``max`` of finite values, NaN where too few."""
+    if column.size == 0:
+        return dict.fromkeys(("mean", "std", "min", "max"), math.nan)
+    return {"mean": float(column.mean()),
+            "std": float(column.std(ddof=1)) if column.size > 1 else math.nan,
+            "min": float(column.min()), "max": float(column.max())}
