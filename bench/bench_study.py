@@ -10,7 +10,10 @@ diameters (1 % normal scatter) and Young's modulus (2 %) random, the exact metho
 modes (bench/paper_monte_carlo.toml with fewer samples). Serial and cluster runs are
 timed in turn in one run; the table gives the median of the runs and their ratio, and
 checks that the cluster's frequencies equal the serial ones bit for bit. The cluster's
-time includes starting it (that is what ``stepbeam sweep --workers 2`` costs).
+time includes starting it (that is what ``stepbeam sweep --workers 2`` costs; the
+calling process computes chunks while the workers start). The start-up on its own is
+timed on a study of 2 designs, done by the calling process before the workers are up:
+the time is that of starting, importing in and closing the cluster.
 """
 
 from __future__ import annotations
@@ -42,7 +45,9 @@ def timed(s: Study, **kwargs: object) -> tuple[float, StudyResult]:
 
 def table(samples: int, runs: int) -> None:
     s = study(samples)
-    serial_times, cluster_times = [], []
+    tiny = study(2)
+    sweep(tiny)  # imports, so that the start-up below is the cluster's own
+    serial_times, cluster_times, start_times = [], [], []
     same = True
     for _ in range(runs):
         t, serial = timed(s)
@@ -50,6 +55,7 @@ def table(samples: int, runs: int) -> None:
         t, cluster = timed(s, workers=2)
         cluster_times.append(t)
         same &= bool(np.array_equal(serial.frequency, cluster.frequency, equal_nan=True))
+        start_times.append(timed(tiny, workers=2)[0] - timed(tiny)[0])
     ts, tc = statistics.median(serial_times), statistics.median(cluster_times)
     print(f"{samples} random designs of the paper's beam, exact, 3 modes; median of {runs} "
           "runs, timed in turn")
@@ -57,6 +63,8 @@ def table(samples: int, runs: int) -> None:
     print(f"{'serial':<28} {ts:9.2f} {samples / ts:10.1f} {1.0:9.2f}")
     print(f"{'local cluster, 2 workers':<28} {tc:9.2f} {samples / tc:10.1f} {ts / tc:9.2f}")
     print(f"cluster frequencies equal the serial ones bit for bit: {same}")
+    print(f"start-up and close of the local cluster (a study of 2 designs, less its serial "
+          f"time): {statistics.median(start_times):.2f} s")
 
 
 def check(path: Path, rows: int) -> None:
