@@ -44,6 +44,8 @@ LIMITS: dict[str, tuple[float, float]] = {
 
 def to_float(value: Any) -> float | None:
     """``value`` as a float if it is a real number (Python or numpy, not bool), else None."""
+    if type(value) is float:  # the common case, without the ABC checks below
+        return value
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         return None
     if isinstance(value, np.bool_):  # not a number here either

@@ -13,7 +13,7 @@ import numpy as np
 from ..errors import BeamError
 from ._checks import finite, in_range, non_negative, positive, shown, to_float
 from .material import Material
-from .section import Section, shear_factor
+from .section import BUILT_IN_SECTIONS, Section, shear_factor
 from .support import CLAMPED, FREE, Support, SupportName
 
 __all__ = [
@@ -96,7 +96,7 @@ class Segment:
             self, "foundation_shear",
             non_negative("segment", "foundation_shear", self.foundation_shear, "N"),
         )
-        if not isinstance(self.section, Section):
+        if type(self.section) not in BUILT_IN_SECTIONS and not isinstance(self.section, Section):
             raise BeamError(f"segment: section must be a Section, got {self.section!r}")
         if not isinstance(self.material, Material):
             raise BeamError(f"segment: material must be a Material, got {self.material!r}")
