@@ -4,6 +4,7 @@ for bit."""
 
 from __future__ import annotations
 
+import gc
 import os
 import socket
 import subprocess
@@ -150,3 +151,4 @@ def test_a_local_cluster_that_fails_to_start_raises_its_error(monkeypatch):
     monkeypatch.setattr(run, "_client", fails)
     with pytest.raises(OSError, match="no port left"):
         sweep(_study(samples=4), workers=2, chunk_size=1)
+    assert gc.isenabled()  # paused while the cluster started (_Cluster.start)

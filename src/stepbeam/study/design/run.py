@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import collections
 import concurrent.futures
+import gc
 import importlib
 import importlib.util
 import logging
@@ -354,15 +355,28 @@ class _Cluster:
         self.starting: concurrent.futures.Future[None] | None = None
 
     def start(self, workers: int | None, scheduler: str | None) -> None:
-        """Connect to ``scheduler``, or start a local cluster of ``workers`` in a thread."""
+        """Connect to ``scheduler``, or start a local cluster of ``workers`` in a thread.
+
+        No cyclic garbage collection runs while a local cluster starts (a second or
+        two): its scheduler adds a callback to `gc.callbacks` as it starts, and one added
+        during a collection of this process's chunks would be called at its end without
+        its start (Dask's AssertionError, printed as "Exception ignored").
+        """
         if scheduler is not None:
             self._start(workers, scheduler)
-        else:
-            self.pool = concurrent.futures.ThreadPoolExecutor(1, "stepbeam-cluster")
-            self.starting = self.pool.submit(self._start, workers, scheduler)
+            return
+        collecting = gc.isenabled()
+        gc.disable()
+        self.pool = concurrent.futures.ThreadPoolExecutor(1, "stepbeam-cluster")
+        self.starting = self.pool.submit(self._start, workers, scheduler, collecting)
 
-    def _start(self, workers: int | None, scheduler: str | None) -> None:
-        self.client, self.cluster = _client(workers, scheduler)
+    def _start(self, workers: int | None, scheduler: str | None,
+               collecting: bool = False) -> None:
+        try:
+            self.client, self.cluster = _client(workers, scheduler)
+        finally:
+            if collecting:
+                gc.enable()
         with self.lock:
             self.handed = True
             rest = list(self.pending)
