@@ -10,10 +10,9 @@ diameters (1 % normal scatter) and Young's modulus (2 %) random, the exact metho
 modes (bench/paper_monte_carlo.toml with fewer samples). Serial and cluster runs are
 timed in turn in one run; the table gives the median of the runs and their ratio, and
 checks that the cluster's frequencies equal the serial ones bit for bit. The cluster's
-time includes starting it (that is what ``stepbeam sweep --workers 2`` costs; the
-calling process computes chunks while the workers start). The start-up on its own is
-timed on a study of 2 designs, done by the calling process before the workers are up:
-the time is that of starting, importing in and closing the cluster.
+time includes starting it (that is what ``stepbeam sweep --workers 2`` costs). The
+start-up on its own is the time of a study of 2 designs on the cluster less its serial
+time: starting the cluster, importing stepbeam in its workers and closing it.
 """
 
 from __future__ import annotations

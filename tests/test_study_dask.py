@@ -4,7 +4,6 @@ for bit."""
 
 from __future__ import annotations
 
-import gc
 import os
 import socket
 import subprocess
@@ -109,46 +108,3 @@ def test_an_embedded_local_cluster_equals_the_serial_run():
     assert np.array_equal(local.frequency, serial.frequency, equal_nan=True)
     assert local.messages == serial.messages
 
-
-@pytest.mark.slow  # about 3 s: starting two worker processes
-def test_chunks_of_the_calling_process_and_of_the_starting_cluster_join_bit_for_bit(
-        monkeypatch):
-    """While the local cluster starts, the calling process works through chunks; then
-    the cluster takes the rest. Here the calling process takes exactly chunk 0 (the
-    second claim waits for the cluster), so both sides compute, and together they give
-    the serial results."""
-    from stepbeam.study.design import run
-
-    study = _study(samples=12, sensitivities=True)
-    serial = sweep(study, chunk_size=3)
-    claim = run._Cluster.claim
-    claimed = []
-
-    def first_only(self):
-        if claimed:
-            assert self.starting is not None
-            self.starting.result()  # the cluster is up and holds every other chunk
-        chunk = claim(self)
-        if chunk is not None:
-            claimed.append(chunk[0])
-        return chunk
-
-    monkeypatch.setattr(run._Cluster, "claim", first_only)
-    local = sweep(study, workers=2, chunk_size=3)
-    assert claimed == [0]
-    assert local.computed_chunks == (0, 1, 2, 3)
-    assert np.array_equal(local.frequency, serial.frequency, equal_nan=True)
-    assert np.array_equal(local.sensitivity, serial.sensitivity, equal_nan=True)
-    assert local.messages == serial.messages
-
-
-def test_a_local_cluster_that_fails_to_start_raises_its_error(monkeypatch):
-    from stepbeam.study.design import run
-
-    def fails(workers, scheduler):
-        raise OSError("no port left")
-
-    monkeypatch.setattr(run, "_client", fails)
-    with pytest.raises(OSError, match="no port left"):
-        sweep(_study(samples=4), workers=2, chunk_size=1)
-    assert gc.isenabled()  # paused while the cluster started (_Cluster.start)

@@ -7,22 +7,15 @@ valid ones with `stepbeam.batch.evaluate_designs`; with ``sensitivities`` each s
 design's df/dp comes from `stepbeam.study.sensitivity.frequency_sensitivities`, its
 beams at nearby values built the same way. The chunk is a pure function of
 its designs, so a chunk gives the same bits wherever it runs; the process that
-called `sweep` writes every part file (Dask workers need no shared folder). A local
-cluster is started in a thread while the calling process works through the first
-chunks itself (`_Cluster`).
+called `sweep` writes every part file (Dask workers need no shared folder).
 """
 
 from __future__ import annotations
 
-import collections
-import concurrent.futures
-import gc
 import importlib
-import importlib.util
 import logging
 import math
 import sys
-import threading
 import time
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -256,17 +249,12 @@ def _chunks(n: int, size: int) -> list[tuple[int, int, int]]:
     return [(c, c * size, min(n, (c + 1) * size)) for c in range(math.ceil(n / size))]
 
 
-def _evaluate(study: Study, designs: np.ndarray, lo: int, hi: int) -> Any:
-    """`evaluate_chunk` of designs ``lo`` to ``hi - 1`` in this process."""
-    return evaluate_chunk(study.beam_data, [p.path for p in study.parameters],
-                          designs[lo:hi], study.method, study.modes, study.options,
-                          study.sensitivities)
-
-
 def _serial(study: Study, designs: np.ndarray,
             todo: Sequence[tuple[int, int, int]]) -> Iterator[tuple[int, Any]]:
+    paths = [p.path for p in study.parameters]
     for number, lo, hi in todo:
-        yield number, _evaluate(study, designs, lo, hi)
+        yield number, evaluate_chunk(study.beam_data, paths, designs[lo:hi], study.method,
+                                     study.modes, study.options, study.sensitivities)
 
 
 #: Dask settings of the embedded ``LocalCluster``, whose worker processes share the
@@ -315,123 +303,32 @@ def _dask() -> Any:
         raise ImportError(MISSING_DASK) from None
 
 
-def _check_dask() -> None:
-    """ImportError with `MISSING_DASK` unless dask.distributed is installed.
-
-    Without importing it: the import (half a second) is done by the thread that starts
-    a local cluster, while this process works through its first chunks.
-    """
-    try:
-        found = all(importlib.util.find_spec(name) is not None
-                    for name in ("distributed", "dask.distributed"))
-    except (ImportError, ValueError):
-        found = False
-    if not found:
-        raise ImportError(MISSING_DASK)
-
-
-class _Cluster:
-    """A Dask client and the chunks handed to it once it is up.
-
-    A local cluster is started in a thread: its processes take a second or two to
-    start (each imports Dask, NumPy, SciPy and stepbeam), and meanwhile the calling
-    process claims chunks and works through them itself (`claim`). Once the cluster
-    is up, every chunk not claimed is submitted at once, so no worker waits for the
-    calling process to finish its chunk. An existing scheduler is connected to at
-    once and is handed every chunk.
-    """
-
-    def __init__(self, study: Study, designs: np.ndarray,
-                 todo: Sequence[tuple[int, int, int]]) -> None:
-        self.study, self.designs = study, designs
-        self.pending = collections.deque(todo)
-        self.lock = threading.Lock()
-        self.handed = False
-        self.client: Any = None
-        self.cluster: Any = None
-        self.futures: list[Any] = []
-        self.numbers: dict[str, int] = {}  # task key -> chunk number
-        self.pool: concurrent.futures.ThreadPoolExecutor | None = None
-        self.starting: concurrent.futures.Future[None] | None = None
-
-    def start(self, workers: int | None, scheduler: str | None) -> None:
-        """Connect to ``scheduler``, or start a local cluster of ``workers`` in a thread.
-
-        No cyclic garbage collection runs while a local cluster starts (a second or
-        two): its scheduler adds a callback to `gc.callbacks` as it starts, and one added
-        during a collection of this process's chunks would be called at its end without
-        its start (Dask's AssertionError, printed as "Exception ignored").
-        """
-        if scheduler is not None:
-            self._start(workers, scheduler)
-            return
-        collecting = gc.isenabled()
-        gc.disable()
-        self.pool = concurrent.futures.ThreadPoolExecutor(1, "stepbeam-cluster")
-        self.starting = self.pool.submit(self._start, workers, scheduler, collecting)
-
-    def _start(self, workers: int | None, scheduler: str | None,
-               collecting: bool = False) -> None:
-        try:
-            self.client, self.cluster = _client(workers, scheduler)
-        finally:
-            if collecting:
-                gc.enable()
-        with self.lock:
-            self.handed = True
-            rest = list(self.pending)
-            self.pending.clear()
-        study = self.study
-        paths = [p.path for p in study.parameters]
-        data, options = dict(study.beam_data), dict(study.options)
-        for number, lo, hi in rest:
-            future = self.client.submit(
-                evaluate_chunk, data, paths, self.designs[lo:hi], study.method,
-                study.modes, options, study.sensitivities,
-                key=f"stepbeam-chunk-{study.study_hash[:16]}-{number}", pure=False,
-            )
-            self.numbers[future.key] = number
-            self.futures.append(future)
-
-    def claim(self) -> tuple[int, int, int] | None:
-        """A chunk for the calling process while the cluster starts, else None."""
-        with self.lock:
-            if self.handed or not self.pending or (
-                    self.starting is not None and self.starting.done()):
-                return None
-            return self.pending.popleft()
-
-    def results(self) -> Iterator[tuple[int, Any]]:
-        """The cluster's chunks as they finish (once it is up)."""
-        if self.starting is not None:
-            self.starting.result()  # the error of a cluster that failed to start
-        for future in _dask().as_completed(self.futures):
-            yield self.numbers[future.key], future.result()
-
-    def close(self) -> None:
-        """Cancel what is left; close the client and the cluster it owns."""
-        if self.pool is not None:
-            self.pool.shutdown(wait=True)  # a cluster still starting: wait, then close it
-        if self.client is None:
-            return
-        if self.futures:
-            self.client.cancel(self.futures)
-        self.client.close()
-        if self.cluster is not None:
-            self.cluster.close()
-
-
 def _distributed(study: Study, designs: np.ndarray, todo: Sequence[tuple[int, int, int]],
                  workers: int | None, scheduler: str | None) -> Iterator[tuple[int, Any]]:
-    cluster = _Cluster(study, designs, todo)
+    client, cluster = _client(workers, scheduler)
+    futures: list[Any] = []
     try:
-        cluster.start(workers, scheduler)
-        while (chunk := cluster.claim()) is not None:
-            number, lo, hi = chunk
-            yield number, _evaluate(study, designs, lo, hi)
-        yield from cluster.results()
+        as_completed = _dask().as_completed
+        paths = [p.path for p in study.parameters]
+        data = dict(study.beam_data)
+        options = dict(study.options)
+        number_of = {}
+        for number, lo, hi in todo:
+            future = client.submit(
+                evaluate_chunk, data, paths, designs[lo:hi], study.method, study.modes,
+                options, study.sensitivities,
+                key=f"stepbeam-chunk-{study.study_hash[:16]}-{number}", pure=False,
+            )
+            number_of[future.key] = number
+            futures.append(future)
+        for future in as_completed(futures):
+            yield number_of[future.key], future.result()
     finally:
-        cluster.close()
+        if futures:
+            client.cancel(futures)
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def sweep(
@@ -453,8 +350,8 @@ def sweep(
         skips the chunks already written.
     workers : int, optional
         Run the chunks on an embedded Dask ``LocalCluster`` of this many worker
-        processes (one thread each, `LOCAL_CLUSTER_CONFIG`); while they start, this
-        process works through chunks itself. Needs ``pip install 'stepbeam[dask]'``.
+        processes (one thread each, `LOCAL_CLUSTER_CONFIG`). Needs
+        ``pip install 'stepbeam[dask]'``.
     scheduler : str, optional
         Run the chunks on an existing Dask cluster, e.g. ``"tcp://host:8786"``; its
         workers need stepbeam installed. Not with ``workers``.
@@ -504,7 +401,7 @@ def sweep(
                                    or not isinstance(chunk_size, int) or chunk_size < 1):
         raise BeamError(f"chunk_size: must be an integer >= 1, got {chunk_size!r}")
     if workers is not None or scheduler is not None:
-        _check_dask()
+        _dask()
     n = study.n_designs
     requested = chunk_size if chunk_size is not None else study.chunk_size
     store = None
