@@ -108,3 +108,33 @@ def test_an_embedded_local_cluster_equals_the_serial_run():
     assert np.array_equal(local.frequency, serial.frequency, equal_nan=True)
     assert local.messages == serial.messages
 
+
+def _worker_settings():
+    import dask
+
+    return ({k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS",
+                                            "OMP_NUM_THREADS")},
+            dask.config.get("distributed.worker.profile.enabled"))
+
+
+@pytest.mark.slow  # about 2 s: starting two worker processes
+def test_the_local_clusters_workers_have_one_blas_thread_and_glibcs_malloc(monkeypatch):
+    """Dask's MALLOC_TRIM_THRESHOLD_=65536 made the workers' chunks 1.3-1.5 times slower
+    (docs/studies.md); LOCAL_CLUSTER_CONFIG leaves it out (unless the shell sets it)."""
+    from stepbeam.study.design import run
+
+    for name in ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS",
+                 "MKL_NUM_THREADS"):  # restored afterwards: Dask's nanny sets them here too
+        monkeypatch.setenv(name, "")
+        monkeypatch.delenv(name)
+    client, cluster = run._client(2, None)
+    try:
+        found = client.run(_worker_settings)
+    finally:
+        client.close()
+        cluster.close()
+    assert len(found) == 2
+    for env, profiling in found.values():
+        assert env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1",
+                       "OMP_NUM_THREADS": "1"}
+        assert profiling is False
