@@ -264,11 +264,12 @@ LOADS = {"axial force": ("axial", 2000.0), "foundation": ("k", 5e4),
          "foundation shear": ("k_g", 300.0), "gravity": ("gravity", 9.81)}
 
 
-@pytest.mark.parametrize("method", ["fem", "exact"])
+@pytest.mark.parametrize("method", ["fem", "rmb", "exact"])
 @pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
 @pytest.mark.parametrize("kind", list(LOADS))
 def test_loads_against_differences(kind, theory, method):
-    """FEM: K_g and K_f enter phi^T dK phi; exact: the energies N w'^2, k w^2, k_G w'^2
+    """FEM: K_g and K_f enter phi^T dK phi; RMB: the loads' links, joint terms and ground
+    springs (`rmb.loads`) enter q^T dK q; exact: the energies N w'^2, k w^2, k_G w'^2
     (gravity: the weight's axial force N(x)) of the exact shapes."""
     keyword, value = LOADS[kind]
     base = {"gravity": 9.81} if kind == "gravity" else {}

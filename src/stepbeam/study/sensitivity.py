@@ -58,6 +58,8 @@ from ..methods.fem import FEMModeShape, discrete_model
 from ..methods.fem.loaded import foundation_matrices, geometric_matrices
 from ..methods.rmb import discrete_chain
 from ..methods.rmb.chain import ParticleChain, RmbModeShape
+from ..methods.rmb.loads import AddedStiffness
+from ..methods.rmb.method import loaded_chain
 from ..model import Beam
 from ..model.beam import NODE_TOLERANCE
 from ..results import ModalResult, ModeShape
@@ -228,11 +230,6 @@ def frequency_sensitivities(
     checked_call(method, n_modes, options)
     if not isinstance(beam, Beam):
         raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
-    if method == "rmb" and beam.loadings:  # the chain's differences know no load terms
-        raise BeamError(
-            "sensitivities: method 'rmb' does not differentiate axial forces or foundations "
-            "yet; use method='exact' or method='fem'"
-        )
     if not isinstance(parameters, Mapping):
         raise BeamError(
             "parameters must be a mapping name -> (p0, function p -> Beam), got "
@@ -611,6 +608,17 @@ class _ModeEnergies:
             self._gradients[shape.number] = _continuous_gradient(self.beam, shape)
         return self._gradients[shape.number]
 
+    def _rmb_stiffness(
+        self, chain: ParticleChain
+    ) -> tuple[ParticleChain, AddedStiffness | None]:
+        """The chain with its loads' joint terms, and what the loads add through the motion.
+
+        `stepbeam.methods.rmb.method.loaded_chain`; the chain itself and None unloaded.
+        """
+        if chain.loads is None:
+            return chain, None
+        return loaded_chain(chain, self.options["geometric"])
+
     def _fem(self, beam: Beam) -> Any:
         return discrete_model(beam, self.options["elements"], self.options["mass"])
 
@@ -643,7 +651,8 @@ class _ModeEnergies:
             if any(k != keys[0] for k in keys):  # pragma: no cover - a soft spring
                 raise BeamError(f"parameter {stencil.name!r}: the RMB chains at p0 +- h differ "
                                 "in their attachments (a spring at the soft limit)")
-            out = _chain_difference(chains, stencil)
+            under = [self._rmb_stiffness(c) for c in chains]
+            out = (_chain_difference([c for c, _ in under], stencil), [a for _, a in under])
         self._differences[key] = out
         return out
 
@@ -655,8 +664,9 @@ class _ModeEnergies:
             v = _fem_vector(shape, model)
             return _relative(_fem_strain(stiffness, shape) / float(v @ (model.mass @ v)), omega2)
         if isinstance(shape, RmbModeShape):
-            strain, kinetic = _chain_energies(shape.chain, shape)
-            return _relative(strain / kinetic, omega2)
+            springs, added = self._rmb_stiffness(shape.chain)
+            strain, kinetic = _chain_energies(springs, shape)
+            return _relative((strain + _added_energy(added, shape)) / kinetic, omega2)
         _, strain, kinetic = self._gradient(shape)
         return _relative(strain / kinetic, omega2)
 
@@ -670,7 +680,10 @@ class _ModeEnergies:
             mass = float(v @ (model.mass @ v))
             return (_fem_strain(d_k, shape) - omega2 * float(v @ (d_m @ v))) / mass
         if isinstance(shape, RmbModeShape):
-            strain, kinetic = _chain_energies(self._difference(stencil, fem=False), shape)
+            springs, added = self._difference(stencil, fem=False)
+            strain, kinetic = _chain_energies(springs, shape)
+            if any(a is not None for a in added):  # the loads' links, joints, foundation
+                strain += float(stencil.combine([_added_energy(a, shape) for a in added]))
             _, mass = _chain_energies(shape.chain, shape)
             return (strain - omega2 * kinetic) / mass
         gradient, _, _ = self._gradient(shape)
@@ -752,6 +765,19 @@ def _chain_difference(chains: Sequence[ParticleChain], stencil: _Stencil) -> Par
         c_t=combined("c_t"), c_r=combined("c_r"), attachments=tuple(attachments),
         length=base.length,
     )
+
+
+def _added_energy(added: AddedStiffness | None, shape: RmbModeShape) -> float:
+    """q^T K_added q of the RMB ``shape`` (scaled), 0 without loads.
+
+    The loads' rigid links, their first moments and the foundation's springs
+    (`stepbeam.methods.rmb.loads.AddedStiffness`).
+    """
+    if added is None:
+        return 0.0
+    w = shape.deflection(shape.chain.x)
+    q_t, q_r = shape.scale * shape.q_t, shape.scale * shape.q_r
+    return added.energy2(w, w, q_t, q_t, q_r, q_r)
 
 
 def _chain_energies(springs: ParticleChain, shape: RmbModeShape) -> tuple[float, float]:
