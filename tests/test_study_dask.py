@@ -138,3 +138,42 @@ def test_the_local_clusters_workers_have_one_blas_thread_and_glibcs_malloc(monke
         assert env == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1",
                        "OMP_NUM_THREADS": "1"}
         assert profiling is False
+
+
+def test_ctrl_c_on_a_local_cluster_is_one_line(tmp_path):
+    """A Ctrl-C reaches the terminal's whole process group. `stepbeam sweep --workers 2`
+    then prints its one line (how to resume) and keeps the chunks written; the workers,
+    which ignore SIGINT, print nothing (each printed its KeyboardInterrupt traceback)."""
+    import signal
+
+    import tomli_w
+
+    spec = {
+        "beam": beam_to_dict(paper_beam()), "modes": 2,
+        "parameters": [{"path": "segments[0].section.diameter",
+                        "distribution": {"kind": "lognormal", "median": 0.03, "sigma": 0.05}}],
+        "sampling": {"kind": "random", "samples": 200000, "seed": 1},
+    }
+    toml = tmp_path / "study.toml"
+    toml.write_text(tomli_w.dumps(spec))
+    out = tmp_path / "mc.parquet"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [SRC, *filter(None, [os.environ.get("PYTHONPATH")])])}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "stepbeam", "sweep", str(toml), "-o", str(out),
+         "--workers", "2"],
+        env=env, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        start_new_session=True, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not list(out.glob("part-*")):
+            time.sleep(0.2)
+        assert list(out.glob("part-*")), "no chunk written in 120 s"
+        os.killpg(proc.pid, signal.SIGINT)  # as the terminal does
+        _, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    assert "run the same command again" in err

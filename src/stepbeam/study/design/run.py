@@ -15,10 +15,13 @@ from __future__ import annotations
 import importlib
 import logging
 import math
+import signal
 import sys
+import threading
 import time
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -288,11 +291,32 @@ def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
             raise BeamError(f"scheduler: cannot connect to {scheduler!r} ({err})") from None
     import dask.config
 
-    with dask.config.set(LOCAL_CLUSTER_CONFIG):  # read as the servers are made
+    with dask.config.set(LOCAL_CLUSTER_CONFIG), _interrupts_to_this_process():
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                            processes=True, dashboard_address=None,
                                            silence_logs=logging.ERROR)
-        return distributed.Client(cluster), cluster
+    return distributed.Client(cluster), cluster
+
+
+@contextmanager
+def _interrupts_to_this_process() -> Iterator[None]:
+    """Worker processes started inside ignore SIGINT.
+
+    A Ctrl-C reaches the terminal's whole process group: without this every worker
+    printed its KeyboardInterrupt traceback while this process closed the cluster. An
+    ignored signal stays ignored in the processes started meanwhile (and Python installs
+    no KeyboardInterrupt handler where SIGINT is ignored at start), so the calling
+    process alone handles the interrupt. Off the main thread (where signal handlers
+    cannot be set) nothing changes.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _dask() -> Any:
