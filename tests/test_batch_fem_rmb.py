@@ -291,3 +291,31 @@ def test_a_failing_stacked_solve_leaves_its_designs_to_the_per_design_path(
     _, solved = _solved_together(beams, method, 3, {})
     assert not solved.any()
     _one_by_one(beams, [False] * 3, method, 3)
+
+
+@pytest.mark.parametrize("method", ["fem", "rmb"])
+def test_a_beam_built_around_its_checks_is_a_failed_row_not_an_error(method: str) -> None:
+    # A NaN length or mass position set past the model's checks (as an unpickled or
+    # hand-patched object may carry) crashed the batch paths' grouping (FEM: "cannot
+    # convert float NaN to integer"; RMB: the BeamError escaped evaluate_designs); the
+    # design is now the per-design path's failed row, its neighbours unchanged.
+    base = paper_beam()
+    nan_length = replace(base.segments[0])
+    object.__setattr__(nan_length, "length", math.nan)
+    forged_length = replace(base)
+    object.__setattr__(forged_length, "segments", (nan_length, *base.segments[1:]))
+    forged_mass = replace(base, masses=(PointMass(1.0, 1.0),))
+    nan_position = replace(forged_mass.masses[0])
+    object.__setattr__(nan_position, "position", math.nan)
+    object.__setattr__(forged_mass, "masses", (nan_position,))
+    designs = [base, forged_length, forged_mass, base.with_segment(0, length=0.45)]
+    result = evaluate_designs(designs, method, 3)
+    assert result.failed.tolist() == [False, True, True, False]
+    for i in (1, 2):
+        with pytest.raises(BeamError) as err:
+            modal_analysis(designs[i], method, 3)
+        assert result.messages[i] == str(err.value)
+        assert np.isnan(result.omega[i]).all()
+    for i in (0, 3):
+        expected = modal_analysis(designs[i], method, 3).omega
+        np.testing.assert_allclose(result.omega[i], expected, rtol=RTOL)

@@ -191,7 +191,8 @@ def _together(
     """Solve the designs of each topology together, filling their rows of ``omega``.
 
     Returns the designs left to the per-design path, in order: those the method's batch
-    path does not take (``design_row`` is None) or did not solve.
+    path does not take (``design_row`` is None, or raises: numbers the model's checks
+    refuse, in a beam built around them) or did not solve.
 
     Options the batch path does not take (or invalid ones), or more than
     ``_MAX_MODES_TOGETHER`` modes, leave every design to the per-design path (which
@@ -204,7 +205,12 @@ def _together(
     groups: dict[Hashable, list[tuple[int, Row]]] = {}
     rest: list[int] = []
     for i, beam in enumerate(designs):
-        row = together.design_row(beam, settings, n_modes)
+        try:
+            row = together.design_row(beam, settings, n_modes)
+        except (BeamError, SolverError, ValueError, ArithmeticError):
+            # numbers the model's checks would refuse (a beam built around them): the
+            # per-design path gives the design's error
+            row = None
         if row is None:
             rest.append(i)
         else:
