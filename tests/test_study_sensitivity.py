@@ -487,3 +487,49 @@ samples = 5
     assert set(data["frequencies"]["f1_hz"]) == {"mean", "std", "min", "q05", "q50", "q95",
                                                  "max"}
     assert data["units"]["elasticity"] == "1"
+
+
+WEIGHED = """
+[loads]
+gravity = 9.81
+gravity_direction = "{direction}"
+[material]
+youngs_modulus = 2.1e11
+density = 7850.0
+[supports]
+left = "clamped"
+right = "free"
+[[segments]]
+length = 8.0
+section = {{ shape = "tube", outer_diameter = 0.80, inner_diameter = 0.76 }}
+[[segments]]
+length = 8.0
+section = {{ shape = "tube", outer_diameter = 0.60, inner_diameter = 0.57 }}
+[[masses]]
+position = {position}
+mass = 2000.0
+"""
+
+
+@pytest.mark.parametrize("method", ["exact", "rmb", "fem"])
+@pytest.mark.parametrize(("direction", "position"), [("to_left", 16.0), ("to_left", 12.0),
+                                                      ("to_right", 12.0)])
+@pytest.mark.parametrize(("path", "p0"), [("masses[0].mass", 2000.0),
+                                          ("material.density", 7850.0)])
+def test_a_weight_that_loads_the_beam_enters_its_mass_derivatives(
+        method, direction, position, path, p0):
+    # Under gravity a point mass's m and a segment's rho A are also weight: they change
+    # N(x). The exact route (the shapes' energies) left that out, so df/dm of a tower's
+    # head mass was 10 % off at modes 2 and 3; the discrete routes difference the model
+    # and had it. Reference: fourth-order differences of the study's own frequencies.
+    h = p0 * 1e-4
+    beam = WEIGHED.format(direction=direction, position=position)
+    options = {"rmb": {"divisions": 4}, "fem": {"elements": 12}}.get(method, {})
+    study = Study.from_dict(study_dict(beam, {path: p0 + h * np.arange(-4, 5) / 2},
+                                       method=method, modes=3, options=options,
+                                       sensitivities=True))
+    result = sweep(study)
+    assert not result.failed.any(), result.messages[0]
+    fine, spread = central(result.frequency, h)
+    np.testing.assert_allclose(result.sensitivity[4, :, 0], fine, rtol=1e-6)
+    assert np.all(spread < 1e-7 * np.abs(fine))  # the differences have converged

@@ -576,7 +576,44 @@ def _continuous_gradient(beam: Beam, shape: ModeShape) -> tuple[np.ndarray, floa
         grad[f"mass {i} m"] = -omega2 * w2
         grad[f"mass {i} J"] = -omega2 * psi2
         kinetic += pm.mass * w2 + pm.rotary_inertia * psi2
+    if beam.gravity > 0.0:  # rho A and m also weigh: N(x) changes with them
+        _add_weight_terms(beam, grad, x, weight * slope**2)
     return np.array([grad[label] for label in layout.labels]), strain, kinetic
+
+
+def _add_weight_terms(
+    beam: Beam, grad: dict[str, float], x: np.ndarray, work: np.ndarray
+) -> None:
+    """Add the weight's N(x) w'^2 to the gradient of each segment's rho A and mass's m.
+
+    Under gravity the mass beyond x (seen from the end that carries the weight) loads
+    the beam: N(x) = sign g W(x) (`Beam.axial_force`), so a segment's rho A and a point
+    mass's m change the axial force, and their derivatives of omega^2 gain
+    sign g int (dW/dp) w'^2 over the part of the beam that carries them.
+
+    Parameters
+    ----------
+    beam : Beam
+        The beam, gravity > 0.
+    grad : dict
+        The gradient by `_Layout` label, changed in place.
+    x, work : ndarray
+        The quadrature points [m] and weight * w'^2 there.
+    """
+    carried_left = beam.weight_carried_at == "left"
+    towards_carrier = (beam.gravity_direction == "to_left") == carried_left
+    load = (-1.0 if towards_carrier else 1.0) * beam.gravity
+    start = 0.0
+    for i, seg in enumerate(beam.segments, start=1):
+        end = start + seg.length
+        # the length of segment i beyond x, seen from the carrying end
+        beyond = (np.clip(end - np.maximum(x, start), 0.0, seg.length) if carried_left
+                  else np.clip(np.minimum(x, end) - start, 0.0, seg.length))
+        grad[f"segment {i} rho A"] += load * float(np.sum(work * beyond))
+        start = end
+    for i, pm in enumerate(beam.masses, start=1):
+        carried = x < pm.position if carried_left else x > pm.position
+        grad[f"mass {i} m"] += load * float(np.sum(work[carried]))
 
 
 def _relative(value: float, omega2: float) -> float:
