@@ -44,6 +44,8 @@ import numpy as np
 from ...analysis import DEFAULT_METHOD, DEFAULT_MODES, checked_call, option_specs
 from ...beamfile import _read_toml, beam_and_units_from_dict
 from ...errors import BeamError, PlausibilityWarning
+from ...methods._common import check_count
+from ...methods.exact.method import check_options as check_exact_options
 from ...model._checks import to_float
 from ...model.plausibility import beam_warnings
 from .paths import ParameterPath, parse_path
@@ -399,6 +401,13 @@ def _options(value: Any, method: str) -> dict[str, Any]:
             wanted = ("one of " + ", ".join(map(repr, spec.choices)) if spec.choices
                       else f"a {spec.kind.__name__}")
             raise BeamError(f"options.{name}: must be {wanted}, got {item!r}")
+        try:  # the methods' own range checks: counts >= 1, the exact tolerance's range
+            if spec.kind is int:
+                check_count(name, item)
+            elif name == "tolerance":
+                check_exact_options("max", item)
+        except BeamError as err:
+            raise BeamError(f"options.{name}: {err}") from None
     return options
 
 
