@@ -536,7 +536,9 @@ class Study:
             Naming the field and the value: an unknown key, a base beam that is
             invalid, a path not in the beam file or not a number there, a bad range,
             values or law, a distribution in a grid, an unknown method, option or
-            sampling kind, too many designs, a ``sensitivities`` that is not a bool.
+            sampling kind, an option's value of the wrong type or out of the method's
+            range (``elements = 0``), too many designs, a ``sensitivities`` that is not
+            a bool.
         """
         data = _table(data, "study")
         _check_keys(data, "study", _STUDY_KEYS)
