@@ -12,7 +12,8 @@ range (pre-asymptotic: at a stiffness contrast the error may still change sign b
 the coarser rows) no extrapolation is trusted and the bound is the last difference
 |f(4n) - f(2n)| itself. Either must bound the actual error to a factor S = 3, plus a
 floor of 1e-9 relative (the rounding level at which RMB warns; far above the exact
-method's 1e-12). A method may instead say, in ``info.warnings``, that its result is worse. Consistent-mass FEM is a
+method's 1e-12). A method may instead say, in ``info.warnings``, that its result is worse,
+or refuse with a `SolverError` that names the relative error it would reach. Consistent-mass FEM is a
 Rayleigh-Ritz method: its frequencies are upper bounds of the exact ones.
 """
 
@@ -28,6 +29,7 @@ from hypothesis import HealthCheck, assume, given, note, settings
 from hypothesis import strategies as st
 
 from stepbeam import Beam, modal_analysis
+from stepbeam.errors import SolverError
 
 SAFETY = 3.0
 FLOOR = 1e-9
@@ -55,8 +57,16 @@ def _resolution(beam: Beam, omega_max: float) -> float:
 def _check(beam: Beam, exact, method: str, order: int, key: str, n: int, **options) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        rows = [modal_analysis(beam, method, exact.n_modes, **{key: n * 2**j}, **options)
-                for j in range(3)]
+        try:
+            rows = [modal_analysis(beam, method, exact.n_modes, **{key: n * 2**j}, **options)
+                    for j in range(3)]
+        except SolverError as refusal:
+            # the method refuses, naming the relative error it would reach (RMB's force
+            # method on a stiffness contrast of 1e8 between supported parts, FEM's
+            # support system near a mechanism): a stronger form of the warning below
+            note(f"{method}: {refusal}")
+            assert "relative" in str(refusal), refusal
+            return
     coarse, middle, fine = rows
     note(f"{method}: {[r.omega for r in rows]}, warnings {fine.info.warnings}")
     assert np.array_equal(fine.rigid, exact.rigid), (fine.rigid, exact.rigid)
