@@ -19,6 +19,7 @@ are the mode shapes, coefficients included (inverse iteration).
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import lapack
@@ -68,27 +69,27 @@ class Basis:
     (kinds, n) says which basis each member kind uses.
     """
 
-    def __init__(self, chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> None:
+    def __init__(
+        self,
+        chain: MemberChain,
+        omega: np.ndarray,
+        short: np.ndarray,
+        ref: np.ndarray | None = None,
+    ) -> None:
         kinds = chain.kind_members
         omega = np.asarray(omega, dtype=float)
         if kinds.loaded:
             e0, el = loaded_states(chain, omega)
-            self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
-            return
-        if kinds.timoshenko:
+        elif kinds.timoshenko:
             e0, el = timoshenko_states(chain, omega, short)
-            self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
-            return
-        b4 = kinds.beta4(omega).T  # (n, kinds)
-        short = short.T
-        ref = reference_length(chain, omega).T if short.any() else None
-        e0, el = euler_states(kinds.length[None, :], kinds.stiffness[None, :], b4, short, ref)
-        if len(kinds.length) == chain.members.n and np.array_equal(
-            chain.kinds, np.arange(chain.members.n)
-        ):
-            self.e0, self.el = e0, el
         else:
-            self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
+            b4 = kinds.beta4(omega).T  # (n, kinds)
+            short = short.T
+            if ref is None and short.any():
+                ref = reference_length(chain, omega)
+            e0, el = euler_states(kinds.length[None, :], kinds.stiffness[None, :], b4, short,
+                                  None if ref is None else ref.T)
+        self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
 
 
 def euler_states(
@@ -114,20 +115,32 @@ def euler_states(
     Returns
     -------
     e0, el : ndarray, shape (*b4.shape, 4, 4)
-        At x = 0 and x = l: rows the state, columns the four coefficients.
+        At x = 0 and x = l: rows the state, columns the four coefficients (views of
+        arrays whose state axes lead).
     """
-    parts = []
-    if short.any():
+    if short.all():
         assert ref is not None
-        parts.append(_short_states(np.where(short, b4, 0.0), length, ei, ref))
-    if not short.all():
+        e0, el = _short_states(b4, length, ei, ref)
+    elif not short.any():
+        beta = np.sqrt(np.sqrt(b4))
+        e0, el = _long_states(beta * length, beta, ei)
+    else:
+        assert ref is not None
+        s0, sl = _short_states(np.where(short, b4, 0.0), length, ei, ref)
         beta = np.sqrt(np.sqrt(b4))
         beta_l = np.where(short, 1.0 / length, beta)
-        parts.append(_long_states(beta_l * length, beta_l, ei))
-    if len(parts) == 1:
-        return parts[0]
-    mask = short[..., None, None]
-    return np.where(mask, parts[0][0], parts[1][0]), np.where(mask, parts[0][1], parts[1][1])
+        l0, ll = _long_states(beta_l * length, beta_l, ei)
+        e0, el = np.where(short, s0, l0), np.where(short, sl, ll)
+    axes = (*range(2, e0.ndim), 0, 1)
+    return e0.transpose(axes), el.transpose(axes)
+
+
+def _stacked(values: list[np.ndarray], shape: tuple[int, ...]) -> np.ndarray:
+    """``values`` (each broadcasting to ``shape``) as one array (len(values), *shape)."""
+    out = np.empty((len(values), *shape))
+    for i, v in enumerate(values):
+        out[i] = v
+    return out
 
 
 def reference_length(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
@@ -250,44 +263,50 @@ def member_states(
 def _short_states(
     b4: np.ndarray, length: np.ndarray, ei: np.ndarray, ref: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Transfer basis: coefficients (w0, theta0 s, M0 s^2/EI, V0 s^3/EI), s = ``ref``."""
+    """Transfer basis: coefficients (w0, theta0 s, M0 s^2/EI, V0 s^3/EI), s = ``ref``.
+
+    Returns the states at x = 0 and x = l, each (4, 4, *b4.shape) (state axes first).
+    """
     nu4 = b4 * length**4
-    t = _transfer(*transfer_phi(nu4), b4, length, ei)
-    d = [np.ones_like(nu4), 1.0 / ref, ei / ref**2, ei / ref**3]
-    e0 = np.zeros((*nu4.shape, 4, 4))
-    el = np.empty((*nu4.shape, 4, 4))
-    for j in range(4):
-        e0[..., j, j] = d[j]
-        for i in range(4):
-            el[..., i, j] = t[i][j] * d[j]
-    return e0, el
+    shape = nu4.shape
+    d = _stacked([np.ones_like(nu4), 1.0 / ref, ei / ref**2, ei / ref**3], shape)
+    terms = _stacked(list(_transfer_terms(*transfer_phi(nu4), b4, length, ei)), shape)
+    eye = _EYE4.reshape(4, 4, *(1,) * len(shape))
+    return eye * d, terms[_TRANSFER_INDEX] * d
+
+
+_EYE4 = np.eye(4)
+#: the exponential basis at x = 0 and x = l: entry (i, j) is sign * (1, 1, 1, e)[j]
+#: (x = 0) or sign * (c, s, e, 1)[index] (x = l), times the row's factor
+_LONG_SIGN0 = np.array([[1, 0, 1, 1], [0, 1, -1, 1], [-1, 0, 1, 1], [0, -1, -1, 1]], float)
+_LONG_INDEX = np.array([[0, 1, 2, 3], [1, 0, 2, 3], [0, 1, 2, 3], [1, 0, 2, 3]])
+_LONG_SIGNL = np.array([[1, 1, 1, 1], [-1, 1, -1, 1], [-1, -1, 1, 1], [1, -1, -1, 1]], float)
 
 
 def _long_states(
     nu: np.ndarray, beta: np.ndarray, ei: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Exponential basis: cos, sin, exp(-beta x), exp(-beta (l - x))."""
+    """Exponential basis: cos, sin, exp(-beta x), exp(-beta (l - x)).
+
+    Returns the states at x = 0 and x = l, each (4, 4, *nu.shape) (state axes first).
+    """
     e = np.exp(-nu)
-    c, s = np.cos(nu), np.sin(nu)
-    factor = [np.ones_like(nu), beta, ei * beta**2, ei * beta**3]
+    one = np.ones_like(nu)
+    shape = nu.shape
+    expand = (slice(None), slice(None), *(None,) * len(shape))
+    values = _stacked([np.cos(nu), np.sin(nu), e, one], shape)
     # rows (w, theta, M, V) / factor at x = 0 and x = l
-    signs0 = np.array([[1, 0, 1], [0, 1, -1], [-1, 0, 1], [0, -1, -1]], dtype=float)
-    e0 = np.empty((*nu.shape, 4, 4))
-    el = np.empty((*nu.shape, 4, 4))
-    trig = [(c, s), (-s, c), (-c, -s), (s, -c)]
-    for i in range(4):
-        f = factor[i]
-        for j in range(3):
-            e0[..., i, j] = signs0[i, j] * f
-        e0[..., i, 3] = e * f
-        el[..., i, 0] = trig[i][0] * f
-        el[..., i, 1] = trig[i][1] * f
-        el[..., i, 2] = (e if i % 2 == 0 else -e) * f
-        el[..., i, 3] = f
-    return e0, el
+    factor = _stacked([one, beta, ei * beta**2, ei * beta**3], shape)[:, None]
+    at0 = _stacked([one, one, one, e], shape)[None, :] * _LONG_SIGN0[expand]
+    at_l = values[_LONG_INDEX] * _LONG_SIGNL[expand]
+    return at0 * factor, at_l * factor
 
 
-def _transfer(
+#: entry (i, j) of the transfer matrix as an index into `_transfer_terms`
+_TRANSFER_INDEX = np.array([[0, 1, 3, 4], [2, 0, 5, 3], [6, 7, 0, 1], [8, 6, 2, 0]])
+
+
+def _transfer_terms(
     p0: np.ndarray,
     p1: np.ndarray,
     p2: np.ndarray,
@@ -295,24 +314,16 @@ def _transfer(
     b4: np.ndarray,
     x: np.ndarray,
     ei: np.ndarray,
-) -> list[list[np.ndarray]]:
-    """Transfer matrix of (w, theta, M, V) over a length x (Krylov-Duncan series)."""
-    t11 = [[p0, x * p1], [b4 * x**3 * p3 / 6.0, p0]]
-    t12 = [[x**2 * p2 / (2.0 * ei), x**3 * p3 / (6.0 * ei)], [x * p1 / ei, x**2 * p2 / (2.0 * ei)]]
+) -> tuple[np.ndarray, ...]:
+    """The distinct entries of the transfer matrix of (w, theta, M, V) over a length x
+    (Krylov-Duncan series): T11 = T22 = [[t0, t1], [t2, t0]], T12 = [[t3, t4], [t5,
+    t3]], T21 = ei^2 beta^4 T12 = [[t6, t7], [t8, t6]] (`_TRANSFER_INDEX`)."""
+    q = x * p1
+    e = x**2 * p2 / (2.0 * ei)
+    f = x**3 * p3 / (6.0 * ei)
+    g = q / ei
     h = ei * ei * b4
-    t21 = [[h * v for v in row] for row in t12]
-    return [
-        t11[0] + t12[0],
-        t11[1] + t12[1],
-        t21[0] + t11[0],
-        t21[1] + t11[1],
-    ]
-
-
-def _node_scales(chain: MemberChain, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Reference length [m], (n, N + 1), and bending stiffness [N m^2], (N + 1,), of each
-    node's equations (`node_scales` of the members' `reference_length` and E I)."""
-    return node_scales(reference_length(chain, omega)[chain.kinds].T, chain.members.stiffness)
+    return p0, q, b4 * x**3 * p3 / 6.0, e, f, g, h * e, h * f, h * g
 
 
 def node_scales(s: np.ndarray, ei: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -347,11 +358,12 @@ def _parts(
 ) -> tuple[np.ndarray, ...]:
     """The arguments of `band` and `dense` for ``chain`` at ``omega``."""
     omega = np.asarray(omega, dtype=float)
-    basis = Basis(chain, omega, short)
+    ref = reference_length(chain, omega)
+    basis = Basis(chain, omega, short, ref)
     om2 = np.zeros_like(omega) if chain.members.buckling else omega * omega
-    ls, es = _node_scales(chain, omega)
-    nt = chain.k_t[None, :] - chain.mass[None, :] * om2[:, None]  # (n, N + 1)
-    nr = chain.k_r[None, :] - chain.inertia[None, :] * om2[:, None]
+    ls, es = node_scales(ref[chain.kinds].T, chain.members.stiffness)
+    nt = chain.k_t - chain.mass * om2[:, None]  # (n, N + 1)
+    nr = chain.k_r - chain.inertia * om2[:, None]
     return basis.e0, basis.el, ls, es, nt, nr, chain.free
 
 
@@ -383,14 +395,9 @@ def band(
         LAPACK band storage.
     """
     n, n_members = e0.shape[:2]
-    block, left, right = _equations(e0, el, ls, es, nt, nr, free)
-    ab = np.zeros((n, _ROWS, n_members, 4))  # band storage, columns as (member, q)
-    if block is not None:
-        rows, cols, qs = _interior_band(n_members)
-        ab[:, rows, cols, qs] = block
-    r_, q_ = _END_ROWS
-    ab[:, KL + KU + r_ - q_, 0, q_] = left
-    ab[:, KL + KU + 2 + r_ - q_, n_members - 1, q_] = right
+    layout = _layout(n_members, free.tobytes())
+    ab = np.zeros((n, _ROWS * 4 * n_members))
+    ab[:, layout.band] = _entries(layout, e0, el, ls, es, nt, nr)
     return ab.reshape(n, _ROWS, 4 * n_members)
 
 
@@ -406,88 +413,126 @@ def dense(
     """The system A of `band` as full matrices, shape (n, 4 N, 4 N)."""
     n, n_members = e0.shape[:2]
     size = 4 * n_members
-    block, left, right = _equations(e0, el, ls, es, nt, nr, free)
-    a = np.zeros((n, size, size))
-    if block is not None:  # node j: rows 4 j - 2 .. 4 j + 1, columns 4 (j - 1) .. 4 j + 3
-        for j in range(1, n_members):
-            a[:, 4 * j - 2 : 4 * j + 2, 4 * j - 4 : 4 * j + 4] = block[:, j - 1]
-    a[:, :2, :4] = left
-    a[:, size - 2 :, size - 4 :] = right
-    return a
+    layout = _layout(n_members, free.tobytes())
+    a = np.zeros((n, size * size))
+    a[:, layout.dense] = _entries(layout, e0, el, ls, es, nt, nr)
+    return a.reshape(n, size, size)
 
 
-def _equations(
+class _Layout(NamedTuple):
+    """Where every nonzero entry of A comes from and where it goes.
+
+    Entry k is ``(sign[k] z[first[k]] + c[coef[k]] z[second[k]]) s[scale[k]]``, with z
+    the members' end states (e0 then el, flattened, and a zero), c = (0, nt, nr) and
+    s = (1, ls, ls^2/es, ls^3/es) of the nodes (the last two scaled down by the node's
+    springs and masses, see `_entries`); it goes to ``dense[k]`` of the flattened full
+    matrix and ``band[k]`` of the flattened band storage.
+    """
+
+    sign: np.ndarray
+    first: np.ndarray
+    second: np.ndarray
+    coef: np.ndarray
+    scale: np.ndarray
+    dense: np.ndarray
+    band: np.ndarray
+
+
+@lru_cache(maxsize=64)
+def _layout(n_members: int, free_bytes: bytes) -> _Layout:
+    """The `_Layout` of a chain of ``n_members`` members whose nodes hold ``free``."""
+    free = np.frombuffer(free_bytes, dtype=bool).reshape(n_members + 1, 2)
+    nodes = n_members + 1
+    zero = 32 * n_members  # the index of z's trailing zero
+    size = 4 * n_members
+    W, TH, M, V = 0, 1, 2, 3
+    # c: 0 | nt (1 + j) | nr (1 + nodes + j);  s: 1 | st | sm | sv
+    ONE, ST, SM, SV = 0, 1, 1 + nodes, 1 + 2 * nodes
+    NT, NR = 1, 1 + nodes
+    rows: list[tuple[int, int, float, int, int, int, int]] = []
+
+    def state(member: int, end: int, what: int, q: int) -> int:
+        return 16 * (n_members * end + member) + 4 * what + q
+
+    def put(row: int, col0: int, member: int, end: int, sign: float, what: int,
+            coef: int = -1, other: int = W, scale: int = ONE) -> None:
+        for q in range(4):
+            second = zero if coef < 0 else state(member, end, other, q)
+            rows.append((row, col0 + q, sign, state(member, end, what, q), second,
+                         0 if coef < 0 else coef, scale))
+
+    for j in range(1, n_members):  # node j: rows 4 j - 2 .. 4 j + 1
+        r, cl, cr = 4 * j - 2, 4 * (j - 1), 4 * j
+        left, right = j - 1, j  # member j - 1 at its x = l, member j at x = 0
+        put(r, cl, left, 1, 1.0, W)
+        if free[j, 0]:
+            put(r, cr, right, 0, -1.0, W)
+            put(r + 1, cl, left, 1, -1.0, V, scale=SV + j)
+            put(r + 1, cr, right, 0, 1.0, V, NT + j, W, SV + j)
+        else:  # w = 0 on both sides instead of continuity and shear balance
+            put(r + 1, cr, right, 0, 1.0, W)
+        put(r + 2, cl, left, 1, 1.0, TH, scale=ST + j)
+        if free[j, 1]:
+            put(r + 2, cr, right, 0, -1.0, TH, scale=ST + j)
+            put(r + 3, cl, left, 1, 1.0, M, scale=SM + j)
+            put(r + 3, cr, right, 0, -1.0, M, NR + j, TH, SM + j)
+        else:
+            put(r + 3, cr, right, 0, 1.0, TH, scale=ST + j)
+    # the ends: rows 0, 1 on member 0 at x = 0, rows 4N - 2, 4N - 1 on member N - 1 at l
+    last = n_members - 1
+    if free[0, 0]:
+        put(0, 0, 0, 0, 1.0, V, NT, W, SV)
+    else:
+        put(0, 0, 0, 0, 1.0, W)
+    if free[0, 1]:
+        put(1, 0, 0, 0, -1.0, M, NR, TH, SM)
+    else:
+        put(1, 0, 0, 0, 1.0, TH, scale=ST)
+    end = nodes - 1
+    if free[-1, 0]:
+        put(size - 2, size - 4, last, 1, -1.0, V, NT + end, W, SV + end)
+    else:
+        put(size - 2, size - 4, last, 1, 1.0, W)
+    if free[-1, 1]:
+        put(size - 1, size - 4, last, 1, 1.0, M, NR + end, TH, SM + end)
+    else:
+        put(size - 1, size - 4, last, 1, 1.0, TH, scale=ST + end)
+    row, col, sign, first, second, coef, scale = (np.array(v) for v in zip(*rows, strict=True))
+    return _Layout(
+        sign=sign.astype(float),
+        first=first,
+        second=second,
+        coef=coef,
+        scale=scale,
+        dense=row * size + col,
+        band=(KL + KU + row - col) * size + col,
+    )
+
+
+def _entries(
+    layout: _Layout,
     e0: np.ndarray,
     el: np.ndarray,
     ls: np.ndarray,
     es: np.ndarray,
     nt: np.ndarray,
     nr: np.ndarray,
-    free: np.ndarray,
-) -> tuple[np.ndarray | None, np.ndarray, np.ndarray]:
-    """The rows of A: every interior node's 4 x 8 block (n, N - 1, 4, 8) (None for one
-    member) and the 2 x 4 end blocks (n, 2, 4) (arguments as for `band`)."""
-    n, n_members = e0.shape[:2]
+) -> np.ndarray:
+    """The nonzero entries of A (n, entries) in the order of ``layout`` (arguments as
+    for `band`)."""
+    n = e0.shape[0]
     st, sm, sv = ls, ls**2 / es, ls**3 / es  # (n, N + 1)
     # rows that a stiff spring or a heavy mass dominates are scaled down to size one
     sv = sv / (1.0 + np.abs(nt) * sv)
     sm = sm / (1.0 + np.abs(nr) * sm / st)
-    W, TH, M, V = 0, 1, 2, 3
-    block = None
-    # interior nodes j = 1..N-1: rows 4j-2..4j+1, columns of members j-1 and j
-    if n_members > 1:
-        zl, zr = el[:, :-1], e0[:, 1:]  # (n, N-1, 4, 4)
-        j = slice(1, n_members)
-        stj, smj, svj = st[:, j, None], sm[:, j, None], sv[:, j, None]
-        block = np.empty((n, n_members - 1, 4, 8))
-        block[..., 0, :4] = zl[..., W, :]
-        block[..., 0, 4:] = -zr[..., W, :]
-        block[..., 1, :4] = -zl[..., V, :] * svj
-        block[..., 1, 4:] = (zr[..., V, :] + nt[:, j, None] * zr[..., W, :]) * svj
-        block[..., 2, :4] = zl[..., TH, :] * stj
-        block[..., 2, 4:] = -zr[..., TH, :] * stj
-        block[..., 3, :4] = zl[..., M, :] * smj
-        block[..., 3, 4:] = (-zr[..., M, :] + nr[:, j, None] * zr[..., TH, :]) * smj
-        held_w = np.flatnonzero(~free[j, 0])
-        if len(held_w):  # w = 0 on both sides instead of continuity and shear balance
-            block[:, held_w, 0, 4:] = 0.0
-            block[:, held_w, 1, :4] = 0.0
-            block[:, held_w, 1, 4:] = zr[:, held_w, W, :]
-        held_t = np.flatnonzero(~free[j, 1])
-        if len(held_t):
-            block[:, held_t, 2, 4:] = 0.0
-            block[:, held_t, 3, :4] = 0.0
-            block[:, held_t, 3, 4:] = zr[:, held_t, TH, :] * st[:, j][:, held_t, None]
-    # the left end: rows 0, 1 on member 0 at x = 0
-    z = e0[:, 0]
-    left = [
-        (z[:, V] + nt[:, :1] * z[:, W]) * sv[:, :1] if free[0, 0] else z[:, W],
-        (-z[:, M] + nr[:, :1] * z[:, TH]) * sm[:, :1] if free[0, 1] else z[:, TH] * st[:, :1],
-    ]
-    # the right end: rows 4N-2, 4N-1 on member N-1 at x = l
-    z = el[:, -1]
-    right = [
-        (-z[:, V] + nt[:, -1:] * z[:, W]) * sv[:, -1:] if free[-1, 0] else z[:, W],
-        (z[:, M] + nr[:, -1:] * z[:, TH]) * sm[:, -1:] if free[-1, 1] else z[:, TH] * st[:, -1:],
-    ]
-    return block, np.stack(left, axis=1), np.stack(right, axis=1)
-
-
-#: (r, q) of the 2 x 4 end blocks
-_END_ROWS = np.meshgrid(np.arange(2), np.arange(4), indexing="ij")
-
-
-@lru_cache(maxsize=64)
-def _interior_band(n_members: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Band row, member and q of entry (r, q) of every interior node's 4 x 8 block, each
-    (N - 1, 4, 8): the block of node j couples members j - 1 (q < 4) and j (q >= 4)."""
-    r = np.arange(4)[None, :, None]
-    q = np.arange(8)[None, None, :]
-    node = np.arange(n_members - 1)[:, None, None]
-    shape = (n_members - 1, 4, 8)
-    rows = np.broadcast_to(KL + KU + 2 + r - q, shape)
-    cols = np.broadcast_to(q // 4 + node, shape)
-    return rows, cols, np.broadcast_to(q % 4, shape)
+    z = np.concatenate([e0.reshape(n, -1), el.reshape(n, -1), np.zeros((n, 1))], axis=1)
+    one = np.ones((n, 1))
+    c = np.concatenate([0.0 * one, nt, nr], axis=1)
+    s = np.concatenate([one, st, sm, sv], axis=1)
+    return np.asarray(
+        (layout.sign * z[:, layout.first] + c[:, layout.coef] * z[:, layout.second])
+        * s[:, layout.scale]
+    )
 
 
 def log_det(
