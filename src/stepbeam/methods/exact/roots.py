@@ -261,25 +261,27 @@ def brent(
     evaluations : int
         Determinant evaluations (trials).
     """
-    a, b, fb = a.copy(), b.copy(), fb.copy()
+    a, b, fa, fb = a.copy(), b.copy(), fa.copy(), fb.copy()
     c, fc = a.copy(), fa.copy()
     evaluations = 0
     d = b - a
     e = d.copy()
     active = changes.copy()
+    scale = 2.0 * _EPS
+    quarter = 0.25 * tolerance
     for _ in range(_MAX_ITERATIONS):
         flip = fb * fc > 0
-        c, fc = np.where(flip, a, c), np.where(flip, fa, fc)
-        d, e = np.where(flip, b - a, d), np.where(flip, b - a, e)
+        if flip.any():
+            c, fc = np.where(flip, a, c), np.where(flip, fa, fc)
+            d = np.where(flip, b - a, d)
+            e = np.where(flip, d, e)
         swap = np.abs(fc) < np.abs(fb)
-        a, fa = np.where(swap, b, a), np.where(swap, fb, fa)
-        b, fb, c, fc = (
-            np.where(swap, c, b),
-            np.where(swap, fc, fb),
-            np.where(swap, b, c),
-            np.where(swap, fb, fc),
-        )
-        tol1 = 2.0 * _EPS * np.abs(b) + 0.25 * tolerance * np.abs(b)
+        if swap.any():
+            a, fa = np.where(swap, b, a), np.where(swap, fb, fa)
+            b, c = np.where(swap, c, b), np.where(swap, a, c)
+            fb, fc = np.where(swap, fc, fb), np.where(swap, fa, fc)
+        size = np.abs(b)
+        tol1 = scale * size + quarter * size
         xm = 0.5 * (c - b)
         active &= (np.abs(xm) > tol1) & (fb != 0.0)
         if not active.any():
@@ -290,22 +292,25 @@ def brent(
             r_ = fb / fc
             secant = a == c
             p = s_ * (2.0 * xm * q_ * (q_ - r_) - (b - a) * (r_ - 1.0))
-            p = np.where(secant, 2.0 * xm * s_, p)
-            q = np.where(secant, 1.0 - s_, (q_ - 1.0) * (r_ - 1.0) * (s_ - 1.0))
+            if secant.any():
+                p = np.where(secant, 2.0 * xm * s_, p)
+                q = np.where(secant, 1.0 - s_, (q_ - 1.0) * (r_ - 1.0) * (s_ - 1.0))
+            else:
+                q = (q_ - 1.0) * (r_ - 1.0) * (s_ - 1.0)
             q = np.where(p > 0, -q, q)
             p = np.abs(p)
-            interpolate = (np.abs(e) >= tol1) & (np.abs(fa) > np.abs(fb))
-            accept = interpolate & (
-                2.0 * p < np.minimum(3.0 * xm * q - np.abs(tol1 * q), np.abs(e * q))
-            )
+            bound = np.minimum(3.0 * xm * q - np.abs(tol1 * q), np.abs(e * q))
+            accept = (np.abs(e) >= tol1) & (np.abs(fa) > np.abs(fb)) & (2.0 * p < bound)
             step = np.where(accept, p / q, xm)
         e = np.where(accept, d, xm)
         d = np.where(np.isfinite(step), step, xm)
-        a, fa = b.copy(), fb.copy()
-        b = np.where(active, np.where(np.abs(d) > tol1, b + d, b + np.sign(xm) * tol1), b)
+        a, fa = b, fb
+        moved = np.where(np.abs(d) > tol1, b + d, b + np.sign(xm) * tol1)
+        b = np.where(active, moved, b)
         act = np.flatnonzero(active)
         lx, sx = evaluate(b[act], act)
         evaluations += len(act)
+        fb = fb.copy()
         fb[act] = sx * np.exp(np.clip(lx - ref[act], -700.0, 700.0))
     flip = fb * fc > 0  # the last step's bracket, as at the top of the loop
     c, fc = np.where(flip, a, c), np.where(flip, fa, fc)
