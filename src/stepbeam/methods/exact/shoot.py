@@ -585,32 +585,40 @@ def band_log_det(ab: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def null_vectors(
     chain: MemberChain, omega: np.ndarray, short: np.ndarray, counts: list[int], seed: int = 0
 ) -> list[np.ndarray]:
-    """``counts[t]`` orthonormal (near-)null vectors of A(omega[t]), each (count, N, 4)."""
+    """``counts[t]`` orthonormal (near-)null vectors of A(omega[t]), each (count, N, 4).
+
+    Inverse subspace iteration on A^T A from random starts: its smallest eigenvectors
+    are the right singular vectors of the smallest singular values (a well-conditioned
+    basis of the null space even when it has several dimensions), orthonormalized after
+    every step (a single vector: normalized).
+    """
     omega = np.asarray(omega, dtype=float)
     size = 4 * chain.members.n
-    chunk = max(1, _CHUNK // (_ROWS * size))
     rng = np.random.default_rng(seed)
+    starts = [rng.standard_normal((size, c)) for c in counts]
     out: list[np.ndarray] = []
-    for start in range(0, len(omega), chunk):
-        stop = min(len(omega), start + chunk)
-        bands = _assemble(chain, omega[start:stop], short[:, start:stop])
-        for t in range(stop - start):
-            lu, ipiv, info = lapack.dgbtrf(bands[t], KL, KU)
+    chunk = max(1, _CHUNK // (_ROWS * size))
+    for first in range(0, len(omega), chunk):
+        part = np.arange(first, min(len(omega), first + chunk))
+        bands = _assemble(chain, omega[part], short[:, part])
+        for t, ab in zip(part, bands, strict=True):
+            lu, ipiv, info = lapack.dgbtrf(ab, KL, KU)
             if info > 0:  # an exactly zero pivot: move off the root by a rounding error
-                moved = np.array([omega[start + t] * (1 + 4e-16)])
-                ab = _assemble(chain, moved, short[:, start + t : start + t + 1])[0]
+                moved = np.array([omega[t] * (1 + 4e-16)])
+                ab = _assemble(chain, moved, short[:, t : t + 1])[0]
                 lu, ipiv, info = lapack.dgbtrf(ab, KL, KU)
                 if info > 0:  # a pivot of rounding size: make it that size (a tinier
                     # one overflows the inverse iteration's second solve)
                     diag = lu[KL + KU]
                     diag[diag == 0.0] = _EPS * max(1.0, float(np.abs(diag).max()))
-            # inverse subspace iteration on A^T A: its smallest eigenvectors are the right
-            # singular vectors of the smallest singular values (a well-conditioned basis
-            # of the null space even when it has several dimensions)
-            x = rng.standard_normal((size, counts[start + t]))
+            x = starts[t]
             for _ in range(3):
                 x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv, trans=1)
                 x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv)
-                x, _ = np.linalg.qr(x)
+                if x.shape[1] == 1:
+                    x = x / np.abs(x).max()  # no overflow in the norm
+                    x = x / np.sqrt(x[:, 0] @ x[:, 0])
+                else:
+                    x = np.linalg.qr(x)[0]
             out.append(x.T.reshape(-1, chain.members.n, 4))
     return out
