@@ -391,3 +391,16 @@ def mass_matrix(result: Any, modes: Iterable[int]) -> np.ndarray:
 if __name__ == "__main__":
     write_tables()
     print(f"wrote {DATA}")
+
+
+#: the exact method's frequencies from two refinements of one bracket (`refine`'s rounds
+#: for one design's few modes, `brent` for the batch of many designs) agree to this
+#: (relative): both end on the secant of a bracket at most 2 tol1 wide, and each is
+#: within 8 eps of the 60-digit root (`test_exact_regressions.py::
+#: test_roots_to_the_last_digits`)
+SAME_ROOT = 16 * float(np.finfo(float).eps)
+
+
+def assert_same_roots(actual: Any, desired: Any) -> None:
+    """``actual`` and ``desired`` frequencies agree to `SAME_ROOT` (zeros exactly)."""
+    np.testing.assert_allclose(np.asarray(actual), np.asarray(desired), rtol=SAME_ROOT, atol=0.0)

@@ -6,13 +6,15 @@ import pytest
 from stepbeam import BeamError, modal_analysis, paper_beam
 from stepbeam.batch import evaluate_designs
 
+from reference import assert_same_roots
+
 
 def test_rows_equal_single_analyses() -> None:
     beam = paper_beam()
     designs = [beam.with_segment(0, length=length) for length in (0.4, 0.5, 0.6)]
     result = evaluate_designs(designs, "exact", 3)
     for row, design in zip(result.omega, designs, strict=True):
-        np.testing.assert_array_equal(row, modal_analysis(design, "exact", 3).omega)
+        assert_same_roots(row, modal_analysis(design, "exact", 3).omega)
     assert result.messages == ("", "", "")
     assert len(result) == 3
 

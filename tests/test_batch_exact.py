@@ -19,6 +19,7 @@ from stepbeam.batch import evaluate_designs
 from stepbeam.methods.exact import batch as exact_batch
 
 from conftest import variant
+from reference import assert_same_roots
 
 RTOL = 1e-12
 
@@ -99,7 +100,7 @@ def test_designs_the_vectorised_path_declines_are_solved_one_by_one(
     assert not solved.any() and np.isnan(omega).all()
     result = evaluate_designs(beams, "exact", 3)
     single = np.array([modal_analysis(b, "exact", 3).omega for b in beams])
-    np.testing.assert_array_equal(result.omega, single)
+    assert_same_roots(result.omega, single)
 
 
 @dataclass(frozen=True)
@@ -119,7 +120,7 @@ def test_what_the_batch_path_does_not_model_falls_back() -> None:
     assert not exact_batch.batchable(other)
     result = evaluate_designs([beam, soft, other], "exact", 3)
     for row, design in zip(result.omega, [beam, soft, other], strict=True):
-        np.testing.assert_array_equal(row, modal_analysis(design, "exact", 3).omega)
+        assert_same_roots(row, modal_analysis(design, "exact", 3).omega)
 
 
 def test_axial_force_and_foundations_are_solved_one_by_one() -> None:
@@ -132,7 +133,7 @@ def test_axial_force_and_foundations_are_solved_one_by_one() -> None:
     designs = [beam, tension, foundation]
     result = evaluate_designs(designs, "exact", 3)
     for row, design in zip(result.omega, designs, strict=True):
-        np.testing.assert_array_equal(row, modal_analysis(design, "exact", 3).omega)
+        assert_same_roots(row, modal_analysis(design, "exact", 3).omega)
     assert result.omega[1, 0] > result.omega[0, 0]  # tension stiffens
 
 

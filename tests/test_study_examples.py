@@ -9,6 +9,8 @@ import numpy as np
 from stepbeam import load_beam, modal_analysis
 from stepbeam.study import Study, sweep
 
+from reference import assert_same_roots
+
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
@@ -20,7 +22,7 @@ def test_shaft_sweep_passes_through_the_base_beam():
     base = modal_analysis(load_beam(EXAMPLES / "shaft.toml"), "exact", 3).frequency
     i = int(np.argmin(np.abs(result.values[:, 0] - 0.045)))  # the base diameter
     assert result.values[i, 0] == 0.045
-    assert np.array_equal(result.frequency[i], base)
+    assert_same_roots(result.frequency[i], base)
 
 
 def test_monte_carlo_example_reads_and_its_first_designs_run():

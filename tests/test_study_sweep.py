@@ -20,6 +20,8 @@ from stepbeam.study import Study, StudyResult, sweep
 from stepbeam.study.design import run as run_module
 from study_files import write_study
 
+from reference import assert_same_roots
+
 DIAMETERS = """
 modes = 2
 [[parameters]]
@@ -50,12 +52,12 @@ def paper_study(samples=12, **extra):
     })
 
 
-def test_rows_equal_a_loop_of_modal_analysis_bit_for_bit():
+def test_rows_equal_a_loop_of_modal_analysis():
     study = paper_study()
     result = sweep(study, chunk_size=5)
     for row, (d, length) in zip(result.frequency, study.designs(), strict=True):
         beam = paper_beam().with_section(1, diameter=d).with_segment(3, length=length)
-        assert np.array_equal(row, modal_analysis(beam, "exact", 2).frequency)
+        assert_same_roots(row, modal_analysis(beam, "exact", 2).frequency)
 
 
 def test_a_design_the_values_make_invalid_is_a_failed_row(tmp_path):

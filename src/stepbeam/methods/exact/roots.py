@@ -29,7 +29,7 @@ from ...errors import SolverError
 from .shoot import log_det, short_mask
 from .sweep import MemberChain, count_trials
 
-__all__ = ["Roots", "bisect", "bracket_values", "brent", "find_roots"]
+__all__ = ["Roots", "bisect", "bracket_values", "brent", "find_roots", "refine"]
 
 _MAX_ROUNDS = 400
 _MAX_ITERATIONS = 100
@@ -322,6 +322,175 @@ def brent(
     return root, np.minimum(b, c), np.maximum(b, c), evaluations
 
 
+#: the degree of the first interpolant of every bracket's determinant (Chebyshev, on
+#: the bracket's Chebyshev-Lobatto points: its ends and DEGREE - 1 points inside)
+DEGREE = 10
+#: the second round's points: the first estimate times 1 -+ this, and the estimate
+SPREAD = 1e-6
+#: `find_roots` refines up to this many brackets by `refine` (fewest calls: one design's
+#: few modes), more by `brent` (fewest trials: many modes; the batch of many designs)
+ROUNDS_BRACKETS = 16
+
+
+def _lobatto(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The Lobatto points s_j = -cos(pi j / n) of [-1, 1], the matrix taking values there
+    to Chebyshev coefficients, and the colleague matrix's constant part and the scale of
+    its last column (numpy's ``chebcompanion``)."""
+    s = -np.cos(np.pi * np.arange(n + 1) / n)
+    t = np.cos(np.outer(np.arange(n + 1), np.arccos(s)))  # T_k(s_j)
+    weight = np.ones(n + 1)
+    weight[[0, -1]] = 0.5
+    to_coefficients = 2.0 / n * t * weight
+    to_coefficients[[0, -1]] *= 0.5
+    off = np.full(n - 1, 0.5)
+    off[0] = np.sqrt(0.5)
+    colleague = np.diag(off, 1) + np.diag(off, -1)
+    scale = np.array([1.0] + [np.sqrt(0.5)] * (n - 1))
+    return s, to_coefficients, colleague, 0.5 * scale / scale[-1]
+
+
+_NODES, _TO_COEFFICIENTS, _COLLEAGUE, _COLUMN_SCALE = _lobatto(DEGREE)
+
+
+def lobatto_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The `DEGREE` + 1 Chebyshev-Lobatto points of every bracket [a, b], (m, DEGREE + 1),
+    ends exactly a and b."""
+    x: np.ndarray = a[:, None] + (b - a)[:, None] * ((_NODES + 1.0) * 0.5)
+    x[:, 0], x[:, -1] = a, b
+    return x
+
+
+def _interpolant_root(values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The root in [lo, hi] (of s) of every row's Chebyshev interpolant of ``values``
+    (at `_NODES`): a real eigenvalue of its colleague matrix; NaN where none is."""
+    c = (values[:, None, :] * _TO_COEFFICIENTS).sum(axis=2)  # (k, DEGREE + 1), row by row
+    with np.errstate(divide="ignore", invalid="ignore"):
+        column = c[:, :-1] / c[:, -1:] * _COLUMN_SCALE
+    ok = np.all(np.isfinite(column), axis=1)
+    mat = np.repeat(_COLLEAGUE[None], len(c), axis=0)
+    mat[:, :, -1] -= np.where(ok[:, None], column, 0.0)
+    eig = np.linalg.eigvals(mat[:, ::-1, ::-1])
+    real = eig.real
+    usable = (np.abs(eig.imag) <= 1e-8) & (real >= lo[:, None]) & (real <= hi[:, None])
+    distance = np.where(usable & ok[:, None], np.abs(real - (0.5 * (lo + hi))[:, None]), np.inf)
+    best = np.argmin(distance, axis=1)
+    rows = np.arange(len(c))
+    return np.where(np.isfinite(distance[rows, best]), real[rows, best], np.nan)
+
+
+def _secant(
+    lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
+) -> np.ndarray:
+    """The secant root of brackets [lo, hi] (their midpoints where it is not inside)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        x = lo - flo * (hi - lo) / (fhi - flo)
+    return np.asarray(np.where(np.isfinite(x) & (x >= lo) & (x <= hi), x, 0.5 * (lo + hi)))
+
+
+def refine(
+    a: np.ndarray,
+    b: np.ndarray,
+    fa: np.ndarray,
+    fb: np.ndarray,
+    ref: np.ndarray,
+    changes: np.ndarray,
+    tolerance: float,
+    evaluate: LogDet,
+    known: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The root of the determinant in every bracket, in three rounds of evaluations.
+
+    1. The determinant at the bracket's `DEGREE` - 1 inner Chebyshev-Lobatto points
+       (`lobatto_points`): the root of their Chebyshev interpolant (ends included) in
+       the sub-bracket where the samples change sign (typically 1e-6 .. 1e-4 relative).
+    2. The determinant at that estimate and at it times 1 -+ `SPREAD`: their inverse
+       quadratic interpolation (its error is about the cube of the first's).
+    3. The determinant at the second estimate -+ Brent's ``tol1`` (2 eps + tolerance / 4
+       of it): where it changes sign, the root is the secant of this final bracket, as
+       `brent` ends.
+
+    A bracket where a round fails (values not finite or zero, no sign change where one
+    is expected) is finished by `brent` from its first round's sub-bracket, so every
+    root is still found. Parameters and returns as `brent`, and ``known``: log |det| and
+    signs at the first round's inner points, (m, DEGREE - 1), NaN logs where not known
+    (e.g. taken with the ends). The rounds take DEGREE - 1 + 3 + 2 trials per bracket
+    where Brent takes about 8, in three calls of ``evaluate`` (two with ``known``)
+    instead of about eight.
+    """
+    root, lower, upper = b.copy(), a.copy(), b.copy()
+    act = np.flatnonzero(changes)
+    if not len(act):
+        return root, lower, upper, 0
+    evaluations = 0
+    ra = ref[act]
+
+    def values(x: np.ndarray, index: np.ndarray) -> np.ndarray:
+        """Scaled determinant values at trials ``x`` (k, j) of brackets ``act[index]``."""
+        nonlocal evaluations
+        rows = np.repeat(index, x.shape[1])
+        lx, sx = evaluate(x.ravel(), act[rows])
+        evaluations += x.size
+        return np.asarray(sx * np.exp(np.clip(lx - ra[rows], -700.0, 700.0))).reshape(x.shape)
+
+    k = len(act)
+    every = np.arange(k)
+    lo_a, hi_b = a[act], b[act]
+    # round 1: the Chebyshev interpolant of every bracket
+    x = lobatto_points(lo_a, hi_b)
+    if known is None:
+        inner = values(x[:, 1:-1], every)
+    else:
+        lx, sx = known[0][act], known[1][act]
+        inner = np.asarray(sx * np.exp(np.clip(lx - ra[:, None], -700.0, 700.0)))
+        missing = np.flatnonzero(np.isnan(lx).any(axis=1))
+        if len(missing):
+            inner[missing] = values(x[missing, 1:-1], missing)
+    f = np.concatenate([fa[act, None], inner, fb[act, None]], axis=1)
+    change = f[:, :-1] * f[:, 1:] < 0.0
+    j = np.argmax(change, axis=1)
+    ok = change[every, j] & np.all(np.isfinite(f), axis=1)
+    lo, hi, flo, fhi = x[every, j], x[every, j + 1], f[every, j], f[every, j + 1]
+    s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
+    x1 = lo_a + (hi_b - lo_a) * (s_root + 1.0) * 0.5
+    x1 = np.where(np.isfinite(x1) & (x1 >= lo) & (x1 <= hi), x1, _secant(lo, hi, flo, fhi))
+    # round 2: inverse quadratic interpolation at x1 (1 -+ SPREAD)
+    size = np.abs(x1)
+    d = np.maximum(SPREAD * size, 4.0 * _EPS * size + 0.5 * tolerance * size)
+    p = np.clip(x1[:, None] + d[:, None] * _AROUND, lo[:, None], hi[:, None])
+    g = values(p, every)
+    f0, f1, f2 = g[:, 0], g[:, 1], g[:, 2]
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        x2 = (
+            p[:, 0] * f1 * f2 / ((f0 - f1) * (f0 - f2))
+            + p[:, 1] * f0 * f2 / ((f1 - f0) * (f1 - f2))
+            + p[:, 2] * f0 * f1 / ((f2 - f0) * (f2 - f1))
+        )
+    x2 = np.where(np.isfinite(x2) & (x2 >= lo) & (x2 <= hi), x2, x1)
+    # round 3: the final bracket x2 -+ tol1
+    h = 2.0 * _EPS * np.abs(x2) + 0.25 * tolerance * np.abs(x2)
+    q = np.clip(x2[:, None] + h[:, None] * _EITHER_SIDE, lo_a[:, None], hi_b[:, None])
+    e = values(q, every)
+    final = ok & (e[:, 0] * e[:, 1] < 0.0) & np.isfinite(e).all(axis=1)
+    done = act[final]
+    root[done] = _secant(q[final, 0], q[final, 1], e[final, 0], e[final, 1])
+    lower[done], upper[done] = q[final, 0], q[final, 1]
+    rest = ~final
+    if rest.any():  # Brent from the first round's sub-bracket (or the whole one)
+        use = rest & ok
+        start_lo, start_hi = np.where(use, lo, lo_a), np.where(use, hi, hi_b)
+        start_flo, start_fhi = np.where(use, flo, fa[act]), np.where(use, fhi, fb[act])
+        r, low, high, used = brent(start_lo, start_hi, start_flo, start_fhi, ra, rest,
+                                   tolerance, lambda t, i: evaluate(t, act[i]))
+        evaluations += used
+        root[act[rest]], lower[act[rest]], upper[act[rest]] = r[rest], low[rest], high[rest]
+    return root, lower, upper, evaluations
+
+
+#: the second and third rounds' points around their estimates (times the spread)
+_AROUND = np.array([-1.0, 0.0, 1.0])
+_EITHER_SIDE = np.array([-1.0, 1.0])
+
+
 Seeds = tuple[np.ndarray, np.ndarray, np.ndarray | None]
 
 
@@ -401,9 +570,21 @@ def _refine(
         # one basis per mode for the whole refinement, so the determinant is continuous
         short = short_mask(chain, 0.5 * (a + b))
         m = len(idx)
-        lab, sab = log_det(chain, np.concatenate([a, b]), np.concatenate([short, short], axis=1))
-        determinants += 2 * m
+        rounds = m <= ROUNDS_BRACKETS
+        inner: tuple[np.ndarray, np.ndarray] | None = None
+        if rounds:  # the ends with the first round's points, in one call
+            x = lobatto_points(a, b)
+            lx, sx = log_det(chain, x.ravel(), short[:, np.repeat(np.arange(m), DEGREE + 1)])
+            lx, sx = lx.reshape(x.shape), sx.reshape(x.shape)
+            lab, sab = np.concatenate([lx[:, 0], lx[:, -1]]), np.concatenate([sx[:, 0], sx[:, -1]])
+            inner = (lx[:, 1:-1], sx[:, 1:-1])
+            determinants += x.size
+        else:
+            lab, sab = log_det(chain, np.concatenate([a, b]),
+                               np.concatenate([short, short], axis=1))
+            determinants += 2 * m
         ref, fa, fb, changes = bracket_values(lab[:m], sab[:m], lab[m:], sab[m:])
+        widened = np.zeros(m, dtype=bool)
         # rounding can shift the count's step by a hair: widen such brackets a little
         for widen in (1e-9, 1e-8, 1e-7, 1e-6):
             miss = np.flatnonzero(~changes)
@@ -418,15 +599,22 @@ def _refine(
             determinants += 2 * len(miss)
             good = ok & (swa * swb < 0) & np.isfinite(lwa) & np.isfinite(lwb)
             sel = miss[good]
+            widened[sel] = True
             a[sel], b[sel] = wa[good], wb[good]
             ref[sel] = np.maximum(lwa, lwb)[good]
             fa[sel] = swa[good] * np.exp(lwa[good] - ref[sel])
             fb[sel] = swb[good] * np.exp(lwb[good] - ref[sel])
             changes[sel] = True
-        root, low, high, used = brent(
-            a, b, fa, fb, ref, changes, tolerance,
-            lambda x, act: log_det(chain, x, short[:, act]),
-        )
+        def evaluate(x: np.ndarray, act: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return log_det(chain, x, short[:, act])
+
+        if rounds:
+            assert inner is not None
+            known = (np.where(widened[:, None], np.nan, inner[0]), inner[1])
+            root, low, high, used = refine(a, b, fa, fb, ref, changes, tolerance, evaluate,
+                                           known)
+        else:
+            root, low, high, used = brent(a, b, fa, fb, ref, changes, tolerance, evaluate)
         determinants += used
         done = idx[changes]
         omega[done] = root[changes]

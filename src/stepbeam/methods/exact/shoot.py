@@ -397,7 +397,7 @@ def band(
     n, n_members = e0.shape[:2]
     layout = _layout(n_members, free.tobytes())
     ab = np.zeros((n, _ROWS * 4 * n_members))
-    ab[:, layout.band] = _entries(layout, e0, el, ls, es, nt, nr)
+    _fill(ab, layout.band, layout, e0, el, ls, es, nt, nr)
     return ab.reshape(n, _ROWS, 4 * n_members)
 
 
@@ -415,7 +415,7 @@ def dense(
     size = 4 * n_members
     layout = _layout(n_members, free.tobytes())
     a = np.zeros((n, size * size))
-    a[:, layout.dense] = _entries(layout, e0, el, ls, es, nt, nr)
+    _fill(a, layout.dense, layout, e0, el, ls, es, nt, nr)
     return a.reshape(n, size, size)
 
 
@@ -507,6 +507,35 @@ def _layout(n_members: int, free_bytes: bytes) -> _Layout:
         dense=row * size + col,
         band=(KL + KU + row - col) * size + col,
     )
+
+
+#: entries of A computed at once (a few chunks of this size stay in the allocator's
+#: heap: larger temporaries are fresh pages every time, several times slower)
+_ENTRIES_AT_ONCE = 8192
+
+
+def _fill(
+    out: np.ndarray,
+    where: np.ndarray,
+    layout: _Layout,
+    e0: np.ndarray,
+    el: np.ndarray,
+    ls: np.ndarray,
+    es: np.ndarray,
+    nt: np.ndarray,
+    nr: np.ndarray,
+) -> None:
+    """Put the `_entries` of every system at ``out[t, where]``, a few rows at a time."""
+    n = e0.shape[0]
+    rows = max(1, _ENTRIES_AT_ONCE // len(layout.first))
+    if n <= rows:
+        out[:, where] = _entries(layout, e0, el, ls, es, nt, nr)
+        return
+    for start in range(0, n, rows):
+        sl = slice(start, start + rows)
+        out[sl, where] = _entries(
+            layout, e0[sl], el[sl], ls[sl], es if es.ndim == 1 else es[sl], nt[sl], nr[sl]
+        )
 
 
 def _entries(
