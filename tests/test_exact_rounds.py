@@ -1,0 +1,96 @@
+"""The exact method's root refinement in rounds (`roots.refine`) against Brent's method."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from stepbeam import STEEL, Beam, Circle, Segment, modal_analysis, paper_beam
+from stepbeam.methods.exact import roots, shoot
+from stepbeam.methods.exact.sweep import build_chain
+
+from reference import assert_same_roots
+
+BEAMS = {
+    "paper": paper_beam(),
+    "pinned-pinned": paper_beam().with_supports("pinned", "pinned"),
+    "free-free": paper_beam().with_supports("free", "free"),
+    "20 segments": Beam([Segment(0.05, Circle(0.02 if i % 2 else 0.025), STEEL)
+                         for i in range(20)]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BEAMS))
+def test_rounds_find_brents_roots(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Both refinements end on the secant of a final bracket at most 2 tol1 wide, so
+    they agree to a few ulps (each is within 8 eps of the 60-digit root:
+    test_exact_regressions.py::test_roots_to_the_last_digits)."""
+    beam = BEAMS[name]
+    rounds = modal_analysis(beam, "exact", 12)
+    monkeypatch.setattr(roots, "ROUNDS_BRACKETS", 0)  # Brent for every bracket
+    brent = modal_analysis(beam, "exact", 12)
+    assert_same_roots(rounds.omega, brent.omega)
+    assert rounds.info.details["max_bracket_width"] <= 4e-12
+    assert not rounds.info.warnings and not brent.info.warnings
+
+
+def test_three_determinant_calls_for_a_few_modes(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The ends with round 1, then rounds 2 and 3: three calls, 16 trials per mode."""
+    calls: list[int] = []
+    log_det = roots.log_det
+
+    def counted(chain, omega, short):  # type: ignore[no-untyped-def]
+        calls.append(len(omega))
+        return log_det(chain, omega, short)
+
+    monkeypatch.setattr(roots, "log_det", counted)
+    result = modal_analysis(paper_beam(), "exact", 3)
+    assert calls == [3 * (roots.DEGREE + 1), 3 * 3, 3 * 2]
+    assert result.info.details["determinant_evaluations"] == sum(calls)
+
+
+def test_a_step_the_rounds_cannot_resolve_goes_to_brent() -> None:
+    """A determinant that is a sharp step (tanh of width 1e-9 of the bracket): the
+    interpolants miss its root, and Brent finishes it from the first sub-bracket."""
+    root = np.array([1.2345678901234, 3.0000000001, 7.5])
+
+    def evaluate(x: np.ndarray, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        v = np.tanh((x - root[index]) / (1e-9 * root[index])) + 1e-3 * (x - root[index])
+        return np.log(np.abs(v)), np.sign(v)
+
+    a, b = root * 0.8, root * 1.3
+    la, sa = evaluate(a, np.arange(3))
+    lb, sb = evaluate(b, np.arange(3))
+    ref, fa, fb, changes = roots.bracket_values(la, sa, lb, sb)
+    found, lower, upper, used = roots.refine(a, b, fa, fb, ref, changes, 1e-12, evaluate)
+    np.testing.assert_allclose(found, root, rtol=1e-13)
+    assert np.all((lower <= found) & (found <= upper))
+    assert np.all((upper - lower) / found <= 4e-12)
+    assert used > 3 * (roots.DEGREE - 1 + 5)  # Brent took over
+
+
+def test_interpolant_root_of_a_known_polynomial() -> None:
+    """The colleague-matrix root of the Chebyshev interpolant at the Lobatto points: the
+    degree-10 polynomial (s - 0.3)(s + 0.7)(s + 3)(s - 4)(s^2 + 1)(s^2 + 2)(s^2 + 3) has
+    one root, 0.3, in [0, 0.5]; none in [0.4, 0.5]."""
+    s = roots._NODES
+    poly = (s - 0.3) * (s + 0.7) * (s + 3.0) * (s - 4.0) * (s**2 + 1) * (s**2 + 2) * (s**2 + 3)
+    assert roots.DEGREE == 10
+    values = poly[None, :]
+    found = roots._interpolant_root(values, np.array([0.0]), np.array([0.5]))
+    np.testing.assert_allclose(found, [0.3], rtol=1e-14)
+    none = roots._interpolant_root(values, np.array([0.4]), np.array([0.5]))
+    assert np.isnan(none).all()
+
+
+def test_shooting_determinant_changes_sign_once_per_isolated_bracket() -> None:
+    """What the rounds rely on: on a bracket the count isolates, the shooting
+    determinant has one sign change (checked on a fine grid of the paper's beam)."""
+    chain = build_chain(paper_beam())
+    omega = modal_analysis(paper_beam(), "exact", 3).omega
+    edges = np.concatenate([[omega[0] * 0.5], 0.5 * (omega[:-1] + omega[1:]), [omega[-1] * 1.2]])
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        x = np.linspace(lo, hi, 401)
+        short = shoot.short_mask(chain, np.full(len(x), 0.5 * (lo + hi)))
+        _, sign = shoot.log_det(chain, x, short)
+        assert np.count_nonzero(sign[1:] != sign[:-1]) == 1
