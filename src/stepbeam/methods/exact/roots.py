@@ -171,19 +171,14 @@ def _groups(
         close = omega[1:] <= omega[:-1] * (1.0 + 1e-9)
         same = close | ((multiplicity[1:] > 1) & (multiplicity[:-1] > 1) & close)
     group = np.concatenate([[0], np.cumsum(~same)])
-    first = np.zeros(n, dtype=np.int64)
-    last = np.zeros(n, dtype=np.int64)
-    gap = np.full(n, np.inf)
-    for g in np.unique(group):
-        members = np.flatnonzero(group == g)
-        first[members], last[members] = k[members[0]], k[members[-1]]
-        lo, hi = members[0], members[-1]
-        w = omega[lo]
-        if lo > 0:
-            gap[members] = np.minimum(gap[members], 1.0 - omega[lo - 1] / w)
-        if hi < n - 1:
-            gap[members] = np.minimum(gap[members], omega[hi + 1] / w - 1.0)
-    return first, last, gap
+    starts = np.flatnonzero(np.concatenate([[True], ~same]))
+    ends = np.concatenate([starts[1:] - 1, [n - 1]])
+    w = omega[starts]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        below = np.where(starts > 0, 1.0 - omega[np.maximum(starts - 1, 0)] / w, np.inf)
+        above = np.where(ends < n - 1, omega[np.minimum(ends + 1, n - 1)] / w - 1.0, np.inf)
+    gap = np.minimum(np.minimum(np.inf, below), above)
+    return k[starts][group], k[ends][group], gap[group]
 
 
 def _weyl_upper(chain: MemberChain, n: int) -> float:
