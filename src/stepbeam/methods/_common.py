@@ -337,6 +337,10 @@ def available_memory() -> int | None:
         return None
 
 
+#: a computation below this peak memory [bytes] is never refused (nor the system asked)
+ALWAYS_FITS = 64 * 2**20
+
+
 def require_memory(estimate: float, what: str) -> None:
     """Refuse, before allocating, a computation whose peak memory will not fit.
 
@@ -353,6 +357,8 @@ def require_memory(estimate: float, what: str) -> None:
     BeamError
         When ``estimate`` exceeds the memory available now; the message gives both.
     """
+    if estimate < ALWAYS_FITS:
+        return
     available = available_memory()
     if available is not None and estimate > available:
         raise BeamError(

@@ -26,7 +26,9 @@ up to three step changes in cross-section, Int. J. Mech. Sci. 44 (2002) 2541-255
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -349,7 +351,9 @@ def estimate_bytes(n_modes: int, members: int) -> float:
     coefficients (4 per member and mode).
     """
     nodes = members + 1
-    sweep_arrays = 24 * max(_sweep_chunk(), nodes) * 8
+    # (node, trial) pairs of a sweep: the nodes times the first grid's trials, at most
+    # a chunk of the sweep
+    sweep_arrays = 24 * max(min(_sweep_chunk(), nodes * (2 * n_modes + 9)), nodes) * 8
     banded = 3 * 16 * 4 * members * 8
     shapes = 32 * members * n_modes + 16 * nodes * n_modes
     return float(sweep_arrays + banded + shapes)
@@ -363,30 +367,27 @@ def _sweep_chunk() -> int:
 
 def _check_scales(beam: Beam, n_modes: int) -> None:
     """Refuse magnitudes whose powers the method forms would overflow or underflow."""
-    worst: tuple[float, str] | None = None
+    worst: tuple[float, Callable[[], str]] | None = None
     length = beam.length
+    log_length = math.log10(length) if math.isfinite(length) and length > 0.0 else math.nan
     for seg in beam.segments:
         ei, mu, ell = seg.bending_stiffness, seg.mass_per_length, seg.length
-        values = {
-            f"segment length = {ell:g} m": ell,
-            f"beam length = {length:g} m": length,
-            f"E I = {ei:g} N m^2": ei,
-            f"rho A = {mu:g} kg/m": mu,
-        }
-        for what, v in values.items():
+        for name, v in (("segment length", ell), ("beam length", length), ("E I", ei),
+                        ("rho A", mu)):
             if not (math.isfinite(v) and v > 0.0):
-                raise BeamError(f"exact: {what} is not a positive finite number")
-        logs = {
-            f"segment length = {ell:g} m (its 4th power)": 4.0 * math.log10(ell),
-            f"beam length = {length:g} m (its cube)": 3.0 * math.log10(length),
-            f"E I / l^3 = {ei:g} / {ell:g}^3": math.log10(ei) - 3.0 * math.log10(ell),
-            f"rho A l = {mu:g} * {ell:g}": math.log10(mu) + math.log10(ell),
+                unit = {"E I": "N m^2", "rho A": "kg/m"}.get(name, "m")
+                raise BeamError(f"exact: {name} = {v:g} {unit} is not a positive finite number")
+        lei, lmu, lell = math.log10(ei), math.log10(mu), math.log10(ell)
+        logs: list[tuple[float, Callable[[], str]]] = [
+            (4.0 * lell, partial("segment length = {:g} m (its 4th power)".format, ell)),
+            (3.0 * log_length, partial("beam length = {:g} m (its cube)".format, length)),
+            (lei - 3.0 * lell, partial("E I / l^3 = {:g} / {:g}^3".format, ei, ell)),
+            (lmu + lell, partial("rho A l = {:g} * {:g}".format, mu, ell)),
             # omega^2 of mode n_modes ~ (n pi)^4 E I / (rho A L^4)
-            f"omega^2 ~ E I / (rho A L^4) = {ei:g} / ({mu:g} * {length:g}^4)": math.log10(ei)
-            - math.log10(mu)
-            - 4.0 * math.log10(length)
-            + 4.0 * math.log10(math.pi * (n_modes + 2)),
-        }
+            (lei - lmu - 4.0 * log_length + 4.0 * math.log10(math.pi * (n_modes + 2)),
+             partial("omega^2 ~ E I / (rho A L^4) = {:g} / ({:g} * {:g}^4)".format,
+                     ei, mu, length)),
+        ]
         # loads relative to the bending stiffness (0 is none): a foundation or an axial
         # force 1e-200 of it puts a would-be rigid-body mode at omega ~ 1e-100 rad/s
         for value, name, unit, power in (
@@ -395,15 +396,17 @@ def _check_scales(beam: Beam, n_modes: int) -> None:
             (abs(seg.axial_force), "axial_force", "N", 2.0),
         ):
             if value > 0.0:
-                what = (f"{name} l^{power:g} / E I = {value:g} {unit} * {ell:g}^{power:g} / "
-                        f"{ei:g} (a load meant to be none is 0)")
-                logs[what] = math.log10(value) + power * math.log10(ell) - math.log10(ei)
-        for what, v in logs.items():
+                logs.append((
+                    math.log10(value) + power * lell - lei,
+                    partial("{0} l^{3:g} / E I = {1:g} {2} * {4:g}^{3:g} / {5:g} (a load meant "
+                            "to be none is 0)".format, name, value, unit, power, ell, ei),
+                ))
+        for v, what in logs:
             if abs(v) > _LOG_RANGE and (worst is None or abs(v) > worst[0]):
                 worst = (abs(v), what)
     if worst is not None:
         raise BeamError(
-            f"exact: {worst[1]} is outside the range the method computes in "
+            f"exact: {worst[1]()} is outside the range the method computes in "
             f"(10^-{_LOG_RANGE:g} .. 10^{_LOG_RANGE:g} in SI units); rescale the model"
         )
 
