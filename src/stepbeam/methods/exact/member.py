@@ -53,12 +53,15 @@ __all__ = [
     "NU_SERIES",
     "NU_TRANSFER",
     "Member",
+    "MemberRows",
     "StiffnessBlocks",
     "TransferTerms",
     "clamped_count",
+    "member_rows",
     "stiffness_blocks",
     "stiffness_coefficients",
     "transfer_phi",
+    "transfer_rows",
     "transfer_terms",
 ]
 
@@ -150,6 +153,11 @@ def _derive_series(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
 _K_SERIES, _Q_SERIES, _G_SERIES, _PHI_SERIES = _derive_series(_TERMS)
 #: k1..k6 and Q as one table, evaluated together (one Horner loop for all seven)
 _KQ_SERIES = np.vstack([_K_SERIES, _Q_SERIES])
+#: the tables of k1..k6, Q and of phi_0..phi_3 (padded with zero series to seven rows),
+#: (terms, 2, 7): both at once, each with its own u
+_KQ_PHI_TABLE = np.stack(
+    [_KQ_SERIES, np.vstack([_PHI_SERIES, np.zeros((3, _TERMS))])]
+).transpose(2, 0, 1)
 
 
 def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -158,15 +166,19 @@ def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
     the same rounding, as one series at a time)."""
     u = np.asarray(u, dtype=float)
     if coefficients.ndim == 1:
-        out = np.full_like(u, coefficients[-1])
-        for c in coefficients[-2::-1]:
-            out = out * u + c
-        return out
-    expand = (slice(None),) + (None,) * u.ndim
-    table = coefficients.T[(slice(None), *expand)]  # (terms, series, 1, ...)
-    out = np.broadcast_to(table[-1], (len(coefficients), *u.shape))
-    for c in table[-2::-1]:
-        out = out * u + c
+        return _horner_rows(coefficients, u)
+    table = coefficients.T.reshape(coefficients.shape[::-1] + (1,) * u.ndim)
+    return _horner_rows(table, u)
+
+
+def _horner_rows(table: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """sum_j table[j] u^j by Horner's rule, ``table`` (terms, ...) broadcast against ``u``
+    (one multiplication and one addition per term and entry, in place)."""
+    out = np.asarray(table[-1] * u)
+    out += table[-2]
+    for c in table[-3::-1]:
+        out *= u
+        out += c
     return out
 
 
@@ -186,15 +198,39 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         ``(k1, k2, k3, k4, k5, k6, d_scaled)``; ``d_scaled`` has the sign of D, which
         together with ``floor(nu / pi)`` gives the clamped-clamped count (`clamped_count`).
     """
-    nu_in = nu = np.asarray(nu, dtype=float)
+    k, d_scaled, _ = _coefficient_rows(np.asarray(nu, dtype=float))
+    return (*k, d_scaled)
+
+
+def _coefficient_rows(
+    nu: np.ndarray, u_transfer: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """k1..k6 as one array (6, *nu.shape), D / cosh(nu) and, for ``u_transfer`` (nu^4
+    where the transfer series is wanted, 0 elsewhere), phi_0..phi_3 (4, *nu.shape).
+
+    The closed forms with every term divided by cosh nu above `NU_SERIES`, the series
+    in u = nu^4 at or below it (both series in one Horner loop).
+    """
     small = nu <= NU_SERIES
-    out = []
-    if np.all(small):
-        u = nu**4
-        *out, q = _horner(_KQ_SERIES, u)
-        d_scaled = u * q / np.cosh(nu)
-        return (*out, d_scaled)
-    nu = np.where(small, 2.0, nu)  # the series serve there; keep the closed forms finite
+    all_small = bool(small.all())
+    any_small = all_small or bool(small.any())
+    phi = None
+    if any_small:
+        u = nu**4 if all_small else np.where(small, nu, 0.0) ** 4
+        if u_transfer is None:
+            kq = _horner(_KQ_SERIES, u)
+        else:
+            both = np.empty((2, 1, *u.shape))
+            both[0, 0], both[1, 0] = u, u_transfer
+            table = _KQ_PHI_TABLE.reshape(_KQ_PHI_TABLE.shape[:3] + (1,) * u.ndim)
+            kq, phi = _horner_rows(table, both)
+            phi = phi[:4]
+        series = u * kq[6] / np.cosh(nu if all_small else np.minimum(nu, 1e3))
+        if all_small:
+            return kq[:6], series, phi
+        nu = np.where(small, 2.0, nu)  # the series serve there; keep the closed forms finite
+    elif u_transfer is not None:
+        phi = _horner(_PHI_SERIES, u_transfer)
     e = np.exp(-nu)
     e2 = e * e
     sech = 2.0 * e / (1.0 + e2)
@@ -202,22 +238,23 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
     c, s = np.cos(nu), np.sin(nu)
     d_scaled = sech - c
     nu2 = nu * nu
-    k = [
-        nu2 * nu * (c * tanh + s) / d_scaled,
-        nu2 * s * tanh / d_scaled,
-        nu * (s - c * tanh) / d_scaled,
-        nu2 * nu * (tanh + s * sech) / d_scaled,
-        nu2 * (1.0 - c * sech) / d_scaled,
-        nu * (tanh - s * sech) / d_scaled,
-    ]
-    if np.any(small):
-        nu = np.asarray(nu_in, dtype=float)
-        u = np.where(small, nu, 0.0) ** 4
-        *kser, q = _horner(_KQ_SERIES, u)
-        k = [np.where(small, kser[j], k[j]) for j in range(6)]
-        series = u * q / np.cosh(np.minimum(nu, 1e3))
+    # k_j = nu^p (...) / d_scaled, the same operations as one at a time
+    k = np.empty((6, *nu.shape))
+    ct, ss = c * tanh, s * sech
+    np.add(ct, s, out=k[0])
+    np.multiply(nu2 * s, tanh, out=k[1])
+    np.subtract(s, ct, out=k[2])
+    np.add(tanh, ss, out=k[3])
+    np.subtract(1.0, c * sech, out=k[4])
+    np.subtract(tanh, ss, out=k[5])
+    k[0::3] *= nu2 * nu
+    k[2::3] *= nu
+    k[4] *= nu2
+    k /= d_scaled
+    if any_small:
+        k = np.where(small, kq[:6], k)
         d_scaled = np.where(small, series, d_scaled)
-    return (*k, d_scaled)
+    return k, d_scaled, phi
 
 
 def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
@@ -266,19 +303,46 @@ def stiffness_blocks(length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> Stif
     StiffnessBlocks
         a, b, c, pww, pwt, ptt [N/m, N, N m], nu and the clamped-clamped count J0.
     """
+    rows = member_rows(length, ei, b4, transfer=False)
+    a, b, c, pww, pwt, ptt = rows.k
+    return StiffnessBlocks(a=a, b=b, c=c, pww=pww, pwt=pwt, ptt=ptt, nu=rows.nu, j0=rows.j0)
+
+
+class MemberRows(NamedTuple):
+    """`StiffnessBlocks` as one array, with what the transfer form needs.
+
+    ``k`` (6, ...) holds a, b, c, pww, pwt, ptt [N/m, N, N m]; ``short`` is nu <=
+    `NU_TRANSFER` and ``phi`` (4, ...), where a member is short at some trial,
+    phi_0..phi_3 of nu^4 where short and of 0 elsewhere (`transfer_phi`), else None.
+    """
+
+    k: np.ndarray
+    nu: np.ndarray
+    j0: np.ndarray
+    short: np.ndarray
+    phi: np.ndarray | None
+
+
+def member_rows(
+    length: np.ndarray, ei: np.ndarray, b4: np.ndarray, transfer: bool = True
+) -> MemberRows:
+    """`stiffness_blocks` as one array (`MemberRows`) and, with ``transfer``, the transfer
+    series of the members short at some trial (both series in one Horner loop).
+
+    Parameters as for `stiffness_blocks`; every entry is computed as it would be one
+    quantity at a time (the same operations in the same order).
+    """
     nu = length * np.sqrt(np.sqrt(b4))
-    k1, k2, k3, k4, k5, k6, d_scaled = stiffness_coefficients(nu)
-    scale = ei / length**3
-    return StiffnessBlocks(
-        a=scale * k1,
-        b=scale * k2 * length,
-        c=scale * k3 * length**2,
-        pww=-scale * k4,
-        pwt=scale * k5 * length,
-        ptt=scale * k6 * length**2,
-        nu=nu,
-        j0=clamped_count(nu, d_scaled),
-    )
+    short = np.asarray(nu <= NU_TRANSFER)
+    u_transfer = None
+    if transfer and short.any():
+        u_transfer = np.where(short, nu, 0.0) ** 4
+    k, d_scaled, phi = _coefficient_rows(nu, u_transfer)
+    k *= ei / length**3  # a = scale k1, b = scale k2 l, c = scale k3 l^2, pww = -scale k4, ...
+    k[1::3] *= length
+    k[2::3] *= length**2
+    k[3] *= -1.0
+    return MemberRows(k=k, nu=nu, j0=clamped_count(nu, d_scaled), short=short, phi=phi)
 
 
 class TransferTerms(NamedTuple):
@@ -309,16 +373,33 @@ def transfer_terms(
     u : ndarray
         nu^4 where the series is wanted (small), 0 elsewhere.
     """
-    p0, p1, p2, p3 = transfer_phi(u)
-    return TransferTerms(
-        tp=p0,
-        tq=length * p1,
-        tr=b4 * length**3 * p3 / 6.0,
-        te=length**2 * p2 / (2.0 * ei),
-        tf=length**3 * p3 / (6.0 * ei),
-        tg=length * p1 / ei,
-        th=ei * ei * b4,
-    )
+    return TransferTerms(*transfer_rows(length, ei, b4, _horner(_PHI_SERIES, u)))
+
+
+def transfer_rows(
+    length: np.ndarray,
+    ei: np.ndarray,
+    b4: np.ndarray,
+    phi: np.ndarray,
+    out: np.ndarray | None = None,
+) -> np.ndarray:
+    """`TransferTerms` (tp, tq, tr, te, tf, tg, th) as one array (7, ...) (or into
+    ``out``), from ``phi`` (4, ...): phi_0..phi_3 (`transfer_phi`)."""
+    if out is None:
+        out = np.empty((7, *phi.shape[1:]))
+    p0, p1, p2, p3 = phi
+    l3 = length**3
+    out[0] = p0
+    np.multiply(length, p1, out=out[1])
+    np.multiply(b4 * l3, p3, out=out[2])
+    out[2] /= 6.0
+    np.multiply(length**2, p2, out=out[3])
+    out[3] /= 2.0 * ei
+    np.multiply(l3, p3, out=out[4])
+    out[4] /= 6.0 * ei
+    np.divide(out[1], ei, out=out[5])
+    np.multiply(ei * ei, b4, out=out[6])
+    return out
 
 
 class Member:

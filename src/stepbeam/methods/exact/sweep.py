@@ -40,7 +40,7 @@ import numpy as np
 from ...model import Beam
 from .._common import attachments_on_nodes
 from .._timoshenko import member_grid, member_values
-from .member import NU_TRANSFER, Member, stiffness_blocks, transfer_terms
+from .member import NU_TRANSFER, Member, member_rows, transfer_rows
 
 __all__ = [
     "MemberChain",
@@ -277,20 +277,44 @@ class SweepResult:
 
 
 # --------------------------------------------------------------------------- member values
+#: the rows of `_Values.k` (one member at a trial): K11 (a, b, c), -b, then K12's entries
+#: in the orders the elimination step multiplies them (`_stiffness_step`):
+#: (pww, pwt, pww, pwt), (ptw, ptt, ptw, ptt), (pwt, pww, ptt, ptw)
+_A, _B, _C, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 4, 5, 8, 9
+#: `_Values.k` from (a, b, c, pww, pwt, ptt) (`.member.MemberRows`; ptw = -pwt) ...
+_EULER_ROWS = np.array([0, 1, 2, 1, 3, 4, 3, 4, 4, 5, 4, 5, 4, 3, 5, 4])
+_EULER_SIGNS = np.array([1.0, 1, 1, -1, 1, 1, 1, 1, -1, 1, -1, 1, 1, 1, 1, -1])[:, None, None]
+#: ... and from a 4 x 4 K of the dofs (w, psi) at both ends, flattened (4 row + column)
+_GRID_ROWS = np.array([0, 1, 5, 1, 2, 3, 2, 3, 6, 7, 6, 7, 3, 2, 7, 6])
+_GRID_SIGNS = np.array([1.0, 1, 1, -1] + [1.0] * 12)[:, None]
+#: the transfer form's C (rows Z0, Z1, W0, W1 of the coefficients of S) then C0, as
+#: entries of (tp, tq, tr, te, tf, tg, th, th te, th tf, th tg) (`_StepTerms`) ...
+_EULER_CC = np.array([4, 3, 3, 5, 1, 0, 0, 2, 0, 1, 2, 0, 7, 8, 9, 7])
+_EULER_CC_SIGNS = np.array([-1.0, 1, -1, 1, -1, 1, -1, 1] + [1.0] * 8)[:, None, None]
+#: ... and of a general 4 x 4 transfer matrix, flattened: C = (-T[:, 3], T[:, 2]), C0 =
+#: T[:, :2]
+_MATRIX_CC = np.array([3, 2, 7, 6, 11, 10, 15, 14, 0, 1, 4, 5, 8, 9, 12, 13])
+_MATRIX_CC_SIGNS = np.array([-1.0, 1] * 4 + [1.0] * 8)
+
+
 class _Values:
     """Per member kind and trial: stiffness blocks, transfer entries and J0.
 
-    Every array is (members, trials): the chain's member kinds x its trial frequencies,
-    or (`of_members`) the members of many designs x one trial each.
+    Every array is over (members, trials): the chain's member kinds x its trial
+    frequencies, or (`of_members`) the members of many designs x one trial each. ``k``
+    (members, 16, trials) holds the stiffness form's terms (rows `_A` ..), ``cc``
+    (members, trials, 16) the transfer form's (C, then C0, of `_transfer_step`) where
+    a member is short at some trial.
     """
 
     def __init__(self, chain: MemberChain, omega: np.ndarray) -> None:
         kinds = chain.kind_members
         self.pole: np.ndarray | None = None
-        self._terms: _StepTerms | None = None
         #: (members, trials, 4, 4) transfer matrices of short loaded members (None:
         #: Euler-Bernoulli's entries tp .. th, or no transfer form)
         self.tm: np.ndarray | None = None
+        self.t: np.ndarray | None = None
+        self.cc: np.ndarray | None = None
         if kinds.loaded:
             self._loaded(kinds, omega)
             return
@@ -316,8 +340,9 @@ class _Values:
         ``omega`` (n,) [rad/s]; Euler-Bernoulli members without ``kga`` and ``rho_i``."""
         out = object.__new__(cls)
         out.pole = None
-        out._terms = None
         out.tm = None
+        out.t = None
+        out.cc = None
         if kga is not None and rho_i is not None:
             out._timoshenko(*member_values(ei, kga, rho_a, rho_i, length, omega[None, :]))
         else:
@@ -326,34 +351,35 @@ class _Values:
 
     def _euler(self, length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> None:
         """Euler-Bernoulli members (`.member`), transfer terms where nu <= NU_TRANSFER."""
-        k = stiffness_blocks(length, ei, b4)
-        nu = k.nu
-        self.nu = nu
-        self.j0 = k.j0
-        # K11 = [[a, b], [b, c]], K22 = [[a, -b], [-b, c]], K12 = [[pww, pwt], [ptw, ptt]]
-        self.a, self.b, self.c = k.a, k.b, k.c
-        self.pww, self.pwt, self.ptt = k.pww, k.pwt, k.ptt
-        self.ptw = -self.pwt
-        self.short = np.asarray(nu <= NU_TRANSFER)
-        self.any_short = np.asarray(self.short.any(axis=1))
-        self.all_short = np.asarray(self.short.all(axis=1))
-        if self.any_short.any():
-            t = transfer_terms(length, ei, b4, np.where(self.short, nu, 0.0) ** 4)
+        rows = member_rows(length, ei, b4)
+        self.nu = rows.nu
+        self.j0 = rows.j0
+        self.short = rows.short
+        self.k = _terms(rows.k, _EULER_ROWS, _EULER_SIGNS, 0)
+        self._flags()
+        if rows.phi is not None:
             # T11 = T22 = [[tp, tq], [tr, tp]], T12 = [[te, tf], [tg, te]], T21 = th T12
-            self.tp, self.tq, self.tr = t.tp, t.tq, t.tr
-            self.te, self.tf, self.tg, self.th = t.te, t.tf, t.tg, t.th
+            t = np.empty((10, *rows.nu.shape))
+            transfer_rows(length, ei, b4, rows.phi, out=t[:7])
+            np.multiply(t[6], t[3:6], out=t[7:])
+            self.t = t
+            self.cc = _terms(t, _EULER_CC, _EULER_CC_SIGNS, -1)
 
     def _timoshenko(self, k: np.ndarray, j0: np.ndarray, pole: np.ndarray) -> None:
         """Rayleigh or Timoshenko members: the exact K, J0 and pole distance of
         `.._timoshenko.member_grid` (dofs w, psi), always in the stiffness form."""
         self.j0 = j0
         self.pole = pole
-        self.a, self.b, self.c = k[..., 0, 0], k[..., 0, 1], k[..., 1, 1]
-        self.pww, self.pwt = k[..., 0, 2], k[..., 0, 3]
-        self.ptw, self.ptt = k[..., 1, 2], k[..., 1, 3]
+        self.k = _grid_terms(k)
         self.short = np.zeros(j0.shape, dtype=bool)
+        self._flags()
+
+    def _flags(self) -> None:
         self.any_short = np.asarray(self.short.any(axis=1))
         self.all_short = np.asarray(self.short.all(axis=1))
+        #: per member: whether the stiffness form and the transfer form serve somewhere
+        self.stiff = (~self.all_short).tolist()
+        self.transfer = self.any_short.tolist()
 
     def _loaded(self, kinds: Member, trial: np.ndarray) -> None:
         """Members under axial force or on a foundation: the exact K and J0 of `.loaded`
@@ -370,14 +396,11 @@ class _Values:
         )
         self.j0 = j0
         self.pole = pole
-        self.a, self.b, self.c = k[..., 0, 0], k[..., 0, 1], k[..., 1, 1]
-        self.pww, self.pwt = k[..., 0, 2], k[..., 0, 3]
-        self.ptw, self.ptt = k[..., 1, 2], k[..., 1, 3]
+        self.k = _grid_terms(k)
         # members short at the trial (largest wavenumber times l <= NU_TRANSFER, as nu
         # for Euler-Bernoulli members) take the transfer form, as in `_euler`
         self.short = np.asarray(largest_root(par) <= NU_TRANSFER**2)
-        self.any_short = np.asarray(self.short.any(axis=1))
-        self.all_short = np.asarray(self.short.all(axis=1))
+        self._flags()
         if self.any_short.any():
             where = np.nonzero(self.short)
             t = transfer(tuple(v[where] for v in par), 1.0)  # type: ignore[arg-type]
@@ -391,13 +414,26 @@ class _Values:
             to_y[:, 3, 2], to_y[:, 2, 3] = ell / ei, -(ell**2) / ei
             self.tm = np.zeros((*self.short.shape, 4, 4))
             self.tm[where] = to_z @ t @ to_y
+            cc = np.take(self.tm.reshape(*self.short.shape, 16), _MATRIX_CC, axis=-1)
+            cc *= _MATRIX_CC_SIGNS
+            self.cc = cc
 
-    def step_terms(self) -> _StepTerms:
-        """The elimination-step terms of every member kind (built once, shared by the
-        left and the mirrored elimination)."""
-        if self._terms is None:
-            self._terms = _StepTerms(self, np.arange(len(self.j0)))
-        return self._terms
+
+def _terms(rows: np.ndarray, take: np.ndarray, signs: np.ndarray, axis: int) -> np.ndarray:
+    """``rows[take] * signs`` (rows (R, members, trials)) as (members, 16, trials)
+    (``axis`` 0) or (members, trials, 16) (``axis`` -1), C-contiguous."""
+    out = np.take(rows, take, axis=0)
+    out *= signs
+    if axis == 0:
+        return np.ascontiguousarray(out.transpose(1, 0, 2))
+    return np.ascontiguousarray(out.transpose(1, 2, 0))
+
+
+def _grid_terms(k: np.ndarray) -> np.ndarray:
+    """`_Values.k` from K (members, trials, 4, 4) of the dofs (w, psi) at both ends."""
+    out = np.take(k.reshape(*k.shape[:2], 16).transpose(0, 2, 1), _GRID_ROWS, axis=1)
+    out *= _GRID_SIGNS
+    return out
 
 
 @dataclass
@@ -430,198 +466,214 @@ def eliminate(
     ``values``, ``lengths`` the members' lengths, (N,) or (N, n) [m], ``attach_t`` and
     ``attach_r`` (N + 1, n) the nodes' k - omega^2 m and k_r - omega^2 J.
 
-    The member terms of every step are gathered for a block of nodes at once; the loop
-    over nodes does only the recurrence S_i -> S_{i+1}. The pivots' inertia and rounding
-    factors of fully free nodes are evaluated afterwards for all nodes together.
+    The loop over nodes does only the recurrence S_i -> S_{i+1}, on the entries (ww,
+    wt, tt) of S as rows over the trials. The pivots' inertia and rounding factors of
+    fully free nodes are evaluated afterwards for all nodes together. Floating-point
+    errors are the caller's to silence (huge pivots are part of the method).
     """
     n = attach_t.shape[1]
     n_nodes = len(free)
-    side = _Side(
-        s=np.zeros((3, n_nodes, n)),
-        neg=np.zeros((n_nodes, n), dtype=np.int64),
-        bad=np.ones((n_nodes, n)),
-    )
+    history = np.empty((n_nodes, 3, n))  # S_i: (ww, wt, tt) x trials
+    neg = np.zeros((n_nodes, n), dtype=np.int64)
+    bad = np.ones((n_nodes, n))
+    attach = np.stack([attach_t, attach_r], axis=1)  # (n_nodes, 2, n)
+    history[0, 1] = 0.0
+    history[0, 0::2] = attach[0]
     full = free[:, 0] & free[:, 1]
-    st = np.zeros((n, 2, 2))  # S_i, full symmetric
-    st[:, 0, 0] = attach_t[0]
-    st[:, 1, 1] = attach_r[0]
-    history = np.empty((n_nodes, n, 2, 2))
-    state: tuple[Entries, Entries]
-    for first in range(0, n_nodes - 1, _BLOCK):
-        last = min(n_nodes - 1, first + _BLOCK)
-        if len(values.j0) <= _BLOCK:  # few kinds: their terms once, for both sides
-            block = values.step_terms().take(kinds[first:last])
-        else:
-            block = _StepTerms(values, kinds[first:last])
-        for i in range(first, last):
-            history[i] = st
-            kd = kinds[i]
-            j = i - first
-            if full[i]:
-                new = block.step(j, st)
+    kind_of = kinds.tolist()
+    for i, is_full in enumerate(full[:-1].tolist()):
+        s, new, kd = history[i], history[i + 1], kind_of[i]
+        if is_full:
+            if values.stiff[kd]:
+                _stiffness_step(values.k[kd], s, new)
+                if values.transfer[kd]:
+                    assert values.cc is not None
+                    _transfer_step(values.cc[kd], s, new, values.short[kd])
             else:
-                sa, sc = st[:, 0, 0], st[:, 1, 1]
-                fw, ft = bool(free[i, 0]), bool(free[i, 1])
-                a, b, c = values.a[kd], values.b[kd], values.c[kd]
-                pww, pwt = values.pww[kd], values.pwt[kd]
-                ptw, ptt = values.ptw[kd], values.ptt[kd]
-                length = lengths[i]
-                if fw or ft:
-                    d = sa + a if fw else sc + c
-                    d = np.where(d == 0.0, _TINY, d)
-                    side.neg[i] = d < 0.0
-                    rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
-                    if fw:
-                        summands = np.abs(sa) + np.abs(a)
-                        coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
-                            np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
-                        )
-                    else:
-                        summands = np.abs(sc) + np.abs(c)
-                        coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
-                            np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
-                        )
-                    side.bad[i] = np.maximum(summands, coupling) / np.abs(d)
-                    if not values.all_short[kd]:
-                        na = a - rw * rw / d
-                        nb = -b - rw * rt / d
-                        nc = c - rt * rt / d
-                    one, zero = 1.0, 0.0
-                    if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
-                        state = ((zero, zero, one, zero), (sc, zero, zero, one))
-                    else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
-                        state = ((one, zero, zero, zero), (zero, one, -sa, zero))
-                    if values.any_short[kd]:
-                        ta, tb, tc = _transfer(values, kd, *state)
-                        if values.all_short[kd]:
-                            na, nb, nc = ta, tb, tc
-                        else:
-                            short = values.short[kd]
-                            na, nb, nc = (
-                                np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
-                            )
-                else:
-                    na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
-                new = np.empty((n, 2, 2))
-                new[:, 0, 0], new[:, 1, 1] = na, nc
-                new[:, 0, 1] = new[:, 1, 0] = nb
-            st = new
-            st[:, 0, 0] += attach_t[i + 1]
-            st[:, 1, 1] += attach_r[i + 1]
-    history[-1] = st
-    side.s[0], side.s[1], side.s[2] = history[:, :, 0, 0], history[:, :, 0, 1], history[:, :, 1, 1]
-    _full_pivots(kinds, lengths, values, side, np.flatnonzero(full[:-1]))
-    return side
+                assert values.cc is not None
+                _transfer_step(values.cc[kd], s, new)
+        else:
+            _held_step(values, kd, s, new, free[i], lengths[i], neg[i], bad[i])
+        new[0::2] += attach[i + 1]
+    _full_pivots(kinds, lengths, values, history, neg, bad, np.flatnonzero(full[:-1]))
+    return _Side(s=history.transpose(1, 0, 2), neg=neg, bad=bad)
 
 
-class _StepTerms:
-    """The terms of the elimination step of a block of members (fully free left node).
+#: the entries of (dc, db, da) giving (ia, ia, ib, ib, ib, ib, ic, ic) of D^-1 (times det)
+_INVERSE = np.array([2, 2, 1, 1, 1, 1, 0, 0])
+_INVERSE_SIGNS = np.array([1.0, 1, -1, -1, -1, -1, 1, 1])[:, None]
 
-    Stiffness form: ``S' = K22 - K21 (S + K11)^-1 K12``. Transfer form:
-    ``[Z; W] = C0 + C S`` with Z = T11 + T12 G S, W = T21 + T22 G S (4 x 2, S the
-    full symmetric 2 x 2) and ``S' = [[-W10, -W11], [W00, W01]] Z^-1``.
+
+def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+    """``S' = K22 - K21 (S + K11)^-1 K12`` into ``out`` (3, n) from S = ``s`` (3, n),
+    with ``k`` (16, n) the member's terms (`_Values.k`).
+
+    The operations and their order of the scalar formulas ``D = S + K11``, ``X = D^-1
+    K12`` (entries xww, xwt, xtw, xtt), ``S'_ww = a - (pww xww + ptw xtw)``, ``S'_tt = c -
+    (pwt xwt + ptt xtt)``, ``S'_wt = -b - (pww xwt + ptw xtt + pwt xww + ptt xtw) / 2``
+    (the same rounding), a few entries per array operation.
     """
+    d = s + k[0:3]
+    det = d[0] * d[2]
+    det -= d[1] * d[1]
+    det[det == 0.0] = _TINY
+    inverse = np.take(d, _INVERSE, axis=0)
+    inverse *= _INVERSE_SIGNS
+    inverse /= det
+    x = inverse[0:4] * k[4:8]
+    x += inverse[4:8] * k[8:12]
+    diagonal = k[4:6] * x[0:2]
+    diagonal += k[8:10] * x[2:4]
+    np.subtract(k[0:3:2], diagonal, out=out[0::2])
+    r = k[12:16] * x
+    off = r[1] + r[3]
+    off += r[0]
+    off += r[2]
+    off *= 0.5
+    np.subtract(k[3], off, out=out[1])
 
-    def __init__(self, v: _Values, kinds: np.ndarray) -> None:
-        self.stiff = ~v.all_short[kinds]
-        self.transfer = v.any_short[kinds]
-        self.mixed = self.stiff & self.transfer
-        self.short = v.short[kinds]  # (B, n)
-        if self.stiff.any():
-            a, b, c = v.a[kinds], v.b[kinds], v.c[kinds]
-            pww, pwt, ptw, ptt = v.pww[kinds], v.pwt[kinds], v.ptw[kinds], v.ptt[kinds]
-            self.k11 = np.stack([np.stack([a, b], -1), np.stack([b, c], -1)], -2)  # (B, n, 2, 2)
-            self.base = np.stack([a, c], axis=-1)
-            self.b = b
-            self.k12 = np.stack([np.stack([pww, pwt], -1), np.stack([ptw, ptt], -1)], -2)
-        if self.transfer.any() and v.tm is not None:  # a general transfer matrix
-            tm = v.tm[np.where(self.transfer, kinds, 0)]  # (B, n, 4, 4)
-            self.c0 = np.ascontiguousarray(tm[..., :2])  # rows (Z0, Z1, W0, W1)
-            # times G = [[0, 1], [-1, 0]]: (M, V) = G S (w, theta)
-            self.c = np.ascontiguousarray(np.stack([-tm[..., 3], tm[..., 2]], axis=-1))
-        elif self.transfer.any():
-            sel = np.where(self.transfer, kinds, 0)
-            p, qq, r = v.tp[sel], v.tq[sel], v.tr[sel]
-            e, f, g, h = v.te[sel], v.tf[sel], v.tg[sel], v.th[sel]
-            he = h * e
-            # Z = T11 + T12 G S and W = T21 + T22 G S, rows (Z0, Z1, W0, W1)
-            self.c0 = np.stack(
-                [np.stack(row, axis=-1) for row in ((p, qq), (r, p), (he, h * f), (h * g, he))],
-                axis=-2,
-            )  # (B, n, 4, 2)
-            self.c = np.stack(
-                [np.stack(row, axis=-1) for row in ((-f, e), (-e, g), (-qq, p), (-p, r))],
-                axis=-2,
-            )  # (B, n, 4, 2): the coefficients of the full symmetric S
 
-    def take(self, kinds: np.ndarray) -> _StepTerms:
-        """The terms of the members of ``kinds`` (these terms being those of all kinds)."""
-        out = object.__new__(_StepTerms)
-        for name, value in vars(self).items():
-            setattr(out, name, value[kinds])
-        return out
+#: the entries of Z, W (rows of ``C0 + C S``, flattened) in the products of `_transfer_step`
+_ZW = np.array([7, 5, 6, 4, 0, 6, 4, 7, 5, 1, 2, 0, 1, 3, 3, 3, 1, 0, 2, 2])
+#: the entries (ww, wt, wt, tt) of S (full 2 x 2, row by row) from (ww, wt, tt)
+_FULL = np.array([0, 1, 1, 2])
 
-    def step(self, j: int, s: np.ndarray) -> np.ndarray:
-        """S_{i+1} without the attachments of node i + 1, from S_i, both (n, 2, 2)."""
-        if self.stiff[j]:
-            # the operations and their order of the scalar formulas (same rounding)
-            d = s + self.k11[j]
-            da, db, dc = d[:, 0, 0], d[:, 0, 1], d[:, 1, 1]
-            det = da * dc - db * db
-            det[det == 0.0] = _TINY
-            ia, ib, ic = dc / det, -db / det, da / det
-            k12 = self.k12[j]  # rows (pww, pwt), (ptw, ptt)
-            x = ia[:, None] * k12[:, 0] + ib[:, None] * k12[:, 1]  # (xww, xwt)
-            y = ib[:, None] * k12[:, 0] + ic[:, None] * k12[:, 1]  # (xtw, xtt)
-            ac = self.base[j] - (k12[:, 0] * x + k12[:, 1] * y)
-            (pww, pwt), (ptw, ptt) = k12[:, 0].T, k12[:, 1].T
-            nb = -self.b[j] - 0.5 * (pww * x[:, 1] + ptw * y[:, 1] + pwt * x[:, 0] + ptt * y[:, 0])
-            stiff = np.empty_like(s)
-            stiff[:, 0, 0], stiff[:, 1, 1] = ac[:, 0], ac[:, 1]
-            stiff[:, 0, 1] = stiff[:, 1, 0] = nb
-            if not self.transfer[j]:
-                return stiff
-        zw = self.c0[j] + np.matmul(self.c[j], s)
-        (z00, z01), (z10, z11), (w00, w01), (w10, w11) = zw.transpose(1, 2, 0)
-        det = z00 * z11 - z01 * z10
-        det[det == 0.0] = _TINY
-        # S' = [[-w10, -w11], [w00, w01]] Z^-1
-        out = np.empty_like(s)
-        out[:, 0, 0] = (w11 * z10 - w10 * z11) / det
-        out[:, 0, 1] = out[:, 1, 0] = 0.5 * (
-            (w10 * z01 - w11 * z00) / det + (w00 * z11 - w01 * z10) / det
-        )
-        out[:, 1, 1] = (w01 * z00 - w00 * z01) / det
-        if self.mixed[j]:
-            return np.where(self.short[j][:, None, None], out, stiff)
-        return out
+
+def _transfer_step(
+    cc: np.ndarray, s: np.ndarray, out: np.ndarray, short: np.ndarray | None = None
+) -> None:
+    """``S' = [[-W10, -W11], [W00, W01]] Z^-1`` into ``out`` (3, n) from S = ``s`` (3, n),
+    ``[Z; W] = C0 + C S`` (``cc`` (n, 16): C then C0, 4 x 2 each, of `_Values.cc`); only
+    the trials where ``short`` if given.
+
+    ``C S`` by `numpy.matmul` on S as full 2 x 2 matrices, then the scalar formulas'
+    operations, a few entries per array operation.
+    """
+    n = s.shape[1]
+    full = np.take(s.T, _FULL, axis=1).reshape(n, 2, 2)
+    zw = np.matmul(cc[:, :8].reshape(n, 4, 2), full).reshape(n, 8)
+    zw += cc[:, 8:]
+    g = np.take(zw.T, _ZW, axis=0)
+    p = g[0:10] * g[10:20]
+    # w11 z10 - w10 z11, w01 z00 - w00 z01, w10 z01 - w11 z00, w00 z11 - w01 z10, det Z
+    q = p[0:5] - p[5:10]
+    det = q[4]
+    det[det == 0.0] = _TINY
+    if short is None:
+        new = out
+    else:
+        new = np.empty_like(out)
+    np.divide(q[0:2], det, out=new[0::2])
+    off = q[2:4] / det
+    np.add(off[0], off[1], out=new[1])
+    new[1] *= 0.5
+    if short is not None:
+        np.copyto(out, new, where=short)
+
+
+def _held_step(
+    values: _Values,
+    kd: int,
+    s: np.ndarray,
+    out: np.ndarray,
+    free: np.ndarray,
+    length: np.ndarray,
+    neg: np.ndarray,
+    bad: np.ndarray,
+) -> None:
+    """The step from a node with a held DOF: ``out`` (3, n) from S = ``s`` (3, n), and the
+    pivot's ``neg`` and ``bad`` (n,) (rows of `_Side`) where one DOF is free."""
+    k = values.k[kd]
+    sa, sc = s[0], s[2]
+    fw, ft = bool(free[0]), bool(free[1])
+    a, b, c = k[_A], k[_B], k[_C]
+    pww, pwt, ptw, ptt = k[_PWW], k[_PWT], k[_PTW], k[_PTT]
+    state: tuple[Entries, Entries]
+    if fw or ft:
+        d = sa + a if fw else sc + c
+        d = np.where(d == 0.0, _TINY, d)
+        neg[:] = d < 0.0
+        rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
+        if fw:
+            summands = np.abs(sa) + np.abs(a)
+            coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
+                np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
+            )
+        else:
+            summands = np.abs(sc) + np.abs(c)
+            coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
+                np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
+            )
+        bad[:] = np.maximum(summands, coupling) / np.abs(d)
+        if values.stiff[kd]:
+            na = a - rw * rw / d
+            nb = -b - rw * rt / d
+            nc = c - rt * rt / d
+        one, zero = 1.0, 0.0
+        if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
+            state = ((zero, zero, one, zero), (sc, zero, zero, one))
+        else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
+            state = ((one, zero, zero, zero), (zero, one, -sa, zero))
+        if values.transfer[kd]:
+            ta, tb, tc = _transfer(values, kd, *state)
+            if not values.stiff[kd]:
+                na, nb, nc = ta, tb, tc
+            else:
+                short = values.short[kd]
+                na, nb, nc = (
+                    np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
+                )
+    else:
+        na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
+    out[0], out[1], out[2] = na, nb, nc
 
 
 def _full_pivots(
-    kinds: np.ndarray, lengths: np.ndarray, values: _Values, side: _Side, nodes: np.ndarray
+    kinds: np.ndarray,
+    lengths: np.ndarray,
+    values: _Values,
+    history: np.ndarray,
+    neg: np.ndarray,
+    bad: np.ndarray,
+    nodes: np.ndarray,
 ) -> None:
-    """Inertia and rounding factor of the 2 x 2 pivots of the fully free ``nodes``."""
+    """Inertia (into ``neg``) and rounding factor (into ``bad``) of the 2 x 2 pivots
+    ``D = S + K11`` of the fully free ``nodes`` (S in ``history`` (n_nodes, 3, n))."""
     for start in range(0, len(nodes), _BLOCK):
         idx = nodes[start : start + _BLOCK]
         kd = kinds[idx]
-        sa, sb, sc = side.s[0, idx], side.s[1, idx], side.s[2, idx]
-        a, b, c = values.a[kd], values.b[kd], values.c[kd]
-        pww, pwt, ptw, ptt = values.pww[kd], values.pwt[kd], values.ptw[kd], values.ptt[kd]
+        s = history[idx]  # (B, 3, n)
+        k = values.k[kd, :10]  # (B, 10, n)
         length = lengths[idx][:, None] if lengths.ndim == 1 else lengths[idx]
-        da, db, dc = sa + a, sb + b, sc + c
-        det = da * dc - db * db
-        det = np.where(det == 0.0, _TINY, det)
-        side.neg[idx] = np.where(det < 0.0, 1, np.where(da < 0.0, 2, 0))
+        d = s + k[:, 0:3]  # da, db, dc
+        det = d[:, 0] * d[:, 2]
+        det -= d[:, 1] * d[:, 1]
+        det[det == 0.0] = _TINY
+        neg[idx] = np.where(det < 0.0, 1, np.where(d[:, 0] < 0.0, 2, 0))
         # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
         # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
         inv_l, inv_l2 = 1.0 / length, 1.0 / length**2
-        summands = np.abs(sa) + np.abs(a) + (np.abs(sc) + np.abs(c)) * inv_l2
-        summands = summands + 2.0 * (np.abs(sb) + np.abs(b)) * inv_l
-        coupling = np.abs(pww) + (np.abs(pwt) + np.abs(ptw)) * inv_l + np.abs(ptt) * inv_l2
-        coupling = coupling * coupling
-        coupling = coupling / (np.abs(a) + 2.0 * np.abs(b) * inv_l + np.abs(c) * inv_l2)
-        pivot = np.abs(da) + 2.0 * np.abs(db) * inv_l + np.abs(dc) * inv_l2
-        side.bad[idx] = np.maximum(summands, coupling) * pivot / (np.abs(det) * inv_l2)
+        # |K11|, |D| and |S| + |K11|, each (a, b, c): x_a + 2 x_b / l + x_c / l^2 of the
+        # first two (the latter summed in another order for the third)
+        sizes = np.empty((len(idx), 3, 3, d.shape[2]))
+        np.abs(k[:, 0:3], out=sizes[:, 0])
+        np.abs(d, out=sizes[:, 1])
+        np.add(np.abs(s), sizes[:, 0], out=sizes[:, 2])
+        middle = 2.0 * sizes[:, :, 1]
+        middle *= inv_l[:, None]
+        last = sizes[:, :, 2] * inv_l2[:, None]
+        norms = sizes[:, 0:2, 0] + middle[:, 0:2]
+        norms += last[:, 0:2]  # |K11| and |D| (pivot)
+        summands = sizes[:, 2, 0] + last[:, 2]
+        summands += middle[:, 2]
+        row = np.abs(k[:, 4:10])  # pww, pwt, (pww, pwt), ptw, ptt
+        coupling = row[:, 1] + row[:, 4]
+        coupling *= inv_l
+        coupling = row[:, 0] + coupling
+        coupling += row[:, 5] * inv_l2
+        coupling *= coupling
+        coupling /= norms[:, 0]
+        bad[idx] = np.maximum(summands, coupling) * norms[:, 1] / (np.abs(det) * inv_l2)
 
 
 def _transfer(
@@ -644,8 +696,8 @@ def _transfer(
         z00, z10, w00, w10 = rows
         z01, z11, w01, w11 = cols
     else:
-        p, q, r = v.tp[kd], v.tq[kd], v.tr[kd]
-        e, f, g, h = v.te[kd], v.tf[kd], v.tg[kd], v.th[kd]
+        assert v.t is not None
+        p, q, r, e, f, g, h = v.t[:7, kd]
         z00 = p * u00 + q * u10 + e * v00 + f * v10
         z01 = p * u01 + q * u11 + e * v01 + f * v11
         z10 = r * u00 + p * u10 + g * v00 + e * v10
@@ -691,15 +743,18 @@ def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None
     om2 = np.zeros_like(omega) if chain.members.buckling else omega * omega
     if values is None:
         values = _Values(chain, omega)
-    left = _eliminate(chain, values, om2)
-    mirror = _eliminate(chain.mirrored(), values, om2)
+    nt = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
+    nr = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
+    length = chain.members.length
+    left = eliminate(chain.free, chain.kinds, length, nt, nr, values)
+    # the mirrored chain (`MemberChain.mirrored`): the same members, nodes reversed
+    mirror = eliminate(chain.free[::-1], chain.kinds[::-1], length[::-1], nt[::-1], nr[::-1],
+                       values)
     right = _Side(
         s=mirror.s[:, ::-1] * np.array([1.0, -1.0, 1.0])[:, None, None],
         neg=mirror.neg[::-1],
         bad=mirror.bad[::-1],
     )
-    nt = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
-    nr = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
     gamma = left.s + right.s - np.stack([nt, np.zeros_like(nt), nr])
     n_nodes = len(chain.x)
     gamma_neg = np.zeros((n_nodes, len(omega)), dtype=np.int64)
@@ -740,22 +795,36 @@ def left_count(
         A member is within `POLE_ZONE` of a clamped-clamped frequency (where `sweep`
         counts on a halved chain instead).
     """
-    kinds = np.arange(len(lengths))
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        left = eliminate(free, kinds, lengths, attach_t, attach_r, values)
-        sl = left.s[:, -1:]
-        sr = np.stack([attach_t[-1:], np.zeros_like(attach_t[-1:]), attach_r[-1:]])
-        fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
-        gamma_neg = _pivot_count(fw, ft, sl[0, 0], sl[1, 0], sl[2, 0])
-        gamma_bad = _gamma_bad(free[-1:], sl, sr, sr[[0, 2]])[0]
-    count = values.j0.sum(axis=0) + left.neg[:-1].sum(axis=0) + gamma_neg
+        count, _, rating, near = _left_count(free, lengths, attach_t, attach_r, values)
+    return count, rating, near
+
+
+def _left_count(
+    free: np.ndarray,
+    lengths: np.ndarray,
+    attach_t: np.ndarray,
+    attach_r: np.ndarray,
+    values: _Values,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """`left_count` and the J0 part of the count (floating-point errors silenced by the
+    caller)."""
+    left = eliminate(free, np.arange(len(lengths)), lengths, attach_t, attach_r, values)
+    sl = left.s[:, -1:]
+    sr = np.zeros(sl.shape)
+    sr[0], sr[2] = attach_t[-1:], attach_r[-1:]
+    fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
+    gamma_neg = _pivot_count(fw, ft, sl[0, 0], sl[1, 0], sl[2, 0])
+    gamma_bad = _gamma_bad(free[-1:], sl, sr, sr[0::2])[0]
+    j0 = values.j0.sum(axis=0)
+    count = j0 + left.neg[:-1].sum(axis=0) + gamma_neg
     rating = np.maximum(_finite_bad(left.bad[:-1]).max(axis=0, initial=1.0),
                         _finite_bad(gamma_bad))
     if values.pole is not None:
         near = (values.pole < POLE_ZONE).any(axis=0)
     else:
         near = (nu_pole_distance(values.nu) < POLE_ZONE).any(axis=0)
-    return np.asarray(count), np.asarray(rating), np.asarray(near)
+    return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
 
 
 def _finite_bad(bad: np.ndarray) -> np.ndarray:
@@ -774,29 +843,27 @@ def _gamma_bad(
     that decides the count when det > 0). It is invariant under a diagonal scaling of
     (w, theta), and large exactly where a huge, nearly singular S^R or S^L (a very stiff
     member held beyond this node: a near-mechanism of size E I / l^3) meets the small
-    stiffness of a flexible neighbour, whose digits the sum loses.
+    stiffness of a flexible neighbour, whose digits the sum loses. Floating-point errors
+    are the caller's to silence.
     """
-    ga = sl[0] + sr[0] - attach[0]
-    gb = sl[1] + sr[1]
-    gc = sl[2] + sr[2] - attach[1]
-    size_a = np.abs(sl[0]) + np.abs(sr[0]) + np.abs(attach[0])
-    size_b = np.abs(sl[1]) + np.abs(sr[1])
-    size_c = np.abs(sl[2]) + np.abs(sr[2]) + np.abs(attach[1])
-    bad = np.ones_like(ga)
-    fw, ft = free[:, 0], free[:, 1]
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        only_w = fw & ~ft
-        bad[only_w] = size_a[only_w] / np.abs(ga[only_w])
-        only_t = ft & ~fw
-        bad[only_t] = size_c[only_t] / np.abs(gc[only_t])
-        both = fw & ft
-        a, b, c = ga[both], gb[both], gc[both]
-        det = a * c - b * b
-        error = size_a[both] * np.abs(c) + np.abs(a) * size_c[both]
-        error = error + 2.0 * np.abs(b) * size_b[both]
-        sign_a = np.where(det > 0.0, size_a[both] / np.abs(a), 1.0)
-        bad[both] = np.maximum(error / np.abs(det), sign_a)
-    return np.asarray(np.maximum(bad, 1.0))
+    gamma = sl + sr
+    gamma[0::2] -= attach
+    size = np.abs(sl)
+    size += np.abs(sr)
+    size[0::2] += np.abs(attach)
+    ga, gb, gc = np.abs(gamma)
+    fw, ft = free[:, 0:1], free[:, 1:2]
+    of_a = size[0] / ga
+    det = gamma[0] * gamma[2]
+    det -= gamma[1] * gamma[1]
+    error = size[0] * gc
+    error += ga * size[2]
+    error += 2.0 * gb * size[1]
+    both = np.maximum(error / np.abs(det), np.where(det > 0.0, of_a, 1.0))
+    if not (fw & ft).all():
+        of_c = size[2] / gc
+        both = np.where(fw & ft, both, np.where(fw, of_a, np.where(ft, of_c, 1.0)))
+    return np.asarray(np.maximum(both, 1.0))
 
 
 #: trials with nu within this relative distance of a member's clamped-clamped frequency
@@ -814,16 +881,29 @@ def nu_pole_distance(nu: np.ndarray) -> np.ndarray:
     """|nu / nu_p - 1| to the nearest clamped-clamped frequency nu_p of a member.
 
     nu_p are the roots of cos(nu) cosh(nu) = 1 (4.730, 7.853, ...), by Newton's method
-    from (j + 1/2) pi.
+    from (j + 1/2) pi (`_poles`; the first `_POLES` of them evaluated once).
     """
     j = np.maximum(np.round(nu / np.pi - 0.5), 1.0)
+    if j.size and j.max() < len(_POLES):
+        pole = _POLES[j.astype(np.intp)]
+    else:
+        pole = _poles(j)
+    return np.asarray(np.abs(nu / pole - 1.0))
+
+
+def _poles(j: np.ndarray) -> np.ndarray:
+    """The root of cos(nu) cosh(nu) = 1 near (j + 1/2) pi (4 Newton steps from there)."""
     pole = (j + 0.5) * np.pi
     for _ in range(4):
         e = np.exp(-pole)
         sech = 2.0 * e / (1.0 + e * e)
         tanh = (1.0 - e * e) / (1.0 + e * e)
         pole = pole - (np.cos(pole) - sech) / (-np.sin(pole) + sech * tanh)
-    return np.asarray(np.abs(nu / pole - 1.0))
+    return np.asarray(pole)
+
+
+#: `_poles` of j = 0, 1, ... (the same numbers, looked up)
+_POLES = _poles(np.arange(4096, dtype=float))
 
 
 def sweep(chain: MemberChain, omega: np.ndarray) -> SweepResult:
@@ -888,17 +968,19 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     if m.n > LEAN_MEMBERS or m.loaded or m.buckling or not len(omega):
         return sweep(chain, omega)
     column = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
+    om2 = omega * omega
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         values = _Values.of_members(
             m.length[:, None], m.stiffness[:, None], m.mass[:, None], omega, *column
         )
-    om2 = omega * omega
-    attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
-    attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
-    count, rating, near = left_count(chain.free, m.length[:, None], attach_t, attach_r, values)
+        attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
+        attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
+        count, j0, rating, near = _left_count(
+            chain.free, m.length[:, None], attach_t, attach_r, values
+        )
     result = SweepResult(
         count=count,
-        j0=values.j0.sum(axis=0),
+        j0=j0,
         twist=np.full(len(omega), len(chain.x) - 1),
         rating=rating,
     )
