@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import math
 from fractions import Fraction
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -153,11 +154,11 @@ def _derive_series(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
 _K_SERIES, _Q_SERIES, _G_SERIES, _PHI_SERIES = _derive_series(_TERMS)
 #: k1..k6 and Q as one table, evaluated together (one Horner loop for all seven)
 _KQ_SERIES = np.vstack([_K_SERIES, _Q_SERIES])
-#: the tables of k1..k6, Q and of phi_0..phi_3 (padded with zero series to seven rows),
-#: (terms, 2, 7): both at once, each with its own u
-_KQ_PHI_TABLE = np.stack(
-    [_KQ_SERIES, np.vstack([_PHI_SERIES, np.zeros((3, _TERMS))])]
-).transpose(2, 0, 1)
+#: k1..k6 and Q, and these and phi_0..phi_3, as the tables of `_series_rows`
+_TABLES = {"k": _KQ_SERIES, "k+phi": np.vstack([_KQ_SERIES, _PHI_SERIES])}
+#: entries (members x trials) up to which `_series_rows` works on a copy of its table
+#: per entry (every operation on contiguous operands of one shape: the least overhead)
+_EXPAND = 4096
 
 
 def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -179,6 +180,24 @@ def _horner_rows(table: np.ndarray, u: np.ndarray) -> np.ndarray:
     for c in table[-3::-1]:
         out *= u
         out += c
+    return out
+
+
+def _series_rows(name: str, u: np.ndarray) -> np.ndarray:
+    """`_horner` of every row of the table ``name`` of `_TABLES` (series, terms), each at
+    its own row of ``u`` (series, size); shape (series, size)."""
+    size = u.shape[1]
+    if size <= _EXPAND:
+        return _horner_rows(_expanded(name, size), u)
+    return _horner_rows(_TABLES[name].T[:, :, None], u)
+
+
+@lru_cache(maxsize=32)
+def _expanded(name: str, size: int) -> np.ndarray:
+    """The table ``name`` of `_TABLES` as (terms, series, size), read-only."""
+    table = _TABLES[name].T
+    out = np.ascontiguousarray(np.broadcast_to(table[:, :, None], (*table.shape, size)))
+    out.flags.writeable = False
     return out
 
 
@@ -212,19 +231,19 @@ def _coefficient_rows(
     in u = nu^4 at or below it (both series in one Horner loop).
     """
     small = nu <= NU_SERIES
-    all_small = bool(small.all())
-    any_small = all_small or bool(small.any())
+    many = np.count_nonzero(small)
+    all_small, any_small = many == small.size, many > 0
     phi = None
     if any_small:
         u = nu**4 if all_small else np.where(small, nu, 0.0) ** 4
-        if u_transfer is None:
-            kq = _horner(_KQ_SERIES, u)
-        else:
-            both = np.empty((2, 1, *u.shape))
-            both[0, 0], both[1, 0] = u, u_transfer
-            table = _KQ_PHI_TABLE.reshape(_KQ_PHI_TABLE.shape[:3] + (1,) * u.ndim)
-            kq, phi = _horner_rows(table, both)
-            phi = phi[:4]
+        size = u.size
+        at = np.empty((7 if u_transfer is None else 11, size))  # u of each series
+        at[:7] = u.reshape(size)
+        if u_transfer is not None:
+            at[7:] = u_transfer.reshape(size)
+        kq = _series_rows("k" if u_transfer is None else "k+phi", at).reshape(-1, *u.shape)
+        if u_transfer is not None:
+            phi = kq[7:]
         series = u * kq[6] / np.cosh(nu if all_small else np.minimum(nu, 1e3))
         if all_small:
             return kq[:6], series, phi
@@ -264,9 +283,8 @@ def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
     ``cos nu cosh nu = 1`` are 4.730, 7.853, 10.996, ...
     """
     j = np.floor(nu / np.pi)
-    parity = 1.0 - 2.0 * (j % 2)
-    sign = np.where(d_scaled >= 0, 1.0, -1.0)
-    return np.asarray(j - (1.0 - parity * sign) / 2.0).astype(np.int64)
+    # j - 1 where (-1)^j sgn D = -1 (D >= 0 counting as positive, NaN as negative)
+    return np.asarray(j - ((np.fmod(j, 2.0) != 0.0) == (d_scaled >= 0))).astype(np.int64)
 
 
 class StiffnessBlocks(NamedTuple):

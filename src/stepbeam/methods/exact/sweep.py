@@ -277,24 +277,26 @@ class SweepResult:
 
 
 # --------------------------------------------------------------------------- member values
-#: the rows of `_Values.k` (one member at a trial): K11 (a, b, c), -b, then K12's entries
-#: in the orders the elimination step multiplies them (`_stiffness_step`):
-#: (pww, pwt, pww, pwt), (ptw, ptt, ptw, ptt), (pwt, pww, ptt, ptw)
-_A, _B, _C, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 4, 5, 8, 9
+#: the rows of `_Values.k` (one member at a trial): K11 (a, c, b), -b, then K12's entries
+#: in the orders and signs the elimination step multiplies them (`_stiffness_step`):
+#: (pww, pwt, -pww, -pwt), (-ptw, -ptt, ptw, ptt), (pwt, pww, ptt, ptw)
+_A, _C, _B, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 4, 5, 10, 11
 #: `_Values.k` from (a, b, c, pww, pwt, ptt) (`.member.MemberRows`; ptw = -pwt) ...
-_EULER_ROWS = np.array([0, 1, 2, 1, 3, 4, 3, 4, 4, 5, 4, 5, 4, 3, 5, 4])
-_EULER_SIGNS = np.array([1.0, 1, 1, -1, 1, 1, 1, 1, -1, 1, -1, 1, 1, 1, 1, -1])[:, None, None]
+_EULER_ROWS = np.array([0, 2, 1, 1, 3, 4, 3, 4, 4, 5, 4, 5, 4, 3, 5, 4])
+_EULER_SIGNS = np.array([1.0, 1, 1, -1, 1, 1, -1, -1, 1, -1, -1, 1, 1, 1, 1, -1])[:, None, None]
 #: ... and from a 4 x 4 K of the dofs (w, psi) at both ends, flattened (4 row + column)
-_GRID_ROWS = np.array([0, 1, 5, 1, 2, 3, 2, 3, 6, 7, 6, 7, 3, 2, 7, 6])
-_GRID_SIGNS = np.array([1.0, 1, 1, -1] + [1.0] * 12)[:, None]
-#: the transfer form's C (rows Z0, Z1, W0, W1 of the coefficients of S) then C0, as
-#: entries of (tp, tq, tr, te, tf, tg, th, th te, th tf, th tg) (`_StepTerms`) ...
-_EULER_CC = np.array([4, 3, 3, 5, 1, 0, 0, 2, 0, 1, 2, 0, 7, 8, 9, 7])
-_EULER_CC_SIGNS = np.array([-1.0, 1, -1, 1, -1, 1, -1, 1] + [1.0] * 8)[:, None, None]
-#: ... and of a general 4 x 4 transfer matrix, flattened: C = (-T[:, 3], T[:, 2]), C0 =
-#: T[:, :2]
-_MATRIX_CC = np.array([3, 2, 7, 6, 11, 10, 15, 14, 0, 1, 4, 5, 8, 9, 12, 13])
-_MATRIX_CC_SIGNS = np.array([-1.0, 1] * 4 + [1.0] * 8)
+_GRID_ROWS = np.array([0, 5, 1, 1, 2, 3, 2, 3, 6, 7, 6, 7, 3, 2, 7, 6])
+_GRID_SIGNS = np.array([1.0, 1, 1, -1, 1, 1, -1, -1, -1, -1, 1, 1, 1, 1, 1, 1])[:, None]
+#: the transfer form's C (rows Z0, Z1, W0, W1 of the coefficients of S, 4 x 2) and C0
+#: (`_transfer_step`) as entries of (tp, tq, tr, te, tf, tg, th, th te, th tf, th tg) ...
+_EULER_C = np.array([4, 3, 3, 5, 1, 0, 0, 2])
+_EULER_C_SIGNS = np.array([-1.0, 1, -1, 1, -1, 1, -1, 1])[:, None, None]
+_EULER_C0 = np.array([0, 1, 2, 0, 7, 8, 9, 7])
+#: ... and of a general 4 x 4 transfer matrix T, flattened: C = (-T[:, 3], T[:, 2]),
+#: C0 = T[:, :2]
+_MATRIX_C = np.array([3, 2, 7, 6, 11, 10, 15, 14])
+_MATRIX_C_SIGNS = np.array([-1.0, 1] * 4)
+_MATRIX_C0 = np.array([0, 1, 4, 5, 8, 9, 12, 13])
 
 
 class _Values:
@@ -302,9 +304,9 @@ class _Values:
 
     Every array is over (members, trials): the chain's member kinds x its trial
     frequencies, or (`of_members`) the members of many designs x one trial each. ``k``
-    (members, 16, trials) holds the stiffness form's terms (rows `_A` ..), ``cc``
-    (members, trials, 16) the transfer form's (C, then C0, of `_transfer_step`) where
-    a member is short at some trial.
+    (members, 16, trials) holds the stiffness form's terms (rows `_A` ..), ``c``
+    (members, trials, 4, 2) and ``c0`` (members, trials, 8) the transfer form's (of
+    `_transfer_step`) where a member is short at some trial.
     """
 
     def __init__(self, chain: MemberChain, omega: np.ndarray) -> None:
@@ -314,7 +316,8 @@ class _Values:
         #: Euler-Bernoulli's entries tp .. th, or no transfer form)
         self.tm: np.ndarray | None = None
         self.t: np.ndarray | None = None
-        self.cc: np.ndarray | None = None
+        self.c: np.ndarray | None = None
+        self.c0: np.ndarray | None = None
         if kinds.loaded:
             self._loaded(kinds, omega)
             return
@@ -342,7 +345,8 @@ class _Values:
         out.pole = None
         out.tm = None
         out.t = None
-        out.cc = None
+        out.c = None
+        out.c0 = None
         if kga is not None and rho_i is not None:
             out._timoshenko(*member_values(ei, kga, rho_a, rho_i, length, omega[None, :]))
         else:
@@ -355,7 +359,7 @@ class _Values:
         self.nu = rows.nu
         self.j0 = rows.j0
         self.short = rows.short
-        self.k = _terms(rows.k, _EULER_ROWS, _EULER_SIGNS, 0)
+        self.k = _terms(rows.k, _EULER_ROWS, _EULER_SIGNS, (1, 0, 2))
         self._flags()
         if rows.phi is not None:
             # T11 = T22 = [[tp, tq], [tr, tp]], T12 = [[te, tf], [tg, te]], T21 = th T12
@@ -363,7 +367,9 @@ class _Values:
             transfer_rows(length, ei, b4, rows.phi, out=t[:7])
             np.multiply(t[6], t[3:6], out=t[7:])
             self.t = t
-            self.cc = _terms(t, _EULER_CC, _EULER_CC_SIGNS, -1)
+            shape = (*rows.nu.shape, 4, 2)
+            self.c = _terms(t, _EULER_C, _EULER_C_SIGNS, (1, 2, 0)).reshape(shape)
+            self.c0 = _terms(t, _EULER_C0, None, (1, 2, 0))
 
     def _timoshenko(self, k: np.ndarray, j0: np.ndarray, pole: np.ndarray) -> None:
         """Rayleigh or Timoshenko members: the exact K, J0 and pole distance of
@@ -375,8 +381,8 @@ class _Values:
         self._flags()
 
     def _flags(self) -> None:
-        self.any_short = np.asarray(self.short.any(axis=1))
-        self.all_short = np.asarray(self.short.all(axis=1))
+        self.any_short = self.short.any(axis=1)
+        self.all_short = self.short.all(axis=1)
         #: per member: whether the stiffness form and the transfer form serve somewhere
         self.stiff = (~self.all_short).tolist()
         self.transfer = self.any_short.tolist()
@@ -414,24 +420,30 @@ class _Values:
             to_y[:, 3, 2], to_y[:, 2, 3] = ell / ei, -(ell**2) / ei
             self.tm = np.zeros((*self.short.shape, 4, 4))
             self.tm[where] = to_z @ t @ to_y
-            cc = np.take(self.tm.reshape(*self.short.shape, 16), _MATRIX_CC, axis=-1)
-            cc *= _MATRIX_CC_SIGNS
-            self.cc = cc
+            flat = self.tm.reshape(*self.short.shape, 16)
+            c = flat.take(_MATRIX_C, axis=-1)
+            c *= _MATRIX_C_SIGNS
+            self.c = c.reshape(*self.short.shape, 4, 2)
+            self.c0 = flat.take(_MATRIX_C0, axis=-1)
 
 
-def _terms(rows: np.ndarray, take: np.ndarray, signs: np.ndarray, axis: int) -> np.ndarray:
-    """``rows[take] * signs`` (rows (R, members, trials)) as (members, 16, trials)
-    (``axis`` 0) or (members, trials, 16) (``axis`` -1), C-contiguous."""
-    out = np.take(rows, take, axis=0)
-    out *= signs
-    if axis == 0:
-        return np.ascontiguousarray(out.transpose(1, 0, 2))
-    return np.ascontiguousarray(out.transpose(1, 2, 0))
+def _terms(
+    rows: np.ndarray, take: np.ndarray, signs: np.ndarray | None, axes: tuple[int, ...]
+) -> np.ndarray:
+    """``rows[take] * signs`` (rows (R, members, trials)) with its axes in the order
+    ``axes``, C-contiguous."""
+    picked = rows.take(take, axis=0)
+    if signs is None:
+        return np.ascontiguousarray(picked.transpose(axes))
+    picked = picked.transpose(axes)
+    out = np.empty(picked.shape)
+    np.multiply(picked, signs.transpose(axes), out=out)
+    return out
 
 
 def _grid_terms(k: np.ndarray) -> np.ndarray:
     """`_Values.k` from K (members, trials, 4, 4) of the dofs (w, psi) at both ends."""
-    out = np.take(k.reshape(*k.shape[:2], 16).transpose(0, 2, 1), _GRID_ROWS, axis=1)
+    out = k.reshape(*k.shape[:2], 16).transpose(0, 2, 1).take(_GRID_ROWS, axis=1)
     out *= _GRID_SIGNS
     return out
 
@@ -466,107 +478,128 @@ def eliminate(
     ``values``, ``lengths`` the members' lengths, (N,) or (N, n) [m], ``attach_t`` and
     ``attach_r`` (N + 1, n) the nodes' k - omega^2 m and k_r - omega^2 J.
 
-    The loop over nodes does only the recurrence S_i -> S_{i+1}, on the entries (ww,
-    wt, tt) of S as rows over the trials. The pivots' inertia and rounding factors of
-    fully free nodes are evaluated afterwards for all nodes together. Floating-point
-    errors are the caller's to silence (huge pivots are part of the method).
+    Floating-point errors are the caller's to silence (huge pivots are part of the
+    method). `_left_side` has the elimination with S in the order (ww, tt, wt).
+    """
+    history, neg, bad = _left_side(free, kinds, lengths, attach_t, attach_r, values)
+    return _Side(s=history.take(_WT_LAST, axis=1).transpose(1, 0, 2), neg=neg, bad=bad)
+
+
+#: (ww, wt, tt) from (ww, tt, wt) and back
+_WT_LAST = np.array([0, 2, 1])
+
+
+def _left_side(
+    free: np.ndarray,
+    kinds: np.ndarray,
+    lengths: np.ndarray,
+    attach_t: np.ndarray,
+    attach_r: np.ndarray,
+    values: _Values,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`eliminate`: S_i as (n_nodes, 3, n), entries (ww, tt, wt), and `_Side.neg`, `.bad`.
+
+    The loop over nodes does only the recurrence S_i -> S_{i+1}, on the entries of S as
+    rows over the trials; the pivots' inertia and rounding factors of fully free nodes
+    are evaluated afterwards for all nodes together.
     """
     n = attach_t.shape[1]
     n_nodes = len(free)
-    history = np.empty((n_nodes, 3, n))  # S_i: (ww, wt, tt) x trials
+    history = np.empty((n_nodes, 3, n))  # S_i: (ww, tt, wt) x trials
     neg = np.zeros((n_nodes, n), dtype=np.int64)
-    bad = np.ones((n_nodes, n))
-    attach = np.stack([attach_t, attach_r], axis=1)  # (n_nodes, 2, n)
-    history[0, 1] = 0.0
-    history[0, 0::2] = attach[0]
-    full = free[:, 0] & free[:, 1]
+    bad = np.empty((n_nodes, n))
+    bad.fill(1.0)
+    attach = np.empty((n_nodes, 2, n))
+    attach[:, 0], attach[:, 1] = attach_t, attach_r
+    history[0, 0:2] = attach[0]
+    history[0, 2] = 0.0
+    full = free.all(axis=1)
     kind_of = kinds.tolist()
+    stiff, transfer, k, c, c0 = values.stiff, values.transfer, values.k, values.c, values.c0
     for i, is_full in enumerate(full[:-1].tolist()):
         s, new, kd = history[i], history[i + 1], kind_of[i]
-        if is_full:
-            if values.stiff[kd]:
-                _stiffness_step(values.k[kd], s, new)
-                if values.transfer[kd]:
-                    assert values.cc is not None
-                    _transfer_step(values.cc[kd], s, new, values.short[kd])
-            else:
-                assert values.cc is not None
-                _transfer_step(values.cc[kd], s, new)
-        else:
+        if not is_full:
             _held_step(values, kd, s, new, free[i], lengths[i], neg[i], bad[i])
-        new[0::2] += attach[i + 1]
-    _full_pivots(kinds, lengths, values, history, neg, bad, np.flatnonzero(full[:-1]))
-    return _Side(s=history.transpose(1, 0, 2), neg=neg, bad=bad)
+        elif not stiff[kd]:
+            assert c is not None and c0 is not None
+            _transfer_step(c[kd], c0[kd], s, new)
+        else:
+            _stiffness_step(k[kd], s, new)
+            if transfer[kd]:
+                assert c is not None and c0 is not None
+                _transfer_step(c[kd], c0[kd], s, new, values.short[kd])
+        new[0:2] += attach[i + 1]
+    _full_pivots(kinds, lengths, values, history, neg, bad, full[:-1].nonzero()[0])
+    return history, neg, bad
 
 
-#: the entries of (dc, db, da) giving (ia, ia, ib, ib, ib, ib, ic, ic) of D^-1 (times det)
-_INVERSE = np.array([2, 2, 1, 1, 1, 1, 0, 0])
-_INVERSE_SIGNS = np.array([1.0, 1, -1, -1, -1, -1, 1, 1])[:, None]
+#: the entries of (da, dc, db) giving (ia, ia, -ib, -ib, -ib, -ib, ic, ic) D^-1 times det
+_INVERSE = np.array([1, 1, 2, 2, 2, 2, 0, 0])
 
 
 def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
     """``S' = K22 - K21 (S + K11)^-1 K12`` into ``out`` (3, n) from S = ``s`` (3, n),
-    with ``k`` (16, n) the member's terms (`_Values.k`).
+    both (ww, tt, wt), with ``k`` (16, n) the member's terms (`_Values.k`).
 
     The operations and their order of the scalar formulas ``D = S + K11``, ``X = D^-1
     K12`` (entries xww, xwt, xtw, xtt), ``S'_ww = a - (pww xww + ptw xtw)``, ``S'_tt = c -
     (pwt xwt + ptt xtt)``, ``S'_wt = -b - (pww xwt + ptw xtt + pwt xww + ptt xtw) / 2``
-    (the same rounding), a few entries per array operation.
+    (the same rounding; a product's sign moved between its factors), a few entries per
+    array operation.
     """
     d = s + k[0:3]
-    det = d[0] * d[2]
-    det -= d[1] * d[1]
+    det = d[0] * d[1]
+    det -= d[2] * d[2]
     det[det == 0.0] = _TINY
-    inverse = np.take(d, _INVERSE, axis=0)
-    inverse *= _INVERSE_SIGNS
+    inverse = d.take(_INVERSE, axis=0)
     inverse /= det
     x = inverse[0:4] * k[4:8]
     x += inverse[4:8] * k[8:12]
     diagonal = k[4:6] * x[0:2]
-    diagonal += k[8:10] * x[2:4]
-    np.subtract(k[0:3:2], diagonal, out=out[0::2])
+    diagonal += k[10:12] * x[2:4]
+    np.subtract(k[0:2], diagonal, out=out[0:2])
     r = k[12:16] * x
     off = r[1] + r[3]
     off += r[0]
     off += r[2]
     off *= 0.5
-    np.subtract(k[3], off, out=out[1])
+    np.subtract(k[3], off, out=out[2])
 
 
 #: the entries of Z, W (rows of ``C0 + C S``, flattened) in the products of `_transfer_step`
 _ZW = np.array([7, 5, 6, 4, 0, 6, 4, 7, 5, 1, 2, 0, 1, 3, 3, 3, 1, 0, 2, 2])
-#: the entries (ww, wt, wt, tt) of S (full 2 x 2, row by row) from (ww, wt, tt)
-_FULL = np.array([0, 1, 1, 2])
+#: the entries (ww, wt, wt, tt) of S (full 2 x 2, row by row) from (ww, tt, wt)
+_FULL = np.array([0, 2, 2, 1])
 
 
 def _transfer_step(
-    cc: np.ndarray, s: np.ndarray, out: np.ndarray, short: np.ndarray | None = None
+    c: np.ndarray,
+    c0: np.ndarray,
+    s: np.ndarray,
+    out: np.ndarray,
+    short: np.ndarray | None = None,
 ) -> None:
     """``S' = [[-W10, -W11], [W00, W01]] Z^-1`` into ``out`` (3, n) from S = ``s`` (3, n),
-    ``[Z; W] = C0 + C S`` (``cc`` (n, 16): C then C0, 4 x 2 each, of `_Values.cc`); only
-    the trials where ``short`` if given.
+    both (ww, tt, wt), ``[Z; W] = C0 + C S`` (``c`` (n, 4, 2), ``c0`` (n, 8) of
+    `_Values`); only the trials where ``short`` if given.
 
     ``C S`` by `numpy.matmul` on S as full 2 x 2 matrices, then the scalar formulas'
     operations, a few entries per array operation.
     """
     n = s.shape[1]
-    full = np.take(s.T, _FULL, axis=1).reshape(n, 2, 2)
-    zw = np.matmul(cc[:, :8].reshape(n, 4, 2), full).reshape(n, 8)
-    zw += cc[:, 8:]
-    g = np.take(zw.T, _ZW, axis=0)
+    zw = np.matmul(c, s.take(_FULL, axis=0).T.reshape(n, 2, 2)).reshape(n, 8)
+    zw += c0
+    g = zw.T.take(_ZW, axis=0)
     p = g[0:10] * g[10:20]
     # w11 z10 - w10 z11, w01 z00 - w00 z01, w10 z01 - w11 z00, w00 z11 - w01 z10, det Z
     q = p[0:5] - p[5:10]
     det = q[4]
     det[det == 0.0] = _TINY
-    if short is None:
-        new = out
-    else:
-        new = np.empty_like(out)
-    np.divide(q[0:2], det, out=new[0::2])
+    new = out if short is None else np.empty_like(out)
+    np.divide(q[0:2], det, out=new[0:2])
     off = q[2:4] / det
-    np.add(off[0], off[1], out=new[1])
-    new[1] *= 0.5
+    np.add(off[0], off[1], out=new[2])
+    new[2] *= 0.5
     if short is not None:
         np.copyto(out, new, where=short)
 
@@ -581,10 +614,11 @@ def _held_step(
     neg: np.ndarray,
     bad: np.ndarray,
 ) -> None:
-    """The step from a node with a held DOF: ``out`` (3, n) from S = ``s`` (3, n), and the
-    pivot's ``neg`` and ``bad`` (n,) (rows of `_Side`) where one DOF is free."""
+    """The step from a node with a held DOF: ``out`` (3, n) from S = ``s`` (3, n), both
+    (ww, tt, wt), and the pivot's ``neg`` and ``bad`` (n,) (rows of `_Side`) where one
+    DOF is free."""
     k = values.k[kd]
-    sa, sc = s[0], s[2]
+    sa, sc = s[0], s[1]
     fw, ft = bool(free[0]), bool(free[1])
     a, b, c = k[_A], k[_B], k[_C]
     pww, pwt, ptw, ptt = k[_PWW], k[_PWT], k[_PTW], k[_PTT]
@@ -625,7 +659,7 @@ def _held_step(
                 )
     else:
         na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
-    out[0], out[1], out[2] = na, nb, nc
+    out[0], out[1], out[2] = na, nc, nb
 
 
 def _full_pivots(
@@ -638,42 +672,51 @@ def _full_pivots(
     nodes: np.ndarray,
 ) -> None:
     """Inertia (into ``neg``) and rounding factor (into ``bad``) of the 2 x 2 pivots
-    ``D = S + K11`` of the fully free ``nodes`` (S in ``history`` (n_nodes, 3, n))."""
+    ``D = S + K11`` of the fully free ``nodes`` (S in ``history`` (n_nodes, 3, n), entries
+    (ww, tt, wt))."""
     for start in range(0, len(nodes), _BLOCK):
         idx = nodes[start : start + _BLOCK]
-        kd = kinds[idx]
-        s = history[idx]  # (B, 3, n)
-        k = values.k[kd, :10]  # (B, 10, n)
+        s = history.transpose(1, 0, 2).take(idx, axis=1)  # (3, B, n): sa, sc, sb
+        k = values.k.transpose(1, 0, 2)[:12].take(kinds[idx], axis=1)  # rows _A .. _PTT
         length = lengths[idx][:, None] if lengths.ndim == 1 else lengths[idx]
-        d = s + k[:, 0:3]  # da, db, dc
-        det = d[:, 0] * d[:, 2]
-        det -= d[:, 1] * d[:, 1]
+        inv_l, inv_l2 = np.empty(s.shape[1:]), np.empty(s.shape[1:])
+        np.divide(1.0, length, out=inv_l)
+        np.divide(1.0, length**2, out=inv_l2)
+        d = s + k[0:3]  # da, dc, db
+        det = d[0] * d[1]
+        det -= d[2] * d[2]
         det[det == 0.0] = _TINY
-        neg[idx] = np.where(det < 0.0, 1, np.where(d[:, 0] < 0.0, 2, 0))
+        neg[idx] = np.where(det < 0.0, 1, np.where(d[0] < 0.0, 2, 0))
         # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
         # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
-        inv_l, inv_l2 = 1.0 / length, 1.0 / length**2
-        # |K11|, |D| and |S| + |K11|, each (a, b, c): x_a + 2 x_b / l + x_c / l^2 of the
-        # first two (the latter summed in another order for the third)
-        sizes = np.empty((len(idx), 3, 3, d.shape[2]))
-        np.abs(k[:, 0:3], out=sizes[:, 0])
-        np.abs(d, out=sizes[:, 1])
-        np.add(np.abs(s), sizes[:, 0], out=sizes[:, 2])
-        middle = 2.0 * sizes[:, :, 1]
-        middle *= inv_l[:, None]
-        last = sizes[:, :, 2] * inv_l2[:, None]
-        norms = sizes[:, 0:2, 0] + middle[:, 0:2]
-        norms += last[:, 0:2]  # |K11| and |D| (pivot)
-        summands = sizes[:, 2, 0] + last[:, 2]
-        summands += middle[:, 2]
-        row = np.abs(k[:, 4:10])  # pww, pwt, (pww, pwt), ptw, ptt
-        coupling = row[:, 1] + row[:, 4]
+        size = np.abs(s)
+        size += np.abs(k[0:3])
+        summands = size[1] * inv_l2
+        summands += size[0]
+        size[2] *= 2.0
+        size[2] *= inv_l
+        summands += size[2]
+        ak = np.abs(k)
+        coupling = ak[_PWT] + ak[_PTW]
         coupling *= inv_l
-        coupling = row[:, 0] + coupling
-        coupling += row[:, 5] * inv_l2
+        coupling += ak[_PWW]
+        coupling += ak[_PTT] * inv_l2
         coupling *= coupling
-        coupling /= norms[:, 0]
-        bad[idx] = np.maximum(summands, coupling) * norms[:, 1] / (np.abs(det) * inv_l2)
+        coupling /= _scaled_norm(ak, inv_l, inv_l2)
+        coupling = np.maximum(summands, coupling, out=coupling)
+        coupling *= _scaled_norm(np.abs(d), inv_l, inv_l2)  # the pivot's
+        coupling /= np.abs(det) * inv_l2
+        bad[idx] = coupling
+
+
+def _scaled_norm(x: np.ndarray, inv_l: np.ndarray, inv_l2: np.ndarray) -> np.ndarray:
+    """``x_a + 2 x_b / l + x_c / l^2`` of ``x`` (rows a, c, b, ...: sizes of a 2 x 2
+    block with theta scaled by l), in that order."""
+    out = 2.0 * x[2]
+    out *= inv_l
+    out += x[0]
+    out += x[1] * inv_l2
+    return out
 
 
 def _transfer(
@@ -809,16 +852,18 @@ def _left_count(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """`left_count` and the J0 part of the count (floating-point errors silenced by the
     caller)."""
-    left = eliminate(free, np.arange(len(lengths)), lengths, attach_t, attach_r, values)
-    sl = left.s[:, -1:]
+    history, neg, bad = _left_side(
+        free, np.arange(len(lengths)), lengths, attach_t, attach_r, values
+    )
+    sl = history[-1].take(_WT_LAST, axis=0)  # (3, n): ww, wt, tt
     sr = np.zeros(sl.shape)
-    sr[0], sr[2] = attach_t[-1:], attach_r[-1:]
+    sr[0], sr[2] = attach_t[-1], attach_r[-1]
     fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
-    gamma_neg = _pivot_count(fw, ft, sl[0, 0], sl[1, 0], sl[2, 0])
-    gamma_bad = _gamma_bad(free[-1:], sl, sr, sr[0::2])[0]
+    gamma_neg = _pivot_count(fw, ft, sl[0], sl[1], sl[2])
+    gamma_bad = _gamma_bad(free[-1:], sl, sr, sr[0::2]).reshape(-1)
     j0 = values.j0.sum(axis=0)
-    count = j0 + left.neg[:-1].sum(axis=0) + gamma_neg
-    rating = np.maximum(_finite_bad(left.bad[:-1]).max(axis=0, initial=1.0),
+    count = j0 + neg[:-1].sum(axis=0) + gamma_neg
+    rating = np.maximum(_finite_bad(bad[:-1]).max(axis=0, initial=1.0),
                         _finite_bad(gamma_bad))
     if values.pole is not None:
         near = (values.pole < POLE_ZONE).any(axis=0)
@@ -852,7 +897,6 @@ def _gamma_bad(
     size += np.abs(sr)
     size[0::2] += np.abs(attach)
     ga, gb, gc = np.abs(gamma)
-    fw, ft = free[:, 0:1], free[:, 1:2]
     of_a = size[0] / ga
     det = gamma[0] * gamma[2]
     det -= gamma[1] * gamma[1]
@@ -860,7 +904,8 @@ def _gamma_bad(
     error += ga * size[2]
     error += 2.0 * gb * size[1]
     both = np.maximum(error / np.abs(det), np.where(det > 0.0, of_a, 1.0))
-    if not (fw & ft).all():
+    if not free.all():
+        fw, ft = free[:, 0:1], free[:, 1:2]
         of_c = size[2] / gc
         both = np.where(fw & ft, both, np.where(fw, of_a, np.where(ft, of_c, 1.0)))
     return np.asarray(np.maximum(both, 1.0))
@@ -883,7 +928,7 @@ def nu_pole_distance(nu: np.ndarray) -> np.ndarray:
     nu_p are the roots of cos(nu) cosh(nu) = 1 (4.730, 7.853, ...), by Newton's method
     from (j + 1/2) pi (`_poles`; the first `_POLES` of them evaluated once).
     """
-    j = np.maximum(np.round(nu / np.pi - 0.5), 1.0)
+    j = np.maximum(np.rint(nu / np.pi - 0.5), 1.0)
     if j.size and j.max() < len(_POLES):
         pole = _POLES[j.astype(np.intp)]
     else:
@@ -967,17 +1012,17 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     m = chain.members
     if m.n > LEAN_MEMBERS or m.loaded or m.buckling or not len(omega):
         return sweep(chain, omega)
-    column = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
     om2 = omega * omega
+    # the members' l, E I, rho A at every trial (operations on operands of one shape)
+    members = np.empty((3, m.n, len(omega)))
+    members[0], members[1], members[2] = m.length[:, None], m.stiffness[:, None], m.mass[:, None]
+    length = members[0]
+    column = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        values = _Values.of_members(
-            m.length[:, None], m.stiffness[:, None], m.mass[:, None], omega, *column
-        )
+        values = _Values.of_members(length, members[1], members[2], omega, *column)
         attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
         attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
-        count, j0, rating, near = _left_count(
-            chain.free, m.length[:, None], attach_t, attach_r, values
-        )
+        count, j0, rating, near = _left_count(chain.free, length, attach_t, attach_r, values)
     result = SweepResult(
         count=count,
         j0=j0,
