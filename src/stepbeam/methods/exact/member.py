@@ -72,6 +72,14 @@ NU_SERIES = 1.5
 #: Members with nu at or below this are condensed with their transfer matrix.
 NU_TRANSFER = 1.0
 _TERMS = 12  # series terms in u; converged to < 1e-17 for u <= 1 (radius 4.73^4 ~ 500)
+#: numbers as 0-d arrays: operations on short arrays with them skip converting a Python
+#: float (the same results, in about two thirds of the time)
+_ZERO, _HALF, _ONE, _TWO, _FOUR, _SIX, _MINUS_ONE, _PI = (
+    np.array(x) for x in (0.0, 0.5, 1.0, 2.0, 4.0, 6.0, -1.0, np.pi)
+)
+_SERIES_BELOW, _TRANSFER_BELOW, _FINITE = (
+    np.array(x) for x in (NU_SERIES, NU_TRANSFER, 1e3)
+)
 
 
 # --------------------------------------------------------------------------- exact series
@@ -217,63 +225,66 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         ``(k1, k2, k3, k4, k5, k6, d_scaled)``; ``d_scaled`` has the sign of D, which
         together with ``floor(nu / pi)`` gives the clamped-clamped count (`clamped_count`).
     """
-    k, d_scaled, _ = _coefficient_rows(np.asarray(nu, dtype=float))
-    return (*k, d_scaled)
+    k, _ = _coefficient_rows(np.asarray(nu, dtype=float))
+    return tuple(k)
 
 
 def _coefficient_rows(
-    nu: np.ndarray, u_transfer: np.ndarray | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """k1..k6 as one array (6, *nu.shape), D / cosh(nu) and, for ``u_transfer`` (nu^4
-    where the transfer series is wanted, 0 elsewhere), phi_0..phi_3 (4, *nu.shape).
+    nu: np.ndarray, transfer: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """k1..k6 and D / cosh(nu) as one array (7, *nu.shape) and, where ``transfer`` (a
+    mask), phi_0..phi_3 of nu^4 (of 0 elsewhere), (4, *nu.shape).
 
     The closed forms with every term divided by cosh nu above `NU_SERIES`, the series
-    in u = nu^4 at or below it (both series in one Horner loop).
+    in u = nu^4 at or below it (all series in one Horner loop).
     """
-    small = nu <= NU_SERIES
+    small = nu <= _SERIES_BELOW
     many = np.count_nonzero(small)
     all_small, any_small = many == small.size, many > 0
     phi = None
     if any_small:
-        u = nu**4 if all_small else np.where(small, nu, 0.0) ** 4
+        u = nu**_FOUR if all_small else np.where(small, nu, _ZERO) ** _FOUR
         size = u.size
-        at = np.empty((7 if u_transfer is None else 11, size))  # u of each series
+        at = np.empty((7 if transfer is None else 11, size))  # u of each series
         at[:7] = u.reshape(size)
-        if u_transfer is not None:
-            at[7:] = u_transfer.reshape(size)
-        kq = _series_rows("k" if u_transfer is None else "k+phi", at).reshape(-1, *u.shape)
-        if u_transfer is not None:
-            phi = kq[7:]
-        series = u * kq[6] / np.cosh(nu if all_small else np.minimum(nu, 1e3))
+        if transfer is not None:  # where(transfer, nu, 0)^4 (transfer implies small)
+            np.multiply(u.reshape(size), transfer.reshape(size), out=at[7])
+            at[8:] = at[7]
+        series = _series_rows("k" if transfer is None else "k+phi", at).reshape(-1, *u.shape)
+        if transfer is not None:
+            phi = series[7:]
+        d_series = series[6]  # u Q / cosh(nu)
+        d_series *= u
+        d_series /= np.cosh(nu if all_small else np.minimum(nu, _FINITE))
         if all_small:
-            return kq[:6], series, phi
-        nu = np.where(small, 2.0, nu)  # the series serve there; keep the closed forms finite
-    elif u_transfer is not None:
-        phi = _horner(_PHI_SERIES, u_transfer)
+            return series[:7], phi
+        nu = np.where(small, _TWO, nu)  # the series serve there; keep the closed forms finite
+    elif transfer is not None:
+        phi = _horner(_PHI_SERIES, np.where(transfer, nu, 0.0) ** 4)
     e = np.exp(-nu)
     e2 = e * e
-    sech = 2.0 * e / (1.0 + e2)
-    tanh = (1.0 - e2) / (1.0 + e2)
+    one_e2 = _ONE + e2
+    sech = _TWO * e / one_e2
+    tanh = (_ONE - e2) / one_e2
     c, s = np.cos(nu), np.sin(nu)
-    d_scaled = sech - c
     nu2 = nu * nu
     # k_j = nu^p (...) / d_scaled, the same operations as one at a time
-    k = np.empty((6, *nu.shape))
+    k = np.empty((7, *nu.shape))
+    d_scaled = np.subtract(sech, c, out=k[6])
     ct, ss = c * tanh, s * sech
     np.add(ct, s, out=k[0])
     np.multiply(nu2 * s, tanh, out=k[1])
     np.subtract(s, ct, out=k[2])
     np.add(tanh, ss, out=k[3])
-    np.subtract(1.0, c * sech, out=k[4])
+    np.subtract(_ONE, c * sech, out=k[4])
     np.subtract(tanh, ss, out=k[5])
-    k[0::3] *= nu2 * nu
-    k[2::3] *= nu
+    k[0:6:3] *= nu2 * nu
+    k[2:6:3] *= nu
     k[4] *= nu2
-    k /= d_scaled
+    k[:6] /= d_scaled
     if any_small:
-        k = np.where(small, kq[:6], k)
-        d_scaled = np.where(small, series, d_scaled)
-    return k, d_scaled, phi
+        return np.where(small, series[:7], k), phi
+    return k, phi
 
 
 def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
@@ -282,9 +293,10 @@ def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
     ``J0 = j - (1 - (-1)^j sgn D) / 2`` with ``j = floor(nu / pi)``; the roots of
     ``cos nu cosh nu = 1`` are 4.730, 7.853, 10.996, ...
     """
-    j = np.floor(nu / np.pi)
+    j = np.floor(nu / _PI)
     # j - 1 where (-1)^j sgn D = -1 (D >= 0 counting as positive, NaN as negative)
-    return np.asarray(j - ((np.fmod(j, 2.0) != 0.0) == (d_scaled >= 0))).astype(np.int64)
+    odd = np.fmod(j, _TWO) != _ZERO
+    return np.asarray(j - (odd == (d_scaled >= _ZERO))).astype(np.int64)
 
 
 class StiffnessBlocks(NamedTuple):
@@ -351,16 +363,17 @@ def member_rows(
     quantity at a time (the same operations in the same order).
     """
     nu = length * np.sqrt(np.sqrt(b4))
-    short = np.asarray(nu <= NU_TRANSFER)
-    u_transfer = None
-    if transfer and short.any():
-        u_transfer = np.where(short, nu, 0.0) ** 4
-    k, d_scaled, phi = _coefficient_rows(nu, u_transfer)
+    short = np.asarray(nu <= _TRANSFER_BELOW)
+    series = transfer and np.count_nonzero(short) > 0
+    coefficients, phi = _coefficient_rows(nu, short if series else None)
+    k = coefficients[:6]
     k *= ei / length**3  # a = scale k1, b = scale k2 l, c = scale k3 l^2, pww = -scale k4, ...
     k[1::3] *= length
     k[2::3] *= length**2
-    k[3] *= -1.0
-    return MemberRows(k=k, nu=nu, j0=clamped_count(nu, d_scaled), short=short, phi=phi)
+    k[3] *= _MINUS_ONE
+    return MemberRows(
+        k=k, nu=nu, j0=clamped_count(nu, coefficients[6]), short=short, phi=phi
+    )
 
 
 class TransferTerms(NamedTuple):
@@ -410,11 +423,11 @@ def transfer_rows(
     out[0] = p0
     np.multiply(length, p1, out=out[1])
     np.multiply(b4 * l3, p3, out=out[2])
-    out[2] /= 6.0
+    out[2] /= _SIX
     np.multiply(length**2, p2, out=out[3])
-    out[3] /= 2.0 * ei
+    out[3] /= _TWO * ei
     np.multiply(l3, p3, out=out[4])
-    out[4] /= 6.0 * ei
+    out[4] /= _SIX * ei
     np.divide(out[1], ei, out=out[5])
     np.multiply(ei * ei, b4, out=out[6])
     return out

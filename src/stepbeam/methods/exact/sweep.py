@@ -40,7 +40,7 @@ import numpy as np
 from ...model import Beam
 from .._common import attachments_on_nodes
 from .._timoshenko import member_grid, member_values
-from .member import NU_TRANSFER, Member, member_rows, transfer_rows
+from .member import _HALF, _ONE, _PI, _TWO, _ZERO, NU_TRANSFER, Member, member_rows, transfer_rows
 
 __all__ = [
     "MemberChain",
@@ -279,14 +279,18 @@ class SweepResult:
 # --------------------------------------------------------------------------- member values
 #: the rows of `_Values.k` (one member at a trial): K11 (a, c, b), -b, then K12's entries
 #: in the orders and signs the elimination step multiplies them (`_stiffness_step`):
-#: (pww, pwt, -pww, -pwt), (-ptw, -ptt, ptw, ptt), (pwt, pww, ptt, ptw)
-_A, _C, _B, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 4, 5, 10, 11
+#: (pww, pwt, -pww, -pwt, -ptw, -ptt, ptw, ptt), (pwt, pww, ptt, ptw), (pww, pwt, ptw, ptt)
+_A, _C, _B, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 16, 17, 18, 19
 #: `_Values.k` from (a, b, c, pww, pwt, ptt) (`.member.MemberRows`; ptw = -pwt) ...
-_EULER_ROWS = np.array([0, 2, 1, 1, 3, 4, 3, 4, 4, 5, 4, 5, 4, 3, 5, 4])
-_EULER_SIGNS = np.array([1.0, 1, 1, -1, 1, 1, -1, -1, 1, -1, -1, 1, 1, 1, 1, -1])[:, None, None]
+_EULER_ROWS = np.array([0, 2, 1, 1, 3, 4, 3, 4, 4, 5, 4, 5, 4, 3, 5, 4, 3, 4, 4, 5])
+_EULER_SIGNS = np.array(
+    [1.0, 1, 1, -1, 1, 1, -1, -1, 1, -1, -1, 1, 1, 1, 1, -1, 1, 1, -1, 1]
+)[:, None, None]
 #: ... and from a 4 x 4 K of the dofs (w, psi) at both ends, flattened (4 row + column)
-_GRID_ROWS = np.array([0, 5, 1, 1, 2, 3, 2, 3, 6, 7, 6, 7, 3, 2, 7, 6])
-_GRID_SIGNS = np.array([1.0, 1, 1, -1, 1, 1, -1, -1, -1, -1, 1, 1, 1, 1, 1, 1])[:, None]
+_GRID_ROWS = np.array([0, 5, 1, 1, 2, 3, 2, 3, 6, 7, 6, 7, 3, 2, 7, 6, 2, 3, 6, 7])
+_GRID_SIGNS = np.array(
+    [1.0, 1, 1, -1, 1, 1, -1, -1, -1, -1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
+)[:, None]
 #: the transfer form's C (rows Z0, Z1, W0, W1 of the coefficients of S, 4 x 2) and C0
 #: (`_transfer_step`) as entries of (tp, tq, tr, te, tf, tg, th, th te, th tf, th tg) ...
 _EULER_C = np.array([4, 3, 3, 5, 1, 0, 0, 2])
@@ -304,7 +308,7 @@ class _Values:
 
     Every array is over (members, trials): the chain's member kinds x its trial
     frequencies, or (`of_members`) the members of many designs x one trial each. ``k``
-    (members, 16, trials) holds the stiffness form's terms (rows `_A` ..), ``c``
+    (members, 20, trials) holds the stiffness form's terms (rows `_A` ..), ``c``
     (members, trials, 4, 2) and ``c0`` (members, trials, 8) the transfer form's (of
     `_transfer_step`) where a member is short at some trial.
     """
@@ -381,11 +385,10 @@ class _Values:
         self._flags()
 
     def _flags(self) -> None:
-        self.any_short = self.short.any(axis=1)
-        self.all_short = self.short.all(axis=1)
         #: per member: whether the stiffness form and the transfer form serve somewhere
-        self.stiff = (~self.all_short).tolist()
-        self.transfer = self.any_short.tolist()
+        count = self.short.sum(axis=1)
+        self.stiff: list[bool] = (count < self.short.shape[1]).tolist()
+        self.transfer: list[bool] = (count > 0).tolist()
 
     def _loaded(self, kinds: Member, trial: np.ndarray) -> None:
         """Members under axial force or on a foundation: the exact K and J0 of `.loaded`
@@ -407,7 +410,7 @@ class _Values:
         # for Euler-Bernoulli members) take the transfer form, as in `_euler`
         self.short = np.asarray(largest_root(par) <= NU_TRANSFER**2)
         self._flags()
-        if self.any_short.any():
+        if any(self.transfer):
             where = np.nonzero(self.short)
             t = transfer(tuple(v[where] for v in par), 1.0)  # type: ignore[arg-type]
             # of y = (w / l, psi, Qt l^2 / EI, M l / EI) to z = (w, psi, M, V = -Qt) in SI
@@ -513,23 +516,25 @@ def _left_side(
     attach[:, 0], attach[:, 1] = attach_t, attach_r
     history[0, 0:2] = attach[0]
     history[0, 2] = 0.0
-    full = free.all(axis=1)
     kind_of = kinds.tolist()
     stiff, transfer, k, c, c0 = values.stiff, values.transfer, values.k, values.c, values.c0
-    for i, is_full in enumerate(full[:-1].tolist()):
+    full = []
+    for i, (fw, ft) in enumerate(free[:-1].tolist()):
         s, new, kd = history[i], history[i + 1], kind_of[i]
-        if not is_full:
-            _held_step(values, kd, s, new, free[i], lengths[i], neg[i], bad[i])
+        if not (fw and ft):
+            _held_step(values, kd, s, new, fw, ft, lengths[i], neg[i], bad[i])
         elif not stiff[kd]:
+            full.append(i)
             assert c is not None and c0 is not None
             _transfer_step(c[kd], c0[kd], s, new)
         else:
+            full.append(i)
             _stiffness_step(k[kd], s, new)
             if transfer[kd]:
                 assert c is not None and c0 is not None
                 _transfer_step(c[kd], c0[kd], s, new, values.short[kd])
         new[0:2] += attach[i + 1]
-    _full_pivots(kinds, lengths, values, history, neg, bad, full[:-1].nonzero()[0])
+    _full_pivots(kinds, lengths, values, history, neg, bad, np.array(full, dtype=np.intp))
     return history, neg, bad
 
 
@@ -539,7 +544,7 @@ _INVERSE = np.array([1, 1, 2, 2, 2, 2, 0, 0])
 
 def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
     """``S' = K22 - K21 (S + K11)^-1 K12`` into ``out`` (3, n) from S = ``s`` (3, n),
-    both (ww, tt, wt), with ``k`` (16, n) the member's terms (`_Values.k`).
+    both (ww, tt, wt), with ``k`` (20, n) the member's terms (`_Values.k`).
 
     The operations and their order of the scalar formulas ``D = S + K11``, ``X = D^-1
     K12`` (entries xww, xwt, xtw, xtt), ``S'_ww = a - (pww xww + ptw xtw)``, ``S'_tt = c -
@@ -550,19 +555,18 @@ def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
     d = s + k[0:3]
     det = d[0] * d[1]
     det -= d[2] * d[2]
-    det[det == 0.0] = _TINY
+    det[det == _ZERO] = _TINY
     inverse = d.take(_INVERSE, axis=0)
     inverse /= det
-    x = inverse[0:4] * k[4:8]
-    x += inverse[4:8] * k[8:12]
-    diagonal = k[4:6] * x[0:2]
-    diagonal += k[10:12] * x[2:4]
-    np.subtract(k[0:2], diagonal, out=out[0:2])
+    inverse *= k[4:12]
+    x = inverse[0:4] + inverse[4:8]
+    diagonal = k[16:20] * x
+    np.subtract(k[0:2], diagonal[0:2] + diagonal[2:4], out=out[0:2])
     r = k[12:16] * x
     off = r[1] + r[3]
     off += r[0]
     off += r[2]
-    off *= 0.5
+    off *= _HALF
     np.subtract(k[3], off, out=out[2])
 
 
@@ -594,12 +598,12 @@ def _transfer_step(
     # w11 z10 - w10 z11, w01 z00 - w00 z01, w10 z01 - w11 z00, w00 z11 - w01 z10, det Z
     q = p[0:5] - p[5:10]
     det = q[4]
-    det[det == 0.0] = _TINY
+    det[det == _ZERO] = _TINY
     new = out if short is None else np.empty_like(out)
     np.divide(q[0:2], det, out=new[0:2])
     off = q[2:4] / det
     np.add(off[0], off[1], out=new[2])
-    new[2] *= 0.5
+    new[2] *= _HALF
     if short is not None:
         np.copyto(out, new, where=short)
 
@@ -609,56 +613,58 @@ def _held_step(
     kd: int,
     s: np.ndarray,
     out: np.ndarray,
-    free: np.ndarray,
+    fw: bool,
+    ft: bool,
     length: np.ndarray,
     neg: np.ndarray,
     bad: np.ndarray,
 ) -> None:
-    """The step from a node with a held DOF: ``out`` (3, n) from S = ``s`` (3, n), both
-    (ww, tt, wt), and the pivot's ``neg`` and ``bad`` (n,) (rows of `_Side`) where one
-    DOF is free."""
+    """The step from a node with a held DOF (``fw``, ``ft``: w, theta free): ``out``
+    (3, n) from S = ``s`` (3, n), both (ww, tt, wt), and the pivot's ``neg`` and ``bad``
+    (n,) (rows of `_Side`) where one DOF is free."""
     k = values.k[kd]
     sa, sc = s[0], s[1]
-    fw, ft = bool(free[0]), bool(free[1])
+    if not (fw or ft):  # K22 (+ 0 S: the same numbers as the general formulas)
+        zero = _ZERO * sa
+        np.add(k[0:2], zero, out=out[0:2])
+        np.add(k[_NEG_B], zero, out=out[2])
+        return
     a, b, c = k[_A], k[_B], k[_C]
     pww, pwt, ptw, ptt = k[_PWW], k[_PWT], k[_PTW], k[_PTT]
     state: tuple[Entries, Entries]
-    if fw or ft:
-        d = sa + a if fw else sc + c
-        d = np.where(d == 0.0, _TINY, d)
-        neg[:] = d < 0.0
-        rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
-        if fw:
-            summands = np.abs(sa) + np.abs(a)
-            coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
-                np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
-            )
-        else:
-            summands = np.abs(sc) + np.abs(c)
-            coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
-                np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
-            )
-        bad[:] = np.maximum(summands, coupling) / np.abs(d)
-        if values.stiff[kd]:
-            na = a - rw * rw / d
-            nb = -b - rw * rt / d
-            nc = c - rt * rt / d
-        one, zero = 1.0, 0.0
-        if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
-            state = ((zero, zero, one, zero), (sc, zero, zero, one))
-        else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
-            state = ((one, zero, zero, zero), (zero, one, -sa, zero))
-        if values.transfer[kd]:
-            ta, tb, tc = _transfer(values, kd, *state)
-            if not values.stiff[kd]:
-                na, nb, nc = ta, tb, tc
-            else:
-                short = values.short[kd]
-                na, nb, nc = (
-                    np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
-                )
+    d = sa + a if fw else sc + c
+    d = np.where(d == 0.0, _TINY, d)
+    neg[:] = d < 0.0
+    rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
+    if fw:
+        summands = np.abs(sa) + np.abs(a)
+        coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
+            np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
+        )
     else:
-        na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
+        summands = np.abs(sc) + np.abs(c)
+        coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
+            np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
+        )
+    bad[:] = np.maximum(summands, coupling) / np.abs(d)
+    if values.stiff[kd]:
+        na = a - rw * rw / d
+        nb = -b - rw * rt / d
+        nc = c - rt * rt / d
+    one, zero = 1.0, 0.0
+    if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
+        state = ((zero, zero, one, zero), (sc, zero, zero, one))
+    else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
+        state = ((one, zero, zero, zero), (zero, one, -sa, zero))
+    if values.transfer[kd]:
+        ta, tb, tc = _transfer(values, kd, *state)
+        if not values.stiff[kd]:
+            na, nb, nc = ta, tb, tc
+        else:
+            short = values.short[kd]
+            na, nb, nc = (
+                np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
+            )
     out[0], out[1], out[2] = na, nc, nb
 
 
@@ -677,30 +683,34 @@ def _full_pivots(
     for start in range(0, len(nodes), _BLOCK):
         idx = nodes[start : start + _BLOCK]
         s = history.transpose(1, 0, 2).take(idx, axis=1)  # (3, B, n): sa, sc, sb
-        k = values.k.transpose(1, 0, 2)[:12].take(kinds[idx], axis=1)  # rows _A .. _PTT
+        k = values.k.transpose(1, 0, 2).take(kinds[idx], axis=1)  # rows _A .. _PTT
         length = lengths[idx][:, None] if lengths.ndim == 1 else lengths[idx]
-        inv_l, inv_l2 = np.empty(s.shape[1:]), np.empty(s.shape[1:])
-        np.divide(1.0, length, out=inv_l)
-        np.divide(1.0, length**2, out=inv_l2)
+        if length.shape == s.shape[1:]:
+            inv_l, inv_l2 = _ONE / length, _ONE / length**2
+        else:  # of the shape of the rest (operations on operands of one shape)
+            inv_l, inv_l2 = np.empty(s.shape[1:]), np.empty(s.shape[1:])
+            np.divide(1.0, length, out=inv_l)
+            np.divide(1.0, length**2, out=inv_l2)
         d = s + k[0:3]  # da, dc, db
         det = d[0] * d[1]
         det -= d[2] * d[2]
-        det[det == 0.0] = _TINY
-        neg[idx] = np.where(det < 0.0, 1, np.where(d[0] < 0.0, 2, 0))
+        det[det == _ZERO] = _TINY
+        neg[idx] = np.where(det < _ZERO, 1, np.where(d[0] < _ZERO, 2, 0))
         # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
         # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
         size = np.abs(s)
         size += np.abs(k[0:3])
         summands = size[1] * inv_l2
         summands += size[0]
-        size[2] *= 2.0
+        size[2] *= _TWO
         size[2] *= inv_l
         summands += size[2]
-        ak = np.abs(k)
-        coupling = ak[_PWT] + ak[_PTW]
+        ak = np.abs(k[0:3])
+        kk = np.abs(k[_PWW:])
+        coupling = kk[1] + kk[2]  # pwt, ptw
         coupling *= inv_l
-        coupling += ak[_PWW]
-        coupling += ak[_PTT] * inv_l2
+        coupling += kk[0]  # pww
+        coupling += kk[3] * inv_l2  # ptt
         coupling *= coupling
         coupling /= _scaled_norm(ak, inv_l, inv_l2)
         coupling = np.maximum(summands, coupling, out=coupling)
@@ -712,7 +722,7 @@ def _full_pivots(
 def _scaled_norm(x: np.ndarray, inv_l: np.ndarray, inv_l2: np.ndarray) -> np.ndarray:
     """``x_a + 2 x_b / l + x_c / l^2`` of ``x`` (rows a, c, b, ...: sizes of a 2 x 2
     block with theta scaled by l), in that order."""
-    out = 2.0 * x[2]
+    out: np.ndarray = _TWO * x[2]
     out *= inv_l
     out += x[0]
     out += x[1] * inv_l2
@@ -765,7 +775,7 @@ def _pivot_count(
     """Negative eigenvalues of [[a, b], [b, c]] restricted to the free DOFs."""
     if fw and ft:
         det = a * c - b * b
-        return np.where(det < 0.0, 1, np.where((det > 0.0) & (a < 0.0), 2, 0))
+        return np.where(det < _ZERO, 1, np.where((det > _ZERO) & (a < _ZERO), 2, 0))
     if fw or ft:
         return ((a if fw else c) < 0.0).astype(np.int64)
     return np.zeros(a.shape, dtype=np.int64)
@@ -798,7 +808,8 @@ def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None
         neg=mirror.neg[::-1],
         bad=mirror.bad[::-1],
     )
-    gamma = left.s + right.s - np.stack([nt, np.zeros_like(nt), nr])
+    attach = np.stack([nt, np.zeros_like(nt), nr])
+    gamma = left.s + right.s - attach
     n_nodes = len(chain.x)
     gamma_neg = np.zeros((n_nodes, len(omega)), dtype=np.int64)
     for fw, ft in ((True, True), (True, False), (False, True)):
@@ -809,7 +820,7 @@ def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None
     # gamma_k itself (a NaN factor, from an overflowed pivot, counts as the worst)
     worst_left = np.maximum.accumulate(_finite_bad(left.bad), axis=0)
     worst_right = np.maximum.accumulate(_finite_bad(right.bad)[::-1], axis=0)[::-1]
-    path_bad = _finite_bad(_gamma_bad(chain.free, left.s, right.s, np.stack([nt, nr])))
+    path_bad = _finite_bad(_gamma_bad(chain.free, left.s, right.s, attach))
     path_bad[1:] = np.maximum(path_bad[1:], worst_left[:-1])
     path_bad[:-1] = np.maximum(path_bad[:-1], worst_right[1:])
     return Twisted(left, right, gamma_neg, path_bad)
@@ -860,15 +871,17 @@ def _left_count(
     sr[0], sr[2] = attach_t[-1], attach_r[-1]
     fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
     gamma_neg = _pivot_count(fw, ft, sl[0], sl[1], sl[2])
-    gamma_bad = _gamma_bad(free[-1:], sl, sr, sr[0::2]).reshape(-1)
+    gamma_bad = _gamma_bad(free[-1:], sl, sr, sr).reshape(-1)
     j0 = values.j0.sum(axis=0)
     count = j0 + neg[:-1].sum(axis=0) + gamma_neg
-    rating = np.maximum(_finite_bad(bad[:-1]).max(axis=0, initial=1.0),
-                        _finite_bad(gamma_bad))
-    if values.pole is not None:
-        near = (values.pole < POLE_ZONE).any(axis=0)
+    # the largest factor on the path (maximum propagates NaN, then taken as inf)
+    rating = _finite_bad(np.maximum(bad[:-1].max(axis=0, initial=1.0), gamma_bad))
+    distance = values.pole if values.pole is not None else nu_pole_distance(values.nu)
+    close = distance < _POLE_ZONE
+    if np.count_nonzero(close):
+        near = close.any(axis=0)
     else:
-        near = (nu_pole_distance(values.nu) < POLE_ZONE).any(axis=0)
+        near = np.zeros(close.shape[1], dtype=bool)
     return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
 
 
@@ -888,32 +901,36 @@ def _gamma_bad(
     that decides the count when det > 0). It is invariant under a diagonal scaling of
     (w, theta), and large exactly where a huge, nearly singular S^R or S^L (a very stiff
     member held beyond this node: a near-mechanism of size E I / l^3) meets the small
-    stiffness of a flexible neighbour, whose digits the sum loses. Floating-point errors
-    are the caller's to silence.
+    stiffness of a flexible neighbour, whose digits the sum loses.
+
+    ``sl``, ``sr`` and ``attach`` are (ww, wt, tt) x (n_nodes, n) (``attach``'s wt zero:
+    the same numbers as without it). Floating-point errors are the caller's to silence.
     """
     gamma = sl + sr
-    gamma[0::2] -= attach
+    gamma -= attach
     size = np.abs(sl)
     size += np.abs(sr)
-    size[0::2] += np.abs(attach)
-    ga, gb, gc = np.abs(gamma)
-    of_a = size[0] / ga
+    size += np.abs(attach)
+    magnitude = np.abs(gamma)
+    of_a = size[0] / magnitude[0]
     det = gamma[0] * gamma[2]
     det -= gamma[1] * gamma[1]
-    error = size[0] * gc
-    error += ga * size[2]
-    error += 2.0 * gb * size[1]
-    both = np.maximum(error / np.abs(det), np.where(det > 0.0, of_a, 1.0))
-    if not free.all():
+    error = size[0] * magnitude[2]
+    error += magnitude[0] * size[2]
+    error += _TWO * magnitude[1] * size[1]
+    error /= np.abs(det)
+    both = np.maximum(error, np.where(det > _ZERO, of_a, _ONE), out=error)
+    if np.count_nonzero(free) < free.size:
         fw, ft = free[:, 0:1], free[:, 1:2]
-        of_c = size[2] / gc
+        of_c = size[2] / magnitude[2]
         both = np.where(fw & ft, both, np.where(fw, of_a, np.where(ft, of_c, 1.0)))
-    return np.asarray(np.maximum(both, 1.0))
+    return np.asarray(np.maximum(both, _ONE, out=both))
 
 
 #: trials with nu within this relative distance of a member's clamped-clamped frequency
 #: are counted on a chain with that member halved (`halved`)
 POLE_ZONE = 1e-5
+_POLE_ZONE = np.array(POLE_ZONE)  # (0-d arrays: see `.member._ZERO`)
 
 
 def pole_distance(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
@@ -928,12 +945,12 @@ def nu_pole_distance(nu: np.ndarray) -> np.ndarray:
     nu_p are the roots of cos(nu) cosh(nu) = 1 (4.730, 7.853, ...), by Newton's method
     from (j + 1/2) pi (`_poles`; the first `_POLES` of them evaluated once).
     """
-    j = np.maximum(np.rint(nu / np.pi - 0.5), 1.0)
-    if j.size and j.max() < len(_POLES):
+    j = np.maximum(np.rint(nu / _PI - _HALF), _ONE)
+    if np.count_nonzero(j < len(_POLES)) == j.size:
         pole = _POLES[j.astype(np.intp)]
     else:
         pole = _poles(j)
-    return np.asarray(np.abs(nu / pole - 1.0))
+    return np.asarray(np.abs(nu / pole - _ONE))
 
 
 def _poles(j: np.ndarray) -> np.ndarray:
@@ -995,6 +1012,7 @@ LEAN_MEMBERS = 12
 #: while ordinary beams' left paths are rated up to ~1e-7 / eps (the random designs of
 #: tests/test_batch_exact.py): an empirical limit between the two
 LEAN_RATING = 1e-5
+_LEAN_EPS = np.array(LEAN_RATING), np.array(_EPS)
 
 
 def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
@@ -1023,13 +1041,11 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
         attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
         attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
         count, j0, rating, near = _left_count(chain.free, length, attach_t, attach_r, values)
-    result = SweepResult(
-        count=count,
-        j0=j0,
-        twist=np.full(len(omega), len(chain.x) - 1),
-        rating=rating,
-    )
-    doubtful = np.flatnonzero(near | ~(rating * _EPS <= LEAN_RATING))
+    twist = np.empty(len(omega), dtype=np.int64)
+    twist.fill(len(chain.x) - 1)
+    result = SweepResult(count=count, j0=j0, twist=twist, rating=rating)
+    kept = rating * _LEAN_EPS[1] <= _LEAN_EPS[0]
+    doubtful = (near | ~kept).nonzero()[0]
     if len(doubtful):
         part = sweep(chain, omega[doubtful])
         result.count[doubtful] = part.count
