@@ -162,8 +162,16 @@ def _derive_series(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
 _K_SERIES, _Q_SERIES, _G_SERIES, _PHI_SERIES = _derive_series(_TERMS)
 #: k1..k6 and Q as one table, evaluated together (one Horner loop for all seven)
 _KQ_SERIES = np.vstack([_K_SERIES, _Q_SERIES])
-#: k1..k6 and Q, and these and phi_0..phi_3, as the tables of `_series_rows`
-_TABLES = {"k": _KQ_SERIES, "k+phi": np.vstack([_KQ_SERIES, _PHI_SERIES])}
+#: the order of k1..k6 in `_coefficient_rows` (rows that take the same power of nu side
+#: by side): k1, k4, k3, k6, k5, k2 ...
+_ORDER = np.array([0, 3, 2, 5, 4, 1])
+#: ... and where k1..k6 are in it
+_K_AT = np.argsort(_ORDER)
+#: k1..k6 (in that order) and Q, and these and phi_0..phi_3, the tables of `_series_rows`
+_TABLES = {
+    "k": np.vstack([_K_SERIES[_ORDER], _Q_SERIES]),
+    "k+phi": np.vstack([_K_SERIES[_ORDER], _Q_SERIES, _PHI_SERIES]),
+}
 #: entries (members x trials) up to which `_series_rows` works on a copy of its table
 #: per entry (every operation on contiguous operands of one shape: the least overhead)
 _EXPAND = 4096
@@ -226,17 +234,18 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         together with ``floor(nu / pi)`` gives the clamped-clamped count (`clamped_count`).
     """
     k, _ = _coefficient_rows(np.asarray(nu, dtype=float))
-    return tuple(k)
+    return (*(k[j] for j in _K_AT), k[6])
 
 
 def _coefficient_rows(
     nu: np.ndarray, transfer: np.ndarray | None = None
 ) -> tuple[np.ndarray, np.ndarray | None]:
-    """k1..k6 and D / cosh(nu) as one array (7, *nu.shape) and, where ``transfer`` (a
-    mask), phi_0..phi_3 of nu^4 (of 0 elsewhere), (4, *nu.shape).
+    """k1, k4, k3, k6, k5, k2 (`_ORDER`) and D / cosh(nu) as one array (7, *nu.shape)
+    and, where ``transfer`` (a mask), phi_0..phi_3 of nu^4 (of 0 elsewhere), (4, ...).
 
     The closed forms with every term divided by cosh nu above `NU_SERIES`, the series
-    in u = nu^4 at or below it (all series in one Horner loop).
+    in u = nu^4 at or below it (all series in one Horner loop); every entry by the
+    operations of the formulas one at a time, a few entries per array operation.
     """
     small = nu <= _SERIES_BELOW
     many = np.count_nonzero(small)
@@ -260,26 +269,28 @@ def _coefficient_rows(
             return series[:7], phi
         nu = np.where(small, _TWO, nu)  # the series serve there; keep the closed forms finite
     elif transfer is not None:
-        phi = _horner(_PHI_SERIES, np.where(transfer, nu, 0.0) ** 4)
+        phi = _horner(_PHI_SERIES, np.where(transfer, nu, _ZERO) ** _FOUR)
+    trig = np.empty((4, *nu.shape))  # cos, sin, tanh, sech
     e = np.exp(-nu)
     e2 = e * e
     one_e2 = _ONE + e2
-    sech = _TWO * e / one_e2
-    tanh = (_ONE - e2) / one_e2
-    c, s = np.cos(nu), np.sin(nu)
+    np.divide(_TWO * e, one_e2, out=trig[3])
+    np.divide(_ONE - e2, one_e2, out=trig[2])
+    np.cos(nu, out=trig[0])
+    np.sin(nu, out=trig[1])
+    c, s, tanh, sech = trig
     nu2 = nu * nu
-    # k_j = nu^p (...) / d_scaled, the same operations as one at a time
     k = np.empty((7, *nu.shape))
     d_scaled = np.subtract(sech, c, out=k[6])
-    ct, ss = c * tanh, s * sech
-    np.add(ct, s, out=k[0])
-    np.multiply(nu2 * s, tanh, out=k[1])
-    np.subtract(s, ct, out=k[2])
-    np.add(tanh, ss, out=k[3])
+    # k1 = nu^3 (c tanh + s), k4 = nu^3 (tanh + s sech), k3 = nu (s - c tanh),
+    # k6 = nu (tanh - s sech), k5 = nu^2 (1 - c sech), k2 = nu^2 s tanh; all / d_scaled
+    products = trig[0:2] * trig[2:4]  # c tanh, s sech
+    np.add(trig[1:3], products, out=k[0:2])
+    np.subtract(trig[1:3], products, out=k[2:4])
     np.subtract(_ONE, c * sech, out=k[4])
-    np.subtract(tanh, ss, out=k[5])
-    k[0:6:3] *= nu2 * nu
-    k[2:6:3] *= nu
+    np.multiply(nu2 * s, tanh, out=k[5])
+    k[0:2] *= nu2 * nu
+    k[2:4] *= nu
     k[4] *= nu2
     k[:6] /= d_scaled
     if any_small:
@@ -334,14 +345,15 @@ def stiffness_blocks(length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> Stif
         a, b, c, pww, pwt, ptt [N/m, N, N m], nu and the clamped-clamped count J0.
     """
     rows = member_rows(length, ei, b4, transfer=False)
-    a, b, c, pww, pwt, ptt = rows.k
+    a, pww, c, ptt, pwt, b = rows.k
     return StiffnessBlocks(a=a, b=b, c=c, pww=pww, pwt=pwt, ptt=ptt, nu=rows.nu, j0=rows.j0)
 
 
 class MemberRows(NamedTuple):
     """`StiffnessBlocks` as one array, with what the transfer form needs.
 
-    ``k`` (6, ...) holds a, b, c, pww, pwt, ptt [N/m, N, N m]; ``short`` is nu <=
+    ``k`` (6, ...) holds a, pww, c, ptt, pwt, b [N/m, N m] (the order of
+    `_coefficient_rows`); ``short`` is nu <=
     `NU_TRANSFER` and ``phi`` (4, ...), where a member is short at some trial,
     phi_0..phi_3 of nu^4 where short and of 0 elsewhere (`transfer_phi`), else None.
     """
@@ -366,11 +378,11 @@ def member_rows(
     short = np.asarray(nu <= _TRANSFER_BELOW)
     series = transfer and np.count_nonzero(short) > 0
     coefficients, phi = _coefficient_rows(nu, short if series else None)
-    k = coefficients[:6]
-    k *= ei / length**3  # a = scale k1, b = scale k2 l, c = scale k3 l^2, pww = -scale k4, ...
-    k[1::3] *= length
-    k[2::3] *= length**2
-    k[3] *= _MINUS_ONE
+    k = coefficients[:6]  # k1, k4, k3, k6, k5, k2 (`_ORDER`)
+    k *= ei / length**3  # a = scale k1, pww = -scale k4, c = scale k3 l^2, ...
+    k[1] *= _MINUS_ONE
+    k[2:4] *= length**2
+    k[4:6] *= length
     return MemberRows(
         k=k, nu=nu, j0=clamped_count(nu, coefficients[6]), short=short, phi=phi
     )

@@ -34,6 +34,7 @@ on the determinant of `.shoot` instead, which has no poles and no cancellation.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -105,6 +106,16 @@ class MemberChain:
     @property
     def n_members(self) -> int:
         return self.members.n
+
+    @cached_property
+    def _columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The members' (l, E I, rho A), (3, N, 1), and the nodes' (k_t, k_r) and (mass,
+        inertia), (N + 1, 2, 1), for operations over trials (`count_trials`)."""
+        m = self.members
+        members = np.stack([m.length, m.stiffness, m.mass])[:, :, None]
+        springs = np.stack([self.k_t, self.k_r], axis=1)[:, :, None]
+        inertia = np.stack([self.mass, self.inertia], axis=1)[:, :, None]
+        return members, springs, inertia
 
     @property
     def degrees_of_freedom(self) -> int:
@@ -281,8 +292,8 @@ class SweepResult:
 #: in the orders and signs the elimination step multiplies them (`_stiffness_step`):
 #: (pww, pwt, -pww, -pwt, -ptw, -ptt, ptw, ptt), (pwt, pww, ptt, ptw), (pww, pwt, ptw, ptt)
 _A, _C, _B, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 16, 17, 18, 19
-#: `_Values.k` from (a, b, c, pww, pwt, ptt) (`.member.MemberRows`; ptw = -pwt) ...
-_EULER_ROWS = np.array([0, 2, 1, 1, 3, 4, 3, 4, 4, 5, 4, 5, 4, 3, 5, 4, 3, 4, 4, 5])
+#: `_Values.k` from (a, pww, c, ptt, pwt, b) (`.member.MemberRows`; ptw = -pwt) ...
+_EULER_ROWS = np.array([0, 2, 5, 5, 1, 4, 1, 4, 4, 3, 4, 3, 4, 1, 3, 4, 1, 4, 4, 3])
 _EULER_SIGNS = np.array(
     [1.0, 1, 1, -1, 1, 1, -1, -1, 1, -1, -1, 1, 1, 1, 1, -1, 1, 1, -1, 1]
 )[:, None, None]
@@ -484,8 +495,15 @@ def eliminate(
     Floating-point errors are the caller's to silence (huge pivots are part of the
     method). `_left_side` has the elimination with S in the order (ww, tt, wt).
     """
-    history, neg, bad = _left_side(free, kinds, lengths, attach_t, attach_r, values)
+    history, neg, bad = _left_side(free, kinds, lengths, _attach(attach_t, attach_r), values)
     return _Side(s=history.take(_WT_LAST, axis=1).transpose(1, 0, 2), neg=neg, bad=bad)
+
+
+def _attach(attach_t: np.ndarray, attach_r: np.ndarray) -> np.ndarray:
+    """``attach_t`` and ``attach_r`` (n_nodes, n) as one array (n_nodes, 2, n)."""
+    attach = np.empty((attach_t.shape[0], 2, attach_t.shape[1]))
+    attach[:, 0], attach[:, 1] = attach_t, attach_r
+    return attach
 
 
 #: (ww, wt, tt) from (ww, tt, wt) and back
@@ -496,24 +514,21 @@ def _left_side(
     free: np.ndarray,
     kinds: np.ndarray,
     lengths: np.ndarray,
-    attach_t: np.ndarray,
-    attach_r: np.ndarray,
+    attach: np.ndarray,
     values: _Values,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """`eliminate`: S_i as (n_nodes, 3, n), entries (ww, tt, wt), and `_Side.neg`, `.bad`.
+    """`eliminate` (``attach`` (n_nodes, 2, n): `_attach`): S_i as (n_nodes, 3, n), entries
+    (ww, tt, wt), and `_Side.neg`, `.bad`.
 
     The loop over nodes does only the recurrence S_i -> S_{i+1}, on the entries of S as
     rows over the trials; the pivots' inertia and rounding factors of fully free nodes
     are evaluated afterwards for all nodes together.
     """
-    n = attach_t.shape[1]
-    n_nodes = len(free)
+    n_nodes, _, n = attach.shape
     history = np.empty((n_nodes, 3, n))  # S_i: (ww, tt, wt) x trials
     neg = np.zeros((n_nodes, n), dtype=np.int64)
     bad = np.empty((n_nodes, n))
     bad.fill(1.0)
-    attach = np.empty((n_nodes, 2, n))
-    attach[:, 0], attach[:, 1] = attach_t, attach_r
     history[0, 0:2] = attach[0]
     history[0, 2] = 0.0
     kind_of = kinds.tolist()
@@ -850,25 +865,19 @@ def left_count(
         counts on a halved chain instead).
     """
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        count, _, rating, near = _left_count(free, lengths, attach_t, attach_r, values)
+        count, _, rating, near = _left_count(free, lengths, _attach(attach_t, attach_r), values)
     return count, rating, near
 
 
 def _left_count(
-    free: np.ndarray,
-    lengths: np.ndarray,
-    attach_t: np.ndarray,
-    attach_r: np.ndarray,
-    values: _Values,
+    free: np.ndarray, lengths: np.ndarray, attach: np.ndarray, values: _Values
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """`left_count` and the J0 part of the count (floating-point errors silenced by the
-    caller)."""
-    history, neg, bad = _left_side(
-        free, np.arange(len(lengths)), lengths, attach_t, attach_r, values
-    )
+    """`left_count` (``attach``: `_attach`) and the J0 part of the count (floating-point
+    errors silenced by the caller)."""
+    history, neg, bad = _left_side(free, np.arange(len(lengths)), lengths, attach, values)
     sl = history[-1].take(_WT_LAST, axis=0)  # (3, n): ww, wt, tt
     sr = np.zeros(sl.shape)
-    sr[0], sr[2] = attach_t[-1], attach_r[-1]
+    sr[0::2] = attach[-1]
     fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
     gamma_neg = _pivot_count(fw, ft, sl[0], sl[1], sl[2])
     gamma_bad = _gamma_bad(free[-1:], sl, sr, sr).reshape(-1)
@@ -1031,16 +1040,16 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     if m.n > LEAN_MEMBERS or m.loaded or m.buckling or not len(omega):
         return sweep(chain, omega)
     om2 = omega * omega
+    columns, springs, inertia = chain._columns
     # the members' l, E I, rho A at every trial (operations on operands of one shape)
     members = np.empty((3, m.n, len(omega)))
-    members[0], members[1], members[2] = m.length[:, None], m.stiffness[:, None], m.mass[:, None]
+    members[...] = columns
     length = members[0]
     column = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         values = _Values.of_members(length, members[1], members[2], omega, *column)
-        attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
-        attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
-        count, j0, rating, near = _left_count(chain.free, length, attach_t, attach_r, values)
+        attach = springs - inertia * om2  # (N + 1, 2, n): k - omega^2 m of every node
+        count, j0, rating, near = _left_count(chain.free, length, attach, values)
     twist = np.empty(len(omega), dtype=np.int64)
     twist.fill(len(chain.x) - 1)
     result = SweepResult(count=count, j0=j0, twist=twist, rating=rating)
