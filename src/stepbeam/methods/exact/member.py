@@ -44,6 +44,7 @@ eigenvalue problems efficiently, Int. J. Numer. Meth. Eng. 26 (1988) 1825-1841.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
 from functools import lru_cache
 from typing import NamedTuple
@@ -188,7 +189,7 @@ def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
     return _horner_rows(table, u)
 
 
-def _horner_rows(table: np.ndarray, u: np.ndarray) -> np.ndarray:
+def _horner_rows(table: np.ndarray | Sequence[np.ndarray], u: np.ndarray) -> np.ndarray:
     """sum_j table[j] u^j by Horner's rule, ``table`` (terms, ...) broadcast against ``u``
     (one multiplication and one addition per term and entry, in place)."""
     out = np.asarray(table[-1] * u)
@@ -209,12 +210,12 @@ def _series_rows(name: str, u: np.ndarray) -> np.ndarray:
 
 
 @lru_cache(maxsize=32)
-def _expanded(name: str, size: int) -> np.ndarray:
-    """The table ``name`` of `_TABLES` as (terms, series, size), read-only."""
+def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
+    """The table ``name`` of `_TABLES` as its terms, each (series, size), read-only."""
     table = _TABLES[name].T
     out = np.ascontiguousarray(np.broadcast_to(table[:, :, None], (*table.shape, size)))
     out.flags.writeable = False
-    return out
+    return tuple(out)
 
 
 # --------------------------------------------------------------------------- member values
@@ -276,9 +277,8 @@ def _coefficient_rows(
     one_e2 = _ONE + e2
     np.divide(_TWO * e, one_e2, out=trig[3])
     np.divide(_ONE - e2, one_e2, out=trig[2])
-    np.cos(nu, out=trig[0])
-    np.sin(nu, out=trig[1])
-    c, s, tanh, sech = trig
+    c, s = np.cos(nu, out=trig[0]), np.sin(nu, out=trig[1])
+    tanh, sech = trig[2], trig[3]
     nu2 = nu * nu
     k = np.empty((7, *nu.shape))
     d_scaled = np.subtract(sech, c, out=k[6])

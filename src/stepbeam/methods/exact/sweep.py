@@ -553,8 +553,9 @@ def _left_side(
     return history, neg, bad
 
 
-#: the entries of (da, dc, db) giving (ia, ia, -ib, -ib, -ib, -ib, ic, ic) D^-1 times det
-_INVERSE = np.array([1, 1, 2, 2, 2, 2, 0, 0])
+#: the entries of (da, dc, db) giving (da, db), (dc, db) for det D = da dc - db db, then
+#: (ia, ia, -ib, -ib, -ib, -ib, ic, ic) of D^-1 times det
+_INVERSE = np.array([0, 2, 1, 2, 1, 1, 2, 2, 2, 2, 0, 0])
 
 
 def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
@@ -567,11 +568,11 @@ def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
     (the same rounding; a product's sign moved between its factors), a few entries per
     array operation.
     """
-    d = s + k[0:3]
-    det = d[0] * d[1]
-    det -= d[2] * d[2]
+    entries = (s + k[0:3]).take(_INVERSE, axis=0)
+    pair = entries[0:2] * entries[2:4]
+    det = pair[0] - pair[1]
     det[det == _ZERO] = _TINY
-    inverse = d.take(_INVERSE, axis=0)
+    inverse = entries[4:12]
     inverse /= det
     inverse *= k[4:12]
     x = inverse[0:4] + inverse[4:8]
@@ -614,13 +615,10 @@ def _transfer_step(
     q = p[0:5] - p[5:10]
     det = q[4]
     det[det == _ZERO] = _TINY
-    new = out if short is None else np.empty_like(out)
-    np.divide(q[0:2], det, out=new[0:2])
-    off = q[2:4] / det
-    np.add(off[0], off[1], out=new[2])
+    new = q[0:4] / det  # S'_ww, S'_tt and the two halves of S'_wt
+    new[2] += new[3]
     new[2] *= _HALF
-    if short is not None:
-        np.copyto(out, new, where=short)
+    np.copyto(out, new[0:3], where=True if short is None else short)
 
 
 def _held_step(
@@ -713,14 +711,14 @@ def _full_pivots(
         neg[idx] = np.where(det < _ZERO, 1, np.where(d[0] < _ZERO, 2, 0))
         # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
         # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
+        ak = np.abs(k[0:3])
         size = np.abs(s)
-        size += np.abs(k[0:3])
+        size += ak
         summands = size[1] * inv_l2
         summands += size[0]
         size[2] *= _TWO
         size[2] *= inv_l
         summands += size[2]
-        ak = np.abs(k[0:3])
         kk = np.abs(k[_PWW:])
         coupling = kk[1] + kk[2]  # pwt, ptw
         coupling *= inv_l
