@@ -44,7 +44,9 @@ eigenvalue problems efficiently, Int. J. Numer. Meth. Eng. 26 (1988) 1825-1841.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -53,12 +55,15 @@ __all__ = [
     "NU_SERIES",
     "NU_TRANSFER",
     "Member",
+    "MemberRows",
     "StiffnessBlocks",
     "TransferTerms",
     "clamped_count",
+    "member_rows",
     "stiffness_blocks",
     "stiffness_coefficients",
     "transfer_phi",
+    "transfer_rows",
     "transfer_terms",
 ]
 
@@ -68,6 +73,14 @@ NU_SERIES = 1.5
 #: Members with nu at or below this are condensed with their transfer matrix.
 NU_TRANSFER = 1.0
 _TERMS = 12  # series terms in u; converged to < 1e-17 for u <= 1 (radius 4.73^4 ~ 500)
+#: numbers as 0-d arrays: operations on short arrays with them skip converting a Python
+#: float (the same results, in about two thirds of the time)
+_ZERO, _HALF, _ONE, _TWO, _FOUR, _SIX, _MINUS_ONE, _PI = (
+    np.array(x) for x in (0.0, 0.5, 1.0, 2.0, 4.0, 6.0, -1.0, np.pi)
+)
+_SERIES_BELOW, _TRANSFER_BELOW, _FINITE = (
+    np.array(x) for x in (NU_SERIES, NU_TRANSFER, 1e3)
+)
 
 
 # --------------------------------------------------------------------------- exact series
@@ -150,6 +163,19 @@ def _derive_series(terms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
 _K_SERIES, _Q_SERIES, _G_SERIES, _PHI_SERIES = _derive_series(_TERMS)
 #: k1..k6 and Q as one table, evaluated together (one Horner loop for all seven)
 _KQ_SERIES = np.vstack([_K_SERIES, _Q_SERIES])
+#: the order of k1..k6 in `_coefficient_rows` (rows that take the same power of nu side
+#: by side): k1, k4, k3, k6, k5, k2 ...
+_ORDER = np.array([0, 3, 2, 5, 4, 1])
+#: ... and where k1..k6 are in it
+_K_AT = np.argsort(_ORDER)
+#: k1..k6 (in that order) and Q, and these and phi_0..phi_3, the tables of `_series_rows`
+_TABLES = {
+    "k": np.vstack([_K_SERIES[_ORDER], _Q_SERIES]),
+    "k+phi": np.vstack([_K_SERIES[_ORDER], _Q_SERIES, _PHI_SERIES]),
+}
+#: entries (members x trials) up to which `_series_rows` works on a copy of its table
+#: per entry (every operation on contiguous operands of one shape: the least overhead)
+_EXPAND = 4096
 
 
 def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -158,16 +184,38 @@ def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
     the same rounding, as one series at a time)."""
     u = np.asarray(u, dtype=float)
     if coefficients.ndim == 1:
-        out = np.full_like(u, coefficients[-1])
-        for c in coefficients[-2::-1]:
-            out = out * u + c
-        return out
-    expand = (slice(None),) + (None,) * u.ndim
-    table = coefficients.T[(slice(None), *expand)]  # (terms, series, 1, ...)
-    out = np.broadcast_to(table[-1], (len(coefficients), *u.shape))
-    for c in table[-2::-1]:
-        out = out * u + c
+        return _horner_rows(coefficients, u)
+    table = coefficients.T.reshape(coefficients.shape[::-1] + (1,) * u.ndim)
+    return _horner_rows(table, u)
+
+
+def _horner_rows(table: np.ndarray | Sequence[np.ndarray], u: np.ndarray) -> np.ndarray:
+    """sum_j table[j] u^j by Horner's rule, ``table`` (terms, ...) broadcast against ``u``
+    (one multiplication and one addition per term and entry, in place)."""
+    out = np.asarray(table[-1] * u)
+    out += table[-2]
+    for c in table[-3::-1]:
+        out *= u
+        out += c
     return out
+
+
+def _series_rows(name: str, u: np.ndarray) -> np.ndarray:
+    """`_horner` of every row of the table ``name`` of `_TABLES` (series, terms), each at
+    its own row of ``u`` (series, size); shape (series, size)."""
+    size = u.shape[1]
+    if size <= _EXPAND:
+        return _horner_rows(_expanded(name, size), u)
+    return _horner_rows(_TABLES[name].T[:, :, None], u)
+
+
+@lru_cache(maxsize=32)
+def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
+    """The table ``name`` of `_TABLES` as its terms, each (series, size), read-only."""
+    table = _TABLES[name].T
+    out = np.ascontiguousarray(np.broadcast_to(table[:, :, None], (*table.shape, size)))
+    out.flags.writeable = False
+    return tuple(out)
 
 
 # --------------------------------------------------------------------------- member values
@@ -186,38 +234,68 @@ def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:
         ``(k1, k2, k3, k4, k5, k6, d_scaled)``; ``d_scaled`` has the sign of D, which
         together with ``floor(nu / pi)`` gives the clamped-clamped count (`clamped_count`).
     """
-    nu_in = nu = np.asarray(nu, dtype=float)
-    small = nu <= NU_SERIES
-    out = []
-    if np.all(small):
-        u = nu**4
-        *out, q = _horner(_KQ_SERIES, u)
-        d_scaled = u * q / np.cosh(nu)
-        return (*out, d_scaled)
-    nu = np.where(small, 2.0, nu)  # the series serve there; keep the closed forms finite
+    k, _ = _coefficient_rows(np.asarray(nu, dtype=float))
+    return (*(k[j] for j in _K_AT), k[6])
+
+
+def _coefficient_rows(
+    nu: np.ndarray, transfer: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """k1, k4, k3, k6, k5, k2 (`_ORDER`) and D / cosh(nu) as one array (7, *nu.shape)
+    and, where ``transfer`` (a mask), phi_0..phi_3 of nu^4 (of 0 elsewhere), (4, ...).
+
+    The closed forms with every term divided by cosh nu above `NU_SERIES`, the series
+    in u = nu^4 at or below it (all series in one Horner loop); every entry by the
+    operations of the formulas one at a time, a few entries per array operation.
+    """
+    small = nu <= _SERIES_BELOW
+    many = np.count_nonzero(small)
+    all_small, any_small = many == small.size, many > 0
+    phi = None
+    if any_small:
+        u = nu**_FOUR if all_small else np.where(small, nu, _ZERO) ** _FOUR
+        size = u.size
+        at = np.empty((7 if transfer is None else 11, size))  # u of each series
+        at[:7] = u.reshape(size)
+        if transfer is not None:  # where(transfer, nu, 0)^4 (transfer implies small)
+            np.multiply(u.reshape(size), transfer.reshape(size), out=at[7])
+            at[8:] = at[7]
+        series = _series_rows("k" if transfer is None else "k+phi", at).reshape(-1, *u.shape)
+        if transfer is not None:
+            phi = series[7:]
+        d_series = series[6]  # u Q / cosh(nu)
+        d_series *= u
+        d_series /= np.cosh(nu if all_small else np.minimum(nu, _FINITE))
+        if all_small:
+            return series[:7], phi
+        nu = np.where(small, _TWO, nu)  # the series serve there; keep the closed forms finite
+    elif transfer is not None:
+        phi = _horner(_PHI_SERIES, np.where(transfer, nu, _ZERO) ** _FOUR)
+    trig = np.empty((4, *nu.shape))  # cos, sin, tanh, sech
     e = np.exp(-nu)
     e2 = e * e
-    sech = 2.0 * e / (1.0 + e2)
-    tanh = (1.0 - e2) / (1.0 + e2)
-    c, s = np.cos(nu), np.sin(nu)
-    d_scaled = sech - c
+    one_e2 = _ONE + e2
+    np.divide(_TWO * e, one_e2, out=trig[3])
+    np.divide(_ONE - e2, one_e2, out=trig[2])
+    c, s = np.cos(nu, out=trig[0]), np.sin(nu, out=trig[1])
+    tanh, sech = trig[2], trig[3]
     nu2 = nu * nu
-    k = [
-        nu2 * nu * (c * tanh + s) / d_scaled,
-        nu2 * s * tanh / d_scaled,
-        nu * (s - c * tanh) / d_scaled,
-        nu2 * nu * (tanh + s * sech) / d_scaled,
-        nu2 * (1.0 - c * sech) / d_scaled,
-        nu * (tanh - s * sech) / d_scaled,
-    ]
-    if np.any(small):
-        nu = np.asarray(nu_in, dtype=float)
-        u = np.where(small, nu, 0.0) ** 4
-        *kser, q = _horner(_KQ_SERIES, u)
-        k = [np.where(small, kser[j], k[j]) for j in range(6)]
-        series = u * q / np.cosh(np.minimum(nu, 1e3))
-        d_scaled = np.where(small, series, d_scaled)
-    return (*k, d_scaled)
+    k = np.empty((7, *nu.shape))
+    d_scaled = np.subtract(sech, c, out=k[6])
+    # k1 = nu^3 (c tanh + s), k4 = nu^3 (tanh + s sech), k3 = nu (s - c tanh),
+    # k6 = nu (tanh - s sech), k5 = nu^2 (1 - c sech), k2 = nu^2 s tanh; all / d_scaled
+    products = trig[0:2] * trig[2:4]  # c tanh, s sech
+    np.add(trig[1:3], products, out=k[0:2])
+    np.subtract(trig[1:3], products, out=k[2:4])
+    np.subtract(_ONE, c * sech, out=k[4])
+    np.multiply(nu2 * s, tanh, out=k[5])
+    k[0:2] *= nu2 * nu
+    k[2:4] *= nu
+    k[4] *= nu2
+    k[:6] /= d_scaled
+    if any_small:
+        return np.where(small, series[:7], k), phi
+    return k, phi
 
 
 def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
@@ -226,10 +304,10 @@ def clamped_count(nu: np.ndarray, d_scaled: np.ndarray) -> np.ndarray:
     ``J0 = j - (1 - (-1)^j sgn D) / 2`` with ``j = floor(nu / pi)``; the roots of
     ``cos nu cosh nu = 1`` are 4.730, 7.853, 10.996, ...
     """
-    j = np.floor(nu / np.pi)
-    parity = 1.0 - 2.0 * (j % 2)
-    sign = np.where(d_scaled >= 0, 1.0, -1.0)
-    return np.asarray(j - (1.0 - parity * sign) / 2.0).astype(np.int64)
+    j = np.floor(nu / _PI)
+    # j - 1 where (-1)^j sgn D = -1 (D >= 0 counting as positive, NaN as negative)
+    odd = np.fmod(j, _TWO) != _ZERO
+    return np.asarray(j - (odd == (d_scaled >= _ZERO))).astype(np.int64)
 
 
 class StiffnessBlocks(NamedTuple):
@@ -266,18 +344,47 @@ def stiffness_blocks(length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> Stif
     StiffnessBlocks
         a, b, c, pww, pwt, ptt [N/m, N, N m], nu and the clamped-clamped count J0.
     """
+    rows = member_rows(length, ei, b4, transfer=False)
+    a, pww, c, ptt, pwt, b = rows.k
+    return StiffnessBlocks(a=a, b=b, c=c, pww=pww, pwt=pwt, ptt=ptt, nu=rows.nu, j0=rows.j0)
+
+
+class MemberRows(NamedTuple):
+    """`StiffnessBlocks` as one array, with what the transfer form needs.
+
+    ``k`` (6, ...) holds a, pww, c, ptt, pwt, b [N/m, N m] (the order of
+    `_coefficient_rows`); ``short`` is nu <=
+    `NU_TRANSFER` and ``phi`` (4, ...), where a member is short at some trial,
+    phi_0..phi_3 of nu^4 where short and of 0 elsewhere (`transfer_phi`), else None.
+    """
+
+    k: np.ndarray
+    nu: np.ndarray
+    j0: np.ndarray
+    short: np.ndarray
+    phi: np.ndarray | None
+
+
+def member_rows(
+    length: np.ndarray, ei: np.ndarray, b4: np.ndarray, transfer: bool = True
+) -> MemberRows:
+    """`stiffness_blocks` as one array (`MemberRows`) and, with ``transfer``, the transfer
+    series of the members short at some trial (both series in one Horner loop).
+
+    Parameters as for `stiffness_blocks`; every entry is computed as it would be one
+    quantity at a time (the same operations in the same order).
+    """
     nu = length * np.sqrt(np.sqrt(b4))
-    k1, k2, k3, k4, k5, k6, d_scaled = stiffness_coefficients(nu)
-    scale = ei / length**3
-    return StiffnessBlocks(
-        a=scale * k1,
-        b=scale * k2 * length,
-        c=scale * k3 * length**2,
-        pww=-scale * k4,
-        pwt=scale * k5 * length,
-        ptt=scale * k6 * length**2,
-        nu=nu,
-        j0=clamped_count(nu, d_scaled),
+    short = np.asarray(nu <= _TRANSFER_BELOW)
+    series = transfer and np.count_nonzero(short) > 0
+    coefficients, phi = _coefficient_rows(nu, short if series else None)
+    k = coefficients[:6]  # k1, k4, k3, k6, k5, k2 (`_ORDER`)
+    k *= ei / length**3  # a = scale k1, pww = -scale k4, c = scale k3 l^2, ...
+    k[1] *= _MINUS_ONE
+    k[2:4] *= length**2
+    k[4:6] *= length
+    return MemberRows(
+        k=k, nu=nu, j0=clamped_count(nu, coefficients[6]), short=short, phi=phi
     )
 
 
@@ -309,16 +416,33 @@ def transfer_terms(
     u : ndarray
         nu^4 where the series is wanted (small), 0 elsewhere.
     """
-    p0, p1, p2, p3 = transfer_phi(u)
-    return TransferTerms(
-        tp=p0,
-        tq=length * p1,
-        tr=b4 * length**3 * p3 / 6.0,
-        te=length**2 * p2 / (2.0 * ei),
-        tf=length**3 * p3 / (6.0 * ei),
-        tg=length * p1 / ei,
-        th=ei * ei * b4,
-    )
+    return TransferTerms(*transfer_rows(length, ei, b4, _horner(_PHI_SERIES, u)))
+
+
+def transfer_rows(
+    length: np.ndarray,
+    ei: np.ndarray,
+    b4: np.ndarray,
+    phi: np.ndarray,
+    out: np.ndarray | None = None,
+) -> np.ndarray:
+    """`TransferTerms` (tp, tq, tr, te, tf, tg, th) as one array (7, ...) (or into
+    ``out``), from ``phi`` (4, ...): phi_0..phi_3 (`transfer_phi`)."""
+    if out is None:
+        out = np.empty((7, *phi.shape[1:]))
+    p0, p1, p2, p3 = phi
+    l3 = length**3
+    out[0] = p0
+    np.multiply(length, p1, out=out[1])
+    np.multiply(b4 * l3, p3, out=out[2])
+    out[2] /= _SIX
+    np.multiply(length**2, p2, out=out[3])
+    out[3] /= _TWO * ei
+    np.multiply(l3, p3, out=out[4])
+    out[4] /= _SIX * ei
+    np.divide(out[1], ei, out=out[5])
+    np.multiply(ei * ei, b4, out=out[6])
+    return out
 
 
 class Member:

@@ -34,13 +34,14 @@ on the determinant of `.shoot` instead, which has no poles and no cancellation.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from ...model import Beam
 from .._common import attachments_on_nodes
 from .._timoshenko import member_grid, member_values
-from .member import NU_TRANSFER, Member, stiffness_blocks, transfer_terms
+from .member import _HALF, _ONE, _PI, _TWO, _ZERO, NU_TRANSFER, Member, member_rows, transfer_rows
 
 __all__ = [
     "MemberChain",
@@ -105,6 +106,16 @@ class MemberChain:
     @property
     def n_members(self) -> int:
         return self.members.n
+
+    @cached_property
+    def _columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The members' (l, E I, rho A), (3, N, 1), and the nodes' (k_t, k_r) and (mass,
+        inertia), (N + 1, 2, 1), for operations over trials (`count_trials`)."""
+        m = self.members
+        members = np.stack([m.length, m.stiffness, m.mass])[:, :, None]
+        springs = np.stack([self.k_t, self.k_r], axis=1)[:, :, None]
+        inertia = np.stack([self.mass, self.inertia], axis=1)[:, :, None]
+        return members, springs, inertia
 
     @property
     def degrees_of_freedom(self) -> int:
@@ -277,20 +288,51 @@ class SweepResult:
 
 
 # --------------------------------------------------------------------------- member values
+#: the rows of `_Values.k` (one member at a trial): K11 (a, c, b), -b, then K12's entries
+#: in the orders and signs the elimination step multiplies them (`_stiffness_step`):
+#: (pww, pwt, -pww, -pwt, -ptw, -ptt, ptw, ptt), (pwt, pww, ptt, ptw), (pww, pwt, ptw, ptt)
+_A, _C, _B, _NEG_B, _PWW, _PWT, _PTW, _PTT = 0, 1, 2, 3, 16, 17, 18, 19
+#: `_Values.k` from (a, pww, c, ptt, pwt, b) (`.member.MemberRows`; ptw = -pwt) ...
+_EULER_ROWS = np.array([0, 2, 5, 5, 1, 4, 1, 4, 4, 3, 4, 3, 4, 1, 3, 4, 1, 4, 4, 3])
+_EULER_SIGNS = np.array(
+    [1.0, 1, 1, -1, 1, 1, -1, -1, 1, -1, -1, 1, 1, 1, 1, -1, 1, 1, -1, 1]
+)[:, None, None]
+#: ... and from a 4 x 4 K of the dofs (w, psi) at both ends, flattened (4 row + column)
+_GRID_ROWS = np.array([0, 5, 1, 1, 2, 3, 2, 3, 6, 7, 6, 7, 3, 2, 7, 6, 2, 3, 6, 7])
+_GRID_SIGNS = np.array(
+    [1.0, 1, 1, -1, 1, 1, -1, -1, -1, -1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]
+)[:, None]
+#: the transfer form's C (rows Z0, Z1, W0, W1 of the coefficients of S, 4 x 2) and C0
+#: (`_transfer_step`) as entries of (tp, tq, tr, te, tf, tg, th, th te, th tf, th tg) ...
+_EULER_C = np.array([4, 3, 3, 5, 1, 0, 0, 2])
+_EULER_C_SIGNS = np.array([-1.0, 1, -1, 1, -1, 1, -1, 1])[:, None, None]
+_EULER_C0 = np.array([0, 1, 2, 0, 7, 8, 9, 7])
+#: ... and of a general 4 x 4 transfer matrix T, flattened: C = (-T[:, 3], T[:, 2]),
+#: C0 = T[:, :2]
+_MATRIX_C = np.array([3, 2, 7, 6, 11, 10, 15, 14])
+_MATRIX_C_SIGNS = np.array([-1.0, 1] * 4)
+_MATRIX_C0 = np.array([0, 1, 4, 5, 8, 9, 12, 13])
+
+
 class _Values:
     """Per member kind and trial: stiffness blocks, transfer entries and J0.
 
-    Every array is (members, trials): the chain's member kinds x its trial frequencies,
-    or (`of_members`) the members of many designs x one trial each.
+    Every array is over (members, trials): the chain's member kinds x its trial
+    frequencies, or (`of_members`) the members of many designs x one trial each. ``k``
+    (members, 20, trials) holds the stiffness form's terms (rows `_A` ..), ``c``
+    (members, trials, 4, 2) and ``c0`` (members, trials, 8) the transfer form's (of
+    `_transfer_step`) where a member is short at some trial.
     """
 
     def __init__(self, chain: MemberChain, omega: np.ndarray) -> None:
         kinds = chain.kind_members
         self.pole: np.ndarray | None = None
-        self._terms: _StepTerms | None = None
         #: (members, trials, 4, 4) transfer matrices of short loaded members (None:
         #: Euler-Bernoulli's entries tp .. th, or no transfer form)
         self.tm: np.ndarray | None = None
+        self.t: np.ndarray | None = None
+        self.c: np.ndarray | None = None
+        self.c0: np.ndarray | None = None
         if kinds.loaded:
             self._loaded(kinds, omega)
             return
@@ -316,8 +358,10 @@ class _Values:
         ``omega`` (n,) [rad/s]; Euler-Bernoulli members without ``kga`` and ``rho_i``."""
         out = object.__new__(cls)
         out.pole = None
-        out._terms = None
         out.tm = None
+        out.t = None
+        out.c = None
+        out.c0 = None
         if kga is not None and rho_i is not None:
             out._timoshenko(*member_values(ei, kga, rho_a, rho_i, length, omega[None, :]))
         else:
@@ -326,34 +370,36 @@ class _Values:
 
     def _euler(self, length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> None:
         """Euler-Bernoulli members (`.member`), transfer terms where nu <= NU_TRANSFER."""
-        k = stiffness_blocks(length, ei, b4)
-        nu = k.nu
-        self.nu = nu
-        self.j0 = k.j0
-        # K11 = [[a, b], [b, c]], K22 = [[a, -b], [-b, c]], K12 = [[pww, pwt], [ptw, ptt]]
-        self.a, self.b, self.c = k.a, k.b, k.c
-        self.pww, self.pwt, self.ptt = k.pww, k.pwt, k.ptt
-        self.ptw = -self.pwt
-        self.short = np.asarray(nu <= NU_TRANSFER)
-        self.any_short = np.asarray(self.short.any(axis=1))
-        self.all_short = np.asarray(self.short.all(axis=1))
-        if self.any_short.any():
-            t = transfer_terms(length, ei, b4, np.where(self.short, nu, 0.0) ** 4)
+        rows = member_rows(length, ei, b4)
+        self.nu = rows.nu
+        self.j0 = rows.j0
+        self.short = rows.short
+        self.k = _terms(rows.k, _EULER_ROWS, _EULER_SIGNS, (1, 0, 2))
+        self._flags()
+        if rows.phi is not None:
             # T11 = T22 = [[tp, tq], [tr, tp]], T12 = [[te, tf], [tg, te]], T21 = th T12
-            self.tp, self.tq, self.tr = t.tp, t.tq, t.tr
-            self.te, self.tf, self.tg, self.th = t.te, t.tf, t.tg, t.th
+            t = np.empty((10, *rows.nu.shape))
+            transfer_rows(length, ei, b4, rows.phi, out=t[:7])
+            np.multiply(t[6], t[3:6], out=t[7:])
+            self.t = t
+            shape = (*rows.nu.shape, 4, 2)
+            self.c = _terms(t, _EULER_C, _EULER_C_SIGNS, (1, 2, 0)).reshape(shape)
+            self.c0 = _terms(t, _EULER_C0, None, (1, 2, 0))
 
     def _timoshenko(self, k: np.ndarray, j0: np.ndarray, pole: np.ndarray) -> None:
         """Rayleigh or Timoshenko members: the exact K, J0 and pole distance of
         `.._timoshenko.member_grid` (dofs w, psi), always in the stiffness form."""
         self.j0 = j0
         self.pole = pole
-        self.a, self.b, self.c = k[..., 0, 0], k[..., 0, 1], k[..., 1, 1]
-        self.pww, self.pwt = k[..., 0, 2], k[..., 0, 3]
-        self.ptw, self.ptt = k[..., 1, 2], k[..., 1, 3]
+        self.k = _grid_terms(k)
         self.short = np.zeros(j0.shape, dtype=bool)
-        self.any_short = np.asarray(self.short.any(axis=1))
-        self.all_short = np.asarray(self.short.all(axis=1))
+        self._flags()
+
+    def _flags(self) -> None:
+        #: per member: whether the stiffness form and the transfer form serve somewhere
+        count = self.short.sum(axis=1)
+        self.stiff: list[bool] = (count < self.short.shape[1]).tolist()
+        self.transfer: list[bool] = (count > 0).tolist()
 
     def _loaded(self, kinds: Member, trial: np.ndarray) -> None:
         """Members under axial force or on a foundation: the exact K and J0 of `.loaded`
@@ -370,15 +416,12 @@ class _Values:
         )
         self.j0 = j0
         self.pole = pole
-        self.a, self.b, self.c = k[..., 0, 0], k[..., 0, 1], k[..., 1, 1]
-        self.pww, self.pwt = k[..., 0, 2], k[..., 0, 3]
-        self.ptw, self.ptt = k[..., 1, 2], k[..., 1, 3]
+        self.k = _grid_terms(k)
         # members short at the trial (largest wavenumber times l <= NU_TRANSFER, as nu
         # for Euler-Bernoulli members) take the transfer form, as in `_euler`
         self.short = np.asarray(largest_root(par) <= NU_TRANSFER**2)
-        self.any_short = np.asarray(self.short.any(axis=1))
-        self.all_short = np.asarray(self.short.all(axis=1))
-        if self.any_short.any():
+        self._flags()
+        if any(self.transfer):
             where = np.nonzero(self.short)
             t = transfer(tuple(v[where] for v in par), 1.0)  # type: ignore[arg-type]
             # of y = (w / l, psi, Qt l^2 / EI, M l / EI) to z = (w, psi, M, V = -Qt) in SI
@@ -391,13 +434,32 @@ class _Values:
             to_y[:, 3, 2], to_y[:, 2, 3] = ell / ei, -(ell**2) / ei
             self.tm = np.zeros((*self.short.shape, 4, 4))
             self.tm[where] = to_z @ t @ to_y
+            flat = self.tm.reshape(*self.short.shape, 16)
+            c = flat.take(_MATRIX_C, axis=-1)
+            c *= _MATRIX_C_SIGNS
+            self.c = c.reshape(*self.short.shape, 4, 2)
+            self.c0 = flat.take(_MATRIX_C0, axis=-1)
 
-    def step_terms(self) -> _StepTerms:
-        """The elimination-step terms of every member kind (built once, shared by the
-        left and the mirrored elimination)."""
-        if self._terms is None:
-            self._terms = _StepTerms(self, np.arange(len(self.j0)))
-        return self._terms
+
+def _terms(
+    rows: np.ndarray, take: np.ndarray, signs: np.ndarray | None, axes: tuple[int, ...]
+) -> np.ndarray:
+    """``rows[take] * signs`` (rows (R, members, trials)) with its axes in the order
+    ``axes``, C-contiguous."""
+    picked = rows.take(take, axis=0)
+    if signs is None:
+        return np.ascontiguousarray(picked.transpose(axes))
+    picked = picked.transpose(axes)
+    out = np.empty(picked.shape)
+    np.multiply(picked, signs.transpose(axes), out=out)
+    return out
+
+
+def _grid_terms(k: np.ndarray) -> np.ndarray:
+    """`_Values.k` from K (members, trials, 4, 4) of the dofs (w, psi) at both ends."""
+    out = k.reshape(*k.shape[:2], 16).transpose(0, 2, 1).take(_GRID_ROWS, axis=1)
+    out *= _GRID_SIGNS
+    return out
 
 
 @dataclass
@@ -430,198 +492,254 @@ def eliminate(
     ``values``, ``lengths`` the members' lengths, (N,) or (N, n) [m], ``attach_t`` and
     ``attach_r`` (N + 1, n) the nodes' k - omega^2 m and k_r - omega^2 J.
 
-    The member terms of every step are gathered for a block of nodes at once; the loop
-    over nodes does only the recurrence S_i -> S_{i+1}. The pivots' inertia and rounding
-    factors of fully free nodes are evaluated afterwards for all nodes together.
+    Floating-point errors are the caller's to silence (huge pivots are part of the
+    method). `_left_side` has the elimination with S in the order (ww, tt, wt).
     """
-    n = attach_t.shape[1]
-    n_nodes = len(free)
-    side = _Side(
-        s=np.zeros((3, n_nodes, n)),
-        neg=np.zeros((n_nodes, n), dtype=np.int64),
-        bad=np.ones((n_nodes, n)),
-    )
-    full = free[:, 0] & free[:, 1]
-    st = np.zeros((n, 2, 2))  # S_i, full symmetric
-    st[:, 0, 0] = attach_t[0]
-    st[:, 1, 1] = attach_r[0]
-    history = np.empty((n_nodes, n, 2, 2))
-    state: tuple[Entries, Entries]
-    for first in range(0, n_nodes - 1, _BLOCK):
-        last = min(n_nodes - 1, first + _BLOCK)
-        if len(values.j0) <= _BLOCK:  # few kinds: their terms once, for both sides
-            block = values.step_terms().take(kinds[first:last])
+    history, neg, bad = _left_side(free, kinds, lengths, _attach(attach_t, attach_r), values)
+    return _Side(s=history.take(_WT_LAST, axis=1).transpose(1, 0, 2), neg=neg, bad=bad)
+
+
+def _attach(attach_t: np.ndarray, attach_r: np.ndarray) -> np.ndarray:
+    """``attach_t`` and ``attach_r`` (n_nodes, n) as one array (n_nodes, 2, n)."""
+    attach = np.empty((attach_t.shape[0], 2, attach_t.shape[1]))
+    attach[:, 0], attach[:, 1] = attach_t, attach_r
+    return attach
+
+
+#: (ww, wt, tt) from (ww, tt, wt) and back
+_WT_LAST = np.array([0, 2, 1])
+
+
+def _left_side(
+    free: np.ndarray,
+    kinds: np.ndarray,
+    lengths: np.ndarray,
+    attach: np.ndarray,
+    values: _Values,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`eliminate` (``attach`` (n_nodes, 2, n): `_attach`): S_i as (n_nodes, 3, n), entries
+    (ww, tt, wt), and `_Side.neg`, `.bad`.
+
+    The loop over nodes does only the recurrence S_i -> S_{i+1}, on the entries of S as
+    rows over the trials; the pivots' inertia and rounding factors of fully free nodes
+    are evaluated afterwards for all nodes together.
+    """
+    n_nodes, _, n = attach.shape
+    history = np.empty((n_nodes, 3, n))  # S_i: (ww, tt, wt) x trials
+    neg = np.zeros((n_nodes, n), dtype=np.int64)
+    bad = np.empty((n_nodes, n))
+    bad.fill(1.0)
+    history[0, 0:2] = attach[0]
+    history[0, 2] = 0.0
+    kind_of = kinds.tolist()
+    stiff, transfer, k, c, c0 = values.stiff, values.transfer, values.k, values.c, values.c0
+    full = []
+    for i, (fw, ft) in enumerate(free[:-1].tolist()):
+        s, new, kd = history[i], history[i + 1], kind_of[i]
+        if not (fw and ft):
+            _held_step(values, kd, s, new, fw, ft, lengths[i], neg[i], bad[i])
+        elif not stiff[kd]:
+            full.append(i)
+            assert c is not None and c0 is not None
+            _transfer_step(c[kd], c0[kd], s, new)
         else:
-            block = _StepTerms(values, kinds[first:last])
-        for i in range(first, last):
-            history[i] = st
-            kd = kinds[i]
-            j = i - first
-            if full[i]:
-                new = block.step(j, st)
-            else:
-                sa, sc = st[:, 0, 0], st[:, 1, 1]
-                fw, ft = bool(free[i, 0]), bool(free[i, 1])
-                a, b, c = values.a[kd], values.b[kd], values.c[kd]
-                pww, pwt = values.pww[kd], values.pwt[kd]
-                ptw, ptt = values.ptw[kd], values.ptt[kd]
-                length = lengths[i]
-                if fw or ft:
-                    d = sa + a if fw else sc + c
-                    d = np.where(d == 0.0, _TINY, d)
-                    side.neg[i] = d < 0.0
-                    rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
-                    if fw:
-                        summands = np.abs(sa) + np.abs(a)
-                        coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
-                            np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
-                        )
-                    else:
-                        summands = np.abs(sc) + np.abs(c)
-                        coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
-                            np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
-                        )
-                    side.bad[i] = np.maximum(summands, coupling) / np.abs(d)
-                    if not values.all_short[kd]:
-                        na = a - rw * rw / d
-                        nb = -b - rw * rt / d
-                        nc = c - rt * rt / d
-                    one, zero = 1.0, 0.0
-                    if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
-                        state = ((zero, zero, one, zero), (sc, zero, zero, one))
-                    else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
-                        state = ((one, zero, zero, zero), (zero, one, -sa, zero))
-                    if values.any_short[kd]:
-                        ta, tb, tc = _transfer(values, kd, *state)
-                        if values.all_short[kd]:
-                            na, nb, nc = ta, tb, tc
-                        else:
-                            short = values.short[kd]
-                            na, nb, nc = (
-                                np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
-                            )
-                else:
-                    na, nb, nc = a + 0.0 * sa, -b + 0.0 * sa, c + 0.0 * sa
-                new = np.empty((n, 2, 2))
-                new[:, 0, 0], new[:, 1, 1] = na, nc
-                new[:, 0, 1] = new[:, 1, 0] = nb
-            st = new
-            st[:, 0, 0] += attach_t[i + 1]
-            st[:, 1, 1] += attach_r[i + 1]
-    history[-1] = st
-    side.s[0], side.s[1], side.s[2] = history[:, :, 0, 0], history[:, :, 0, 1], history[:, :, 1, 1]
-    _full_pivots(kinds, lengths, values, side, np.flatnonzero(full[:-1]))
-    return side
+            full.append(i)
+            _stiffness_step(k[kd], s, new)
+            if transfer[kd]:
+                assert c is not None and c0 is not None
+                _transfer_step(c[kd], c0[kd], s, new, values.short[kd])
+        new[0:2] += attach[i + 1]
+    _full_pivots(kinds, lengths, values, history, neg, bad, np.array(full, dtype=np.intp))
+    return history, neg, bad
 
 
-class _StepTerms:
-    """The terms of the elimination step of a block of members (fully free left node).
+#: the entries of (da, dc, db) giving (da, db), (dc, db) for det D = da dc - db db, then
+#: (ia, ia, -ib, -ib, -ib, -ib, ic, ic) of D^-1 times det
+_INVERSE = np.array([0, 2, 1, 2, 1, 1, 2, 2, 2, 2, 0, 0])
 
-    Stiffness form: ``S' = K22 - K21 (S + K11)^-1 K12``. Transfer form:
-    ``[Z; W] = C0 + C S`` with Z = T11 + T12 G S, W = T21 + T22 G S (4 x 2, S the
-    full symmetric 2 x 2) and ``S' = [[-W10, -W11], [W00, W01]] Z^-1``.
+
+def _stiffness_step(k: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
+    """``S' = K22 - K21 (S + K11)^-1 K12`` into ``out`` (3, n) from S = ``s`` (3, n),
+    both (ww, tt, wt), with ``k`` (20, n) the member's terms (`_Values.k`).
+
+    The operations and their order of the scalar formulas ``D = S + K11``, ``X = D^-1
+    K12`` (entries xww, xwt, xtw, xtt), ``S'_ww = a - (pww xww + ptw xtw)``, ``S'_tt = c -
+    (pwt xwt + ptt xtt)``, ``S'_wt = -b - (pww xwt + ptw xtt + pwt xww + ptt xtw) / 2``
+    (the same rounding; a product's sign moved between its factors), a few entries per
+    array operation.
     """
+    entries = (s + k[0:3]).take(_INVERSE, axis=0)
+    pair = entries[0:2] * entries[2:4]
+    det = pair[0] - pair[1]
+    det[det == _ZERO] = _TINY
+    inverse = entries[4:12]
+    inverse /= det
+    inverse *= k[4:12]
+    x = inverse[0:4] + inverse[4:8]
+    diagonal = k[16:20] * x
+    np.subtract(k[0:2], diagonal[0:2] + diagonal[2:4], out=out[0:2])
+    r = k[12:16] * x
+    off = r[1] + r[3]
+    off += r[0]
+    off += r[2]
+    off *= _HALF
+    np.subtract(k[3], off, out=out[2])
 
-    def __init__(self, v: _Values, kinds: np.ndarray) -> None:
-        self.stiff = ~v.all_short[kinds]
-        self.transfer = v.any_short[kinds]
-        self.mixed = self.stiff & self.transfer
-        self.short = v.short[kinds]  # (B, n)
-        if self.stiff.any():
-            a, b, c = v.a[kinds], v.b[kinds], v.c[kinds]
-            pww, pwt, ptw, ptt = v.pww[kinds], v.pwt[kinds], v.ptw[kinds], v.ptt[kinds]
-            self.k11 = np.stack([np.stack([a, b], -1), np.stack([b, c], -1)], -2)  # (B, n, 2, 2)
-            self.base = np.stack([a, c], axis=-1)
-            self.b = b
-            self.k12 = np.stack([np.stack([pww, pwt], -1), np.stack([ptw, ptt], -1)], -2)
-        if self.transfer.any() and v.tm is not None:  # a general transfer matrix
-            tm = v.tm[np.where(self.transfer, kinds, 0)]  # (B, n, 4, 4)
-            self.c0 = np.ascontiguousarray(tm[..., :2])  # rows (Z0, Z1, W0, W1)
-            # times G = [[0, 1], [-1, 0]]: (M, V) = G S (w, theta)
-            self.c = np.ascontiguousarray(np.stack([-tm[..., 3], tm[..., 2]], axis=-1))
-        elif self.transfer.any():
-            sel = np.where(self.transfer, kinds, 0)
-            p, qq, r = v.tp[sel], v.tq[sel], v.tr[sel]
-            e, f, g, h = v.te[sel], v.tf[sel], v.tg[sel], v.th[sel]
-            he = h * e
-            # Z = T11 + T12 G S and W = T21 + T22 G S, rows (Z0, Z1, W0, W1)
-            self.c0 = np.stack(
-                [np.stack(row, axis=-1) for row in ((p, qq), (r, p), (he, h * f), (h * g, he))],
-                axis=-2,
-            )  # (B, n, 4, 2)
-            self.c = np.stack(
-                [np.stack(row, axis=-1) for row in ((-f, e), (-e, g), (-qq, p), (-p, r))],
-                axis=-2,
-            )  # (B, n, 4, 2): the coefficients of the full symmetric S
 
-    def take(self, kinds: np.ndarray) -> _StepTerms:
-        """The terms of the members of ``kinds`` (these terms being those of all kinds)."""
-        out = object.__new__(_StepTerms)
-        for name, value in vars(self).items():
-            setattr(out, name, value[kinds])
-        return out
+#: the entries of Z, W (rows of ``C0 + C S``, flattened) in the products of `_transfer_step`
+_ZW = np.array([7, 5, 6, 4, 0, 6, 4, 7, 5, 1, 2, 0, 1, 3, 3, 3, 1, 0, 2, 2])
+#: the entries (ww, wt, wt, tt) of S (full 2 x 2, row by row) from (ww, tt, wt)
+_FULL = np.array([0, 2, 2, 1])
 
-    def step(self, j: int, s: np.ndarray) -> np.ndarray:
-        """S_{i+1} without the attachments of node i + 1, from S_i, both (n, 2, 2)."""
-        if self.stiff[j]:
-            # the operations and their order of the scalar formulas (same rounding)
-            d = s + self.k11[j]
-            da, db, dc = d[:, 0, 0], d[:, 0, 1], d[:, 1, 1]
-            det = da * dc - db * db
-            det[det == 0.0] = _TINY
-            ia, ib, ic = dc / det, -db / det, da / det
-            k12 = self.k12[j]  # rows (pww, pwt), (ptw, ptt)
-            x = ia[:, None] * k12[:, 0] + ib[:, None] * k12[:, 1]  # (xww, xwt)
-            y = ib[:, None] * k12[:, 0] + ic[:, None] * k12[:, 1]  # (xtw, xtt)
-            ac = self.base[j] - (k12[:, 0] * x + k12[:, 1] * y)
-            (pww, pwt), (ptw, ptt) = k12[:, 0].T, k12[:, 1].T
-            nb = -self.b[j] - 0.5 * (pww * x[:, 1] + ptw * y[:, 1] + pwt * x[:, 0] + ptt * y[:, 0])
-            stiff = np.empty_like(s)
-            stiff[:, 0, 0], stiff[:, 1, 1] = ac[:, 0], ac[:, 1]
-            stiff[:, 0, 1] = stiff[:, 1, 0] = nb
-            if not self.transfer[j]:
-                return stiff
-        zw = self.c0[j] + np.matmul(self.c[j], s)
-        (z00, z01), (z10, z11), (w00, w01), (w10, w11) = zw.transpose(1, 2, 0)
-        det = z00 * z11 - z01 * z10
-        det[det == 0.0] = _TINY
-        # S' = [[-w10, -w11], [w00, w01]] Z^-1
-        out = np.empty_like(s)
-        out[:, 0, 0] = (w11 * z10 - w10 * z11) / det
-        out[:, 0, 1] = out[:, 1, 0] = 0.5 * (
-            (w10 * z01 - w11 * z00) / det + (w00 * z11 - w01 * z10) / det
+
+def _transfer_step(
+    c: np.ndarray,
+    c0: np.ndarray,
+    s: np.ndarray,
+    out: np.ndarray,
+    short: np.ndarray | None = None,
+) -> None:
+    """``S' = [[-W10, -W11], [W00, W01]] Z^-1`` into ``out`` (3, n) from S = ``s`` (3, n),
+    both (ww, tt, wt), ``[Z; W] = C0 + C S`` (``c`` (n, 4, 2), ``c0`` (n, 8) of
+    `_Values`); only the trials where ``short`` if given.
+
+    ``C S`` by `numpy.matmul` on S as full 2 x 2 matrices, then the scalar formulas'
+    operations, a few entries per array operation.
+    """
+    n = s.shape[1]
+    zw = np.matmul(c, s.take(_FULL, axis=0).T.reshape(n, 2, 2)).reshape(n, 8)
+    zw += c0
+    g = zw.T.take(_ZW, axis=0)
+    p = g[0:10] * g[10:20]
+    # w11 z10 - w10 z11, w01 z00 - w00 z01, w10 z01 - w11 z00, w00 z11 - w01 z10, det Z
+    q = p[0:5] - p[5:10]
+    det = q[4]
+    det[det == _ZERO] = _TINY
+    new = q[0:4] / det  # S'_ww, S'_tt and the two halves of S'_wt
+    new[2] += new[3]
+    new[2] *= _HALF
+    np.copyto(out, new[0:3], where=True if short is None else short)
+
+
+def _held_step(
+    values: _Values,
+    kd: int,
+    s: np.ndarray,
+    out: np.ndarray,
+    fw: bool,
+    ft: bool,
+    length: np.ndarray,
+    neg: np.ndarray,
+    bad: np.ndarray,
+) -> None:
+    """The step from a node with a held DOF (``fw``, ``ft``: w, theta free): ``out``
+    (3, n) from S = ``s`` (3, n), both (ww, tt, wt), and the pivot's ``neg`` and ``bad``
+    (n,) (rows of `_Side`) where one DOF is free."""
+    k = values.k[kd]
+    sa, sc = s[0], s[1]
+    if not (fw or ft):  # K22 (+ 0 S: the same numbers as the general formulas)
+        zero = _ZERO * sa
+        np.add(k[0:2], zero, out=out[0:2])
+        np.add(k[_NEG_B], zero, out=out[2])
+        return
+    a, b, c = k[_A], k[_B], k[_C]
+    pww, pwt, ptw, ptt = k[_PWW], k[_PWT], k[_PTW], k[_PTT]
+    state: tuple[Entries, Entries]
+    d = sa + a if fw else sc + c
+    d = np.where(d == 0.0, _TINY, d)
+    neg[:] = d < 0.0
+    rw, rt = (pww, pwt) if fw else (ptw, ptt)  # the row K12[f, :]
+    if fw:
+        summands = np.abs(sa) + np.abs(a)
+        coupling = (np.abs(rw) + np.abs(rt) / length) ** 2 / (
+            np.abs(a) + 2.0 * np.abs(b) / length + np.abs(c) / length**2
         )
-        out[:, 1, 1] = (w01 * z00 - w00 * z01) / det
-        if self.mixed[j]:
-            return np.where(self.short[j][:, None, None], out, stiff)
-        return out
+    else:
+        summands = np.abs(sc) + np.abs(c)
+        coupling = (np.abs(rw) * length + np.abs(rt)) ** 2 / (
+            np.abs(a) * length**2 + 2.0 * np.abs(b) * length + np.abs(c)
+        )
+    bad[:] = np.maximum(summands, coupling) / np.abs(d)
+    if values.stiff[kd]:
+        na = a - rw * rw / d
+        nb = -b - rw * rt / d
+        nc = c - rt * rt / d
+    one, zero = 1.0, 0.0
+    if ft:  # w held: left state (0, theta, sc theta, V), parameters (theta, V)
+        state = ((zero, zero, one, zero), (sc, zero, zero, one))
+    else:  # theta held: (w, 0, M, -sa w), parameters (w, M)
+        state = ((one, zero, zero, zero), (zero, one, -sa, zero))
+    if values.transfer[kd]:
+        ta, tb, tc = _transfer(values, kd, *state)
+        if not values.stiff[kd]:
+            na, nb, nc = ta, tb, tc
+        else:
+            short = values.short[kd]
+            na, nb, nc = (
+                np.where(short, t, q) for t, q in ((ta, na), (tb, nb), (tc, nc))
+            )
+    out[0], out[1], out[2] = na, nc, nb
 
 
 def _full_pivots(
-    kinds: np.ndarray, lengths: np.ndarray, values: _Values, side: _Side, nodes: np.ndarray
+    kinds: np.ndarray,
+    lengths: np.ndarray,
+    values: _Values,
+    history: np.ndarray,
+    neg: np.ndarray,
+    bad: np.ndarray,
+    nodes: np.ndarray,
 ) -> None:
-    """Inertia and rounding factor of the 2 x 2 pivots of the fully free ``nodes``."""
+    """Inertia (into ``neg``) and rounding factor (into ``bad``) of the 2 x 2 pivots
+    ``D = S + K11`` of the fully free ``nodes`` (S in ``history`` (n_nodes, 3, n), entries
+    (ww, tt, wt))."""
     for start in range(0, len(nodes), _BLOCK):
         idx = nodes[start : start + _BLOCK]
-        kd = kinds[idx]
-        sa, sb, sc = side.s[0, idx], side.s[1, idx], side.s[2, idx]
-        a, b, c = values.a[kd], values.b[kd], values.c[kd]
-        pww, pwt, ptw, ptt = values.pww[kd], values.pwt[kd], values.ptw[kd], values.ptt[kd]
+        s = history.transpose(1, 0, 2).take(idx, axis=1)  # (3, B, n): sa, sc, sb
+        k = values.k.transpose(1, 0, 2).take(kinds[idx], axis=1)  # rows _A .. _PTT
         length = lengths[idx][:, None] if lengths.ndim == 1 else lengths[idx]
-        da, db, dc = sa + a, sb + b, sc + c
-        det = da * dc - db * db
-        det = np.where(det == 0.0, _TINY, det)
-        side.neg[idx] = np.where(det < 0.0, 1, np.where(da < 0.0, 2, 0))
+        if length.shape == s.shape[1:]:
+            inv_l, inv_l2 = _ONE / length, _ONE / length**2
+        else:  # of the shape of the rest (operations on operands of one shape)
+            inv_l, inv_l2 = np.empty(s.shape[1:]), np.empty(s.shape[1:])
+            np.divide(1.0, length, out=inv_l)
+            np.divide(1.0, length**2, out=inv_l2)
+        d = s + k[0:3]  # da, dc, db
+        det = d[0] * d[1]
+        det -= d[2] * d[2]
+        det[det == _ZERO] = _TINY
+        neg[idx] = np.where(det < _ZERO, 1, np.where(d[0] < _ZERO, 2, 0))
         # how much the pivot amplifies rounding: ||D^-1|| times the larger of the
         # summands' size and the size of K12 D^-1 K12 it feeds (theta scaled by l)
-        inv_l, inv_l2 = 1.0 / length, 1.0 / length**2
-        summands = np.abs(sa) + np.abs(a) + (np.abs(sc) + np.abs(c)) * inv_l2
-        summands = summands + 2.0 * (np.abs(sb) + np.abs(b)) * inv_l
-        coupling = np.abs(pww) + (np.abs(pwt) + np.abs(ptw)) * inv_l + np.abs(ptt) * inv_l2
-        coupling = coupling * coupling
-        coupling = coupling / (np.abs(a) + 2.0 * np.abs(b) * inv_l + np.abs(c) * inv_l2)
-        pivot = np.abs(da) + 2.0 * np.abs(db) * inv_l + np.abs(dc) * inv_l2
-        side.bad[idx] = np.maximum(summands, coupling) * pivot / (np.abs(det) * inv_l2)
+        ak = np.abs(k[0:3])
+        size = np.abs(s)
+        size += ak
+        summands = size[1] * inv_l2
+        summands += size[0]
+        size[2] *= _TWO
+        size[2] *= inv_l
+        summands += size[2]
+        kk = np.abs(k[_PWW:])
+        coupling = kk[1] + kk[2]  # pwt, ptw
+        coupling *= inv_l
+        coupling += kk[0]  # pww
+        coupling += kk[3] * inv_l2  # ptt
+        coupling *= coupling
+        coupling /= _scaled_norm(ak, inv_l, inv_l2)
+        coupling = np.maximum(summands, coupling, out=coupling)
+        coupling *= _scaled_norm(np.abs(d), inv_l, inv_l2)  # the pivot's
+        coupling /= np.abs(det) * inv_l2
+        bad[idx] = coupling
+
+
+def _scaled_norm(x: np.ndarray, inv_l: np.ndarray, inv_l2: np.ndarray) -> np.ndarray:
+    """``x_a + 2 x_b / l + x_c / l^2`` of ``x`` (rows a, c, b, ...: sizes of a 2 x 2
+    block with theta scaled by l), in that order."""
+    out: np.ndarray = _TWO * x[2]
+    out *= inv_l
+    out += x[0]
+    out += x[1] * inv_l2
+    return out
 
 
 def _transfer(
@@ -644,8 +762,8 @@ def _transfer(
         z00, z10, w00, w10 = rows
         z01, z11, w01, w11 = cols
     else:
-        p, q, r = v.tp[kd], v.tq[kd], v.tr[kd]
-        e, f, g, h = v.te[kd], v.tf[kd], v.tg[kd], v.th[kd]
+        assert v.t is not None
+        p, q, r, e, f, g, h = v.t[:7, kd]
         z00 = p * u00 + q * u10 + e * v00 + f * v10
         z01 = p * u01 + q * u11 + e * v01 + f * v11
         z10 = r * u00 + p * u10 + g * v00 + e * v10
@@ -670,7 +788,7 @@ def _pivot_count(
     """Negative eigenvalues of [[a, b], [b, c]] restricted to the free DOFs."""
     if fw and ft:
         det = a * c - b * b
-        return np.where(det < 0.0, 1, np.where((det > 0.0) & (a < 0.0), 2, 0))
+        return np.where(det < _ZERO, 1, np.where((det > _ZERO) & (a < _ZERO), 2, 0))
     if fw or ft:
         return ((a if fw else c) < 0.0).astype(np.int64)
     return np.zeros(a.shape, dtype=np.int64)
@@ -691,16 +809,20 @@ def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None
     om2 = np.zeros_like(omega) if chain.members.buckling else omega * omega
     if values is None:
         values = _Values(chain, omega)
-    left = _eliminate(chain, values, om2)
-    mirror = _eliminate(chain.mirrored(), values, om2)
+    nt = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
+    nr = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
+    length = chain.members.length
+    left = eliminate(chain.free, chain.kinds, length, nt, nr, values)
+    # the mirrored chain (`MemberChain.mirrored`): the same members, nodes reversed
+    mirror = eliminate(chain.free[::-1], chain.kinds[::-1], length[::-1], nt[::-1], nr[::-1],
+                       values)
     right = _Side(
         s=mirror.s[:, ::-1] * np.array([1.0, -1.0, 1.0])[:, None, None],
         neg=mirror.neg[::-1],
         bad=mirror.bad[::-1],
     )
-    nt = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
-    nr = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
-    gamma = left.s + right.s - np.stack([nt, np.zeros_like(nt), nr])
+    attach = np.stack([nt, np.zeros_like(nt), nr])
+    gamma = left.s + right.s - attach
     n_nodes = len(chain.x)
     gamma_neg = np.zeros((n_nodes, len(omega)), dtype=np.int64)
     for fw, ft in ((True, True), (True, False), (False, True)):
@@ -711,7 +833,7 @@ def twisted(chain: MemberChain, omega: np.ndarray, values: _Values | None = None
     # gamma_k itself (a NaN factor, from an overflowed pivot, counts as the worst)
     worst_left = np.maximum.accumulate(_finite_bad(left.bad), axis=0)
     worst_right = np.maximum.accumulate(_finite_bad(right.bad)[::-1], axis=0)[::-1]
-    path_bad = _finite_bad(_gamma_bad(chain.free, left.s, right.s, np.stack([nt, nr])))
+    path_bad = _finite_bad(_gamma_bad(chain.free, left.s, right.s, attach))
     path_bad[1:] = np.maximum(path_bad[1:], worst_left[:-1])
     path_bad[:-1] = np.maximum(path_bad[:-1], worst_right[1:])
     return Twisted(left, right, gamma_neg, path_bad)
@@ -740,22 +862,34 @@ def left_count(
         A member is within `POLE_ZONE` of a clamped-clamped frequency (where `sweep`
         counts on a halved chain instead).
     """
-    kinds = np.arange(len(lengths))
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        left = eliminate(free, kinds, lengths, attach_t, attach_r, values)
-        sl = left.s[:, -1:]
-        sr = np.stack([attach_t[-1:], np.zeros_like(attach_t[-1:]), attach_r[-1:]])
-        fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
-        gamma_neg = _pivot_count(fw, ft, sl[0, 0], sl[1, 0], sl[2, 0])
-        gamma_bad = _gamma_bad(free[-1:], sl, sr, sr[[0, 2]])[0]
-    count = values.j0.sum(axis=0) + left.neg[:-1].sum(axis=0) + gamma_neg
-    rating = np.maximum(_finite_bad(left.bad[:-1]).max(axis=0, initial=1.0),
-                        _finite_bad(gamma_bad))
-    if values.pole is not None:
-        near = (values.pole < POLE_ZONE).any(axis=0)
+        count, _, rating, near = _left_count(free, lengths, _attach(attach_t, attach_r), values)
+    return count, rating, near
+
+
+def _left_count(
+    free: np.ndarray, lengths: np.ndarray, attach: np.ndarray, values: _Values
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """`left_count` (``attach``: `_attach`) and the J0 part of the count (floating-point
+    errors silenced by the caller)."""
+    history, neg, bad = _left_side(free, np.arange(len(lengths)), lengths, attach, values)
+    sl = history[-1].take(_WT_LAST, axis=0)  # (3, n): ww, wt, tt
+    sr = np.zeros(sl.shape)
+    sr[0::2] = attach[-1]
+    fw, ft = bool(free[-1, 0]), bool(free[-1, 1])
+    gamma_neg = _pivot_count(fw, ft, sl[0], sl[1], sl[2])
+    gamma_bad = _gamma_bad(free[-1:], sl, sr, sr).reshape(-1)
+    j0 = values.j0.sum(axis=0)
+    count = j0 + neg[:-1].sum(axis=0) + gamma_neg
+    # the largest factor on the path (maximum propagates NaN, then taken as inf)
+    rating = _finite_bad(np.maximum(bad[:-1].max(axis=0, initial=1.0), gamma_bad))
+    distance = values.pole if values.pole is not None else nu_pole_distance(values.nu)
+    close = distance < _POLE_ZONE
+    if np.count_nonzero(close):
+        near = close.any(axis=0)
     else:
-        near = (nu_pole_distance(values.nu) < POLE_ZONE).any(axis=0)
-    return np.asarray(count), np.asarray(rating), np.asarray(near)
+        near = np.zeros(close.shape[1], dtype=bool)
+    return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
 
 
 def _finite_bad(bad: np.ndarray) -> np.ndarray:
@@ -775,33 +909,35 @@ def _gamma_bad(
     (w, theta), and large exactly where a huge, nearly singular S^R or S^L (a very stiff
     member held beyond this node: a near-mechanism of size E I / l^3) meets the small
     stiffness of a flexible neighbour, whose digits the sum loses.
+
+    ``sl``, ``sr`` and ``attach`` are (ww, wt, tt) x (n_nodes, n) (``attach``'s wt zero:
+    the same numbers as without it). Floating-point errors are the caller's to silence.
     """
-    ga = sl[0] + sr[0] - attach[0]
-    gb = sl[1] + sr[1]
-    gc = sl[2] + sr[2] - attach[1]
-    size_a = np.abs(sl[0]) + np.abs(sr[0]) + np.abs(attach[0])
-    size_b = np.abs(sl[1]) + np.abs(sr[1])
-    size_c = np.abs(sl[2]) + np.abs(sr[2]) + np.abs(attach[1])
-    bad = np.ones_like(ga)
-    fw, ft = free[:, 0], free[:, 1]
-    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        only_w = fw & ~ft
-        bad[only_w] = size_a[only_w] / np.abs(ga[only_w])
-        only_t = ft & ~fw
-        bad[only_t] = size_c[only_t] / np.abs(gc[only_t])
-        both = fw & ft
-        a, b, c = ga[both], gb[both], gc[both]
-        det = a * c - b * b
-        error = size_a[both] * np.abs(c) + np.abs(a) * size_c[both]
-        error = error + 2.0 * np.abs(b) * size_b[both]
-        sign_a = np.where(det > 0.0, size_a[both] / np.abs(a), 1.0)
-        bad[both] = np.maximum(error / np.abs(det), sign_a)
-    return np.asarray(np.maximum(bad, 1.0))
+    gamma = sl + sr
+    gamma -= attach
+    size = np.abs(sl)
+    size += np.abs(sr)
+    size += np.abs(attach)
+    magnitude = np.abs(gamma)
+    of_a = size[0] / magnitude[0]
+    det = gamma[0] * gamma[2]
+    det -= gamma[1] * gamma[1]
+    error = size[0] * magnitude[2]
+    error += magnitude[0] * size[2]
+    error += _TWO * magnitude[1] * size[1]
+    error /= np.abs(det)
+    both = np.maximum(error, np.where(det > _ZERO, of_a, _ONE), out=error)
+    if np.count_nonzero(free) < free.size:
+        fw, ft = free[:, 0:1], free[:, 1:2]
+        of_c = size[2] / magnitude[2]
+        both = np.where(fw & ft, both, np.where(fw, of_a, np.where(ft, of_c, 1.0)))
+    return np.asarray(np.maximum(both, _ONE, out=both))
 
 
 #: trials with nu within this relative distance of a member's clamped-clamped frequency
 #: are counted on a chain with that member halved (`halved`)
 POLE_ZONE = 1e-5
+_POLE_ZONE = np.array(POLE_ZONE)  # (0-d arrays: see `.member._ZERO`)
 
 
 def pole_distance(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
@@ -814,16 +950,29 @@ def nu_pole_distance(nu: np.ndarray) -> np.ndarray:
     """|nu / nu_p - 1| to the nearest clamped-clamped frequency nu_p of a member.
 
     nu_p are the roots of cos(nu) cosh(nu) = 1 (4.730, 7.853, ...), by Newton's method
-    from (j + 1/2) pi.
+    from (j + 1/2) pi (`_poles`; the first `_POLES` of them evaluated once).
     """
-    j = np.maximum(np.round(nu / np.pi - 0.5), 1.0)
+    j = np.maximum(np.rint(nu / _PI - _HALF), _ONE)
+    if np.count_nonzero(j < len(_POLES)) == j.size:
+        pole = _POLES[j.astype(np.intp)]
+    else:
+        pole = _poles(j)
+    return np.asarray(np.abs(nu / pole - _ONE))
+
+
+def _poles(j: np.ndarray) -> np.ndarray:
+    """The root of cos(nu) cosh(nu) = 1 near (j + 1/2) pi (4 Newton steps from there)."""
     pole = (j + 0.5) * np.pi
     for _ in range(4):
         e = np.exp(-pole)
         sech = 2.0 * e / (1.0 + e * e)
         tanh = (1.0 - e * e) / (1.0 + e * e)
         pole = pole - (np.cos(pole) - sech) / (-np.sin(pole) + sech * tanh)
-    return np.asarray(np.abs(nu / pole - 1.0))
+    return np.asarray(pole)
+
+
+#: `_poles` of j = 0, 1, ... (the same numbers, looked up)
+_POLES = _poles(np.arange(4096, dtype=float))
 
 
 def sweep(chain: MemberChain, omega: np.ndarray) -> SweepResult:
@@ -870,6 +1019,7 @@ LEAN_MEMBERS = 12
 #: while ordinary beams' left paths are rated up to ~1e-7 / eps (the random designs of
 #: tests/test_batch_exact.py): an empirical limit between the two
 LEAN_RATING = 1e-5
+_LEAN_EPS = np.array(LEAN_RATING), np.array(_EPS)
 
 
 def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
@@ -887,22 +1037,22 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     m = chain.members
     if m.n > LEAN_MEMBERS or m.loaded or m.buckling or not len(omega):
         return sweep(chain, omega)
+    om2 = omega * omega
+    columns, springs, inertia = chain._columns
+    # the members' l, E I, rho A at every trial (operations on operands of one shape)
+    members = np.empty((3, m.n, len(omega)))
+    members[...] = columns
+    length = members[0]
     column = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        values = _Values.of_members(
-            m.length[:, None], m.stiffness[:, None], m.mass[:, None], omega, *column
-        )
-    om2 = omega * omega
-    attach_t = chain.k_t[:, None] - chain.mass[:, None] * om2[None, :]
-    attach_r = chain.k_r[:, None] - chain.inertia[:, None] * om2[None, :]
-    count, rating, near = left_count(chain.free, m.length[:, None], attach_t, attach_r, values)
-    result = SweepResult(
-        count=count,
-        j0=values.j0.sum(axis=0),
-        twist=np.full(len(omega), len(chain.x) - 1),
-        rating=rating,
-    )
-    doubtful = np.flatnonzero(near | ~(rating * _EPS <= LEAN_RATING))
+        values = _Values.of_members(length, members[1], members[2], omega, *column)
+        attach = springs - inertia * om2  # (N + 1, 2, n): k - omega^2 m of every node
+        count, j0, rating, near = _left_count(chain.free, length, attach, values)
+    twist = np.empty(len(omega), dtype=np.int64)
+    twist.fill(len(chain.x) - 1)
+    result = SweepResult(count=count, j0=j0, twist=twist, rating=rating)
+    kept = rating * _LEAN_EPS[1] <= _LEAN_EPS[0]
+    doubtful = (near | ~kept).nonzero()[0]
     if len(doubtful):
         part = sweep(chain, omega[doubtful])
         result.count[doubtful] = part.count
