@@ -91,6 +91,11 @@ class ModeShape:
         """Raw deflections among which the largest is sought (default: at `_sample_points`)."""
         return self._deflection(self._sample_points())
 
+    def _peak(self) -> float:
+        """The raw value ``"max"`` scales to 1: the largest excursion of `_samples`."""
+        values = self._samples()
+        return float(largest_excursions(values, np.zeros(len(values), dtype=int), 1)[0])
+
     # -- public API ----------------------------------------------------------------
     def _at(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """``x`` [m] as floats on the beam; within the node tolerance of an end, at it.
@@ -150,14 +155,39 @@ class ModeShape:
         if normalization == "mass":
             raw = self._modal_mass()
             return replace(self, scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
-        if normalization == "max":
-            values = self._samples()
-            size = np.abs(values)
-            # the largest excursion made positive; of (near) ties, the one farthest right
-            k = int(np.flatnonzero(size >= (1 - 1e-9) * size.max())[-1])
-            peak = float(values[k])
+        if normalization == "max":  # the largest excursion made positive
+            peak = self._peak()
             return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
         raise ValueError(f"normalization must be 'max' or 'mass', got {normalization!r}")
+
+
+def largest_excursions(values: np.ndarray, group: np.ndarray, n_groups: int) -> np.ndarray:
+    """The largest excursion of every group of ``values`` (none empty).
+
+    The value of largest magnitude; of (near) ties, within 1e-9 relative, the last one
+    (sample points in ascending x: the one farthest right).
+
+    Parameters
+    ----------
+    values : ndarray, shape (n,)
+        Raw deflections (or rotations) of several shapes.
+    group : ndarray of int, shape (n,)
+        The shape, 0 .. ``n_groups`` - 1, of every value.
+    n_groups : int
+        Number of shapes.
+
+    Returns
+    -------
+    ndarray, shape (n_groups,)
+    """
+    size = np.abs(values)
+    top = np.zeros(n_groups)
+    np.maximum.at(top, group, size)
+    near = np.flatnonzero(size >= (1 - 1e-9) * top[group])
+    last = np.zeros(n_groups, dtype=int)
+    np.maximum.at(last, group[near], near)
+    out: np.ndarray = values[last]
+    return out
 
 
 @dataclass(frozen=True, kw_only=True)

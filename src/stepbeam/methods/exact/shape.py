@@ -7,17 +7,26 @@ series; above it the coefficients of cos(beta x), sin(beta x), exp(-beta x),
 exp(-beta (l - x)). Both are free of overflow and cancellation at any nu. The modal
 mass is integrated by composite Gauss-Legendre quadrature (10 points per panel of at most
 beta h = 2, exact to rounding) plus the point masses and rotary inertias.
+
+Euler-Bernoulli shapes (omega > 0) are evaluated from one table of coefficients of every
+(shape, member) pair (`_EulerRows`): the Krylov-Duncan series term by term in powers of
+beta x, the four functions of the other basis, and every derivative of w as its own
+coefficients of the same functions; the points of several shapes are evaluated in a few
+array operations. The peak search of the ``"max"`` normalization (`prime_peaks`) runs
+on all shapes of a solve at once.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
-from ...results import ModeShape
-from .member import transfer_phi
+from ...results import ModeShape, largest_excursions
 from .shoot import member_states
 from .sweep import MemberChain
 
@@ -28,6 +37,28 @@ _SAMPLES_PER_RADIAN = 4.0 / np.pi  # 8 samples per half wave when looking for th
 #: Newton steps on w' = 0 at most, and the step (relative to the member) that ends them
 _NEWTON_STEPS = 5
 _CONVERGED = 1e-9
+
+#: Euler-Bernoulli evaluation (`_EulerRows`): powers of beta x kept of the transfer
+#: basis's series (beta x <= nu <= 1 on its members: the first term left out is below
+#: 1 / 20! ~ 4e-19 of the coefficients), then the four functions of the exponential basis
+_POWERS = 20
+_DERIVATIVE = np.arange(4)[:, None]
+#: derivative q of a cos(beta x) + b sin(beta x) + c exp(-beta x) + e exp(-beta (l - x)):
+#: beta^q times these signs of these coefficients at cos(beta x), -sin(beta x),
+#: exp(-beta x), exp(-beta (l - x))
+_WAVE_COEFFICIENT = np.array([[0, 1, 2, 3], [1, 0, 2, 3], [0, 1, 2, 3], [1, 0, 2, 3]])
+_WAVE_SIGN = np.array([[1.0, -1.0, 1.0, 1.0], [1.0, 1.0, -1.0, 1.0], [-1.0, 1.0, 1.0, 1.0],
+                       [-1.0, -1.0, -1.0, 1.0]])
+#: derivative q of w = sum_n d[n % 4] (beta x)^n / n!: beta^q d[(j + q) % 4] / j! at
+#: (beta x)^j; the table's column j of derivative q is _FACTOR[q, j] times entry
+#: _SOURCE[q, j] of (d, c) times beta^q
+_SOURCE = np.hstack([(np.arange(_POWERS) + _DERIVATIVE) % 4, 4 + _WAVE_COEFFICIENT])
+_FACTOR = np.hstack([
+    np.broadcast_to([1.0 / math.factorial(j) for j in range(_POWERS)], (4, _POWERS)),
+    _WAVE_SIGN,
+])[..., None, None]
+_ORDER = _DERIVATIVE[..., None, None]  # q, as (4, 1, 1, 1)
+_K = np.arange(4.0)[:, None, None]  # k, as (4, 1, 1)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,21 +90,17 @@ class ExactModeShape(ModeShape):
 
     # ------------------------------------------------------------------ evaluation
     @cached_property
-    def _beta4(self) -> np.ndarray:
-        m = self.chain.members
-        return np.asarray(m.mass / m.stiffness * self.omega**2)
+    def _rows(self) -> _EulerRows:
+        """The Euler-Bernoulli shape's members as evaluation rows."""
+        return _EulerRows.of([self])
 
     def _states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
         """(w, theta, M, V) of the raw shape at x [m] (Rayleigh, Timoshenko: theta is
         the section rotation psi and V = -Q = -kappa G A (w' - psi))."""
         x = np.asarray(x, dtype=float)
-        chain = self.chain
-        if chain.kind_members.timoshenko:
+        if self.chain.kind_members.timoshenko:
             return self._timoshenko_states(x)
-        m = self._member_of(x)
-        xi = np.clip(x - chain.x[m], 0.0, chain.members.length[m])
-        return _euler_states(chain, m, xi, self._beta4[m], self.coefficients[m],
-                             self.short[m], self.reference[m])
+        return self._rows.states(x)
 
     def _timoshenko_states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
         chain = self.chain
@@ -166,6 +193,14 @@ class ExactModeShape(ModeShape):
         the raw deflection at all of them (`find_peaks`)."""
         return find_peaks([self])[0]
 
+    @cached_property
+    def _largest(self) -> float:
+        """`ModeShape._peak` (`prime_peaks` sets it for several shapes at once)."""
+        return super()._peak()
+
+    def _peak(self) -> float:
+        return self._largest
+
     def _loaded_curvature(
         self, m: np.ndarray, w: np.ndarray, bending: np.ndarray
     ) -> np.ndarray:
@@ -201,195 +236,322 @@ class ExactModeShape(ModeShape):
 
 
 def find_peaks(shapes: list[ExactModeShape]) -> list[tuple[np.ndarray, np.ndarray]]:
-    """`ExactModeShape._peaks` of shapes of one chain, found together.
-
-    Per shape: the deflection at 8 samples per half wave (at least 3 per member), then
-    Newton's method on w' = 0 from both sides of its 4 largest sampled extrema, each
-    shape stopping when its own steps are below `_CONVERGED` of the member (or after
-    `_NEWTON_STEPS`). The points of every shape are evaluated in one call per step.
+    """`ExactModeShape._peaks` of shapes of one chain, found together (`_search`).
 
     Returns
     -------
     list of (ndarray, ndarray)
-        Per shape: the sample points and extrema [m], and the raw deflection there.
+        Per shape: its sample points, then the extrema found from them in ascending x
+        [m], and the raw deflection there.
     """
-    chain = shapes[0].chain
-    members = chain.members
-    timoshenko = chain.kind_members.timoshenko
-    evaluate = _Evaluation(shapes)
-    out: list[tuple[np.ndarray, np.ndarray] | None] = [None] * len(shapes)
-    samples: list[np.ndarray] = []
-    for shape in shapes:
-        if timoshenko:
-            nu = members.waves(np.array([shape._trial]))[:, 0]
-        else:
-            nu = members.length * np.sqrt(np.sqrt(shape._beta4))
-        counts = np.maximum(3, np.ceil(nu * _SAMPLES_PER_RADIAN).astype(int) + 2)
-        samples.append(_spread(chain.x[:-1], members.length, counts, np.linspace(0.0, 1.0, 1)))
-    owner = np.repeat(np.arange(len(shapes)), [len(xs) for xs in samples])
-    w_all = evaluate.states(owner, np.concatenate(samples))[0]
-    sampled = np.split(w_all, np.cumsum([len(xs) for xs in samples])[:-1])
-    starts: list[np.ndarray] = []
-    for i, (xs, w) in enumerate(zip(samples, sampled, strict=True)):
-        size = np.abs(w)
-        interior = np.flatnonzero((size[1:-1] >= size[:-2]) & (size[1:-1] >= size[2:])) + 1
-        if len(interior) == 0:
-            out[i] = (xs, w)
-            starts.append(np.zeros(0))
-            continue
-        top = interior[np.argsort(size[interior])[-4:]]
-        # Newton from both sides of each sampled peak: a peak sampled at a node may lie
-        # in either member next to it
-        starts.append(np.concatenate([(xs[top] + xs[top - 1]) / 2, (xs[top] + xs[top + 1]) / 2]))
-    owner = np.repeat(np.arange(len(shapes)), [len(x) for x in starts])
-    x = np.concatenate(starts)
-    m = np.clip(np.searchsorted(chain.x, x, side="right") - 1, 0, members.n - 1)
-    lo, hi = chain.x[m], chain.x[m + 1]
-    open_ = np.array([o is None for o in out])
-    for _ in range(_NEWTON_STEPS):
-        here = open_[owner]
-        if not here.any():
-            break
-        o, xh, mh = owner[here], x[here], m[here]
-        w_, th, mo, v_ = evaluate.states(o, xh)
-        curvature = mo / members.stiffness[mh]
-        if timoshenko:  # w' = psi + Q / kGA, w'' = M / EI - rho A omega^2 w / kGA
-            shear = members.shear
-            assert shear is not None
-            th = th - v_ / shear[mh]
-            curvature = evaluate.shear_curvature(o, mh, w_, curvature)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(curvature != 0.0, th / curvature, 0.0)
-        moved = np.clip(xh - step, lo[here], hi[here])
-        still = np.abs(moved - xh) > _CONVERGED * (hi[here] - lo[here])
-        for j in map(int, np.flatnonzero(open_)):
-            mine = o == j
-            if not still[mine].any():
-                # converged (or held at a member's end): w there is w at the extremum to
-                # (_CONVERGED nu)^2, relative
-                out[j] = (np.concatenate([samples[j], xh[mine]]),
-                          np.concatenate([sampled[j], w_[mine]]))
-                open_[j] = False
-        x[here] = moved
-    for j in map(int, np.flatnonzero(open_)):
-        xj = x[owner == j]
-        out[j] = (np.concatenate([samples[j], xj]),
-                  np.concatenate([sampled[j], shapes[j]._deflection(xj)]))
-    return [o for o in out if o is not None]
+    found = _search(shapes)
+    samples = np.cumsum(np.bincount(found.sample_shape, minlength=len(shapes)))
+    extrema = np.cumsum(np.bincount(found.shape, minlength=len(shapes)))
+    out = []
+    for j in range(len(shapes)):
+        a, b = (0 if j == 0 else samples[j - 1]), samples[j]
+        c, d = (0 if j == 0 else extrema[j - 1]), extrema[j]
+        out.append((np.concatenate([found.sample_x[a:b], found.x[c:d]]),
+                    np.concatenate([found.sample_w[a:b], found.w[c:d]])))
+    return out
 
 
 def prime_peaks(shapes: list[ExactModeShape]) -> None:
-    """Fill the ``_peaks`` cache of shapes of one chain from one `find_peaks` call."""
-    for shape, peaks in zip(shapes, find_peaks(shapes), strict=True):
-        shape.__dict__["_peaks"] = peaks  # where the cached_property keeps its value
+    """Prime the ``"max"`` normalization of shapes of one chain from one search: every
+    shape's `ModeShape._peak` (Euler-Bernoulli), or its ``_peaks`` (Rayleigh and
+    Timoshenko, whose `ExactModeShape._samples` looks at psi too)."""
+    if shapes[0].chain.kind_members.timoshenko:
+        for shape, peaks in zip(shapes, find_peaks(shapes), strict=True):
+            shape.__dict__["_peaks"] = peaks  # where the cached_property keeps its value
+        return
+    found = _search(shapes)
+    # the values of `find_peaks`, grouped otherwise but each shape's in the same order
+    largest = largest_excursions(np.concatenate([found.sample_w, found.w]),
+                                 np.concatenate([found.sample_shape, found.shape]), len(shapes))
+    for shape, peak in zip(shapes, largest.tolist(), strict=True):
+        shape.__dict__["_largest"] = peak
 
 
-class _Evaluation:
-    """The states of several shapes of one chain at points that each belong to one."""
+class _Found(NamedTuple):
+    """What `_search` finds: the samples of all shapes (grouped by shape, ascending x),
+    then the extrema (grouped by shape, ascending x): points [m], raw w, shape."""
+
+    sample_x: np.ndarray
+    sample_w: np.ndarray
+    sample_shape: np.ndarray
+    x: np.ndarray
+    w: np.ndarray
+    shape: np.ndarray
+
+
+def _search(shapes: list[ExactModeShape]) -> _Found:
+    """The peak search of shapes of one chain, all shapes together.
+
+    Per shape: the deflection at 8 samples per half wave (at least 3 per member), then
+    Newton's method on w' = 0 from both sides of its 4 largest sampled extrema, each
+    shape stopping when its own steps are below `_CONVERGED` of the member (or after
+    `_NEWTON_STEPS`). Every step evaluates the points of all shapes at once; what a
+    shape finds does not depend on the others.
+    """
+    chain = shapes[0].chain
+    n_shapes, n = len(shapes), chain.members.n
+    points: _EulerRows | _OneByOne
+    if chain.kind_members.timoshenko:
+        points = _OneByOne(shapes)
+    else:
+        points = shapes[0]._rows if n_shapes == 1 else _EulerRows.of(shapes)
+    counts = np.maximum(3, np.ceil(points.waves * _SAMPLES_PER_RADIAN).astype(int) + 2)
+    per_shape = counts.sum(axis=1)
+    xs = _evenly(points.left, points.length, counts.ravel())
+    shape_of = np.repeat(np.arange(n_shapes), per_shape)
+    w = points.deflection(shape_of * n + chain.x[1:-1].searchsorted(xs), xs)
+    size = np.abs(w)
+    # sampled extrema: samples at least as large as both neighbours, not the first or
+    # last of a shape
+    middle = size[1:-1]
+    peak = (middle >= size[:-2]) & (middle >= size[2:])
+    ends = np.cumsum(per_shape)[:-1]
+    peak[ends - 2] = False
+    peak[ends - 1] = False
+    top = np.flatnonzero(peak) + 1  # grouped by shape
+    owner = shape_of[top]
+    if np.bincount(owner).max(initial=0) > 4:  # the 4 largest of each shape
+        order = np.lexsort((size[top], owner))
+        top, owner = top[order], owner[order]
+        rank = np.cumsum(np.bincount(owner, minlength=n_shapes))[owner] - np.arange(len(top))
+        top, owner = top[rank <= 4], owner[rank <= 4]
+    # Newton from both sides of each sampled peak (a peak sampled at a node may lie in
+    # either member next to it), still grouped by shape
+    mid = (xs[1:] + xs[:-1]) / 2
+    owner = np.repeat(owner, 2)
+    x, w_x = _newton(points, chain, n_shapes, owner, mid[np.stack([top - 1, top], axis=1).ravel()])
+    order = np.lexsort((x, owner))
+    return _Found(xs, w, shape_of, x[order], w_x[order], owner[order])
+
+
+def _newton(
+    points: _EulerRows | _OneByOne,
+    chain: MemberChain,
+    n_shapes: int,
+    owner: np.ndarray,
+    x: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Newton's method on w' = 0 from ``x`` [m] (points of shapes ``owner``), each point
+    held in the member it starts in.
+
+    A shape's points end at the first step at which none of them moves by more than
+    `_CONVERGED` of its member: the points before that step, w there equal to w at the
+    extremum to (_CONVERGED nu)^2, relative; else after `_NEWTON_STEPS` steps. Returns
+    the points [m] and the raw deflection there.
+    """
+    count = len(x)
+    if count == 0:
+        return x, x
+    at, left, length = points.at(owner * chain.members.n + chain.x[1:-1].searchsorted(
+        x, side="right"), 3)
+    tolerance = _CONVERGED * length
+    seen_xi = np.empty((_NEWTON_STEPS + 1, count))  # iterates, from the member's left end
+    seen = np.empty((_NEWTON_STEPS + 1, 3, count))  # w, w', w'' there
+    np.subtract(x, left, out=seen_xi[0])
+    steps = _NEWTON_STEPS
+    for t in range(_NEWTON_STEPS + 1):
+        xi = seen_xi[t]
+        at(xi, seen[t])
+        if t == _NEWTON_STEPS:  # (w at the last iterate)
+            break
+        slope, curvature = seen[t, 1], seen[t, 2]
+        if np.count_nonzero(curvature) < count:  # no step where w'' = 0
+            curvature = np.where(curvature != 0.0, curvature, np.inf)
+        moved = seen_xi[t + 1]
+        np.subtract(xi, slope / curvature, out=moved)
+        np.minimum(np.maximum(moved, 0.0, out=moved), length, out=moved)
+        if t > 2 and not np.count_nonzero(np.abs(moved - xi) > tolerance):
+            steps = t + 1
+            break
+    # the first step at which none of a shape's points moves (else the last iterate)
+    moving = np.abs(seen_xi[1 : steps + 1] - seen_xi[:steps]) > tolerance
+    settled = np.ones((steps + 1, n_shapes), dtype=bool)
+    np.logical_not(moving @ (owner[:, None] == np.arange(n_shapes)), out=settled[:steps])
+    last = settled.argmax(axis=0)[owner]
+    index = np.arange(count)
+    return left + seen_xi[last, index], seen[last, 0, index]
+
+
+#: the derivatives of w at points x' [m] from their members' left ends, written into
+#: an array (derivatives, points)
+_Values = Callable[[np.ndarray, np.ndarray], object]
+
+
+class _EulerRows:
+    """Euler-Bernoulli shapes of one chain, evaluated together: every (shape, member)
+    pair is a row ``k = shape * N + member``.
+
+    On a member of the transfer basis (scaled left-end state c), w = sum_n d[n % 4]
+    (beta x')^n / n! with d_k = c_k (beta s)^-k and x' from the member's left end: the
+    Krylov-Duncan series, term by term. Derivative q of w on row k at x' is then
+    ``sum_j table[q, j, k] basis_j``, the basis the powers (beta x')^j, j < `_POWERS`,
+    then cos(beta x'), -sin(beta x'), exp(-beta x'), exp(-beta (l - x')); a row's
+    coefficients of the other basis are 0, and beta x' is taken as 0 in the powers on a
+    row of the exponential basis (they stay finite at any nu). Only the bases some row
+    uses are kept.
+    """
+
+    def __init__(
+        self,
+        chain: MemberChain,
+        omega: np.ndarray,
+        coefficients: np.ndarray,
+        short: np.ndarray,
+        reference: np.ndarray,
+    ) -> None:
+        members = chain.members
+        n_shapes, n = short.shape
+        b4 = (members.mass / members.stiffness) * (omega * omega)[:, None]  # (shapes, N)
+        beta = np.sqrt(np.sqrt(b4))
+        self.nodes = chain.x[1:-1]  # member m of x: nodes.searchsorted(x)
+        #: nu of every (shape, member)
+        self.waves = members.length * beta
+        n_short = np.count_nonzero(short)
+        self.series, self.exponential = n_short > 0, n_short < short.size
+        columns = slice(0 if self.series else _POWERS, None if self.exponential else _POWERS)
+        c = coefficients.transpose(2, 0, 1)  # (4, shapes, N)
+        # d where short, c where not (and 0 for the other basis), times beta^q
+        d = c * ((1.0 / (beta * reference)) ** _K * short)
+        source = np.concatenate([d, c * ~short]) * beta**_ORDER  # (q, 8, shapes, N)
+        table = source[_DERIVATIVE, _SOURCE[:, columns]] * _FACTOR[:, columns]
+        #: (derivative q, basis function, row) coefficients
+        self.table = table.reshape(4, -1, n_shapes * n)
+        #: per row: left end [m], length [m], E I [N m^2], beta [1/m] on members of the
+        #: transfer basis (else 0), -beta [1/m], -nu
+        rows = np.empty((6, n_shapes, n))
+        rows[:3] = np.array([chain.x[:-1], members.length, members.stiffness])[:, None]
+        np.multiply(beta, short, out=rows[3])
+        np.negative(beta, out=rows[4])
+        np.negative(self.waves, out=rows[5])
+        self.rows = rows.reshape(6, n_shapes * n)
+        self.left, self.length = self.rows[0], self.rows[1]
+
+    @classmethod
+    def of(cls, shapes: list[ExactModeShape]) -> _EulerRows:
+        """The rows of Euler-Bernoulli ``shapes`` of one chain."""
+        return cls(shapes[0].chain, np.array([s.omega for s in shapes]),
+                   np.array([s.coefficients for s in shapes]),
+                   np.array([s.short for s in shapes]), np.array([s.reference for s in shapes]))
+
+    def at(self, k: np.ndarray, derivatives: int) -> tuple[_Values, np.ndarray, np.ndarray]:
+        """The first ``derivatives`` derivatives of w on rows ``k`` (one point per row) as
+        a function of x' [m], and the rows' left ends [m] and lengths [m]."""
+        left, length, _, series_beta, minus_beta, minus_nu = self.rows.take(k, axis=1)
+        coefficients = self.table[:derivatives].take(k, axis=2)
+        basis = np.empty(coefficients.shape[1:])
+        series, exponential = self.series, self.exponential
+        powers = basis[:_POWERS]
+        powers[0] = 1.0
+        waves = basis[-4:]
+
+        def values(xi: np.ndarray, out: np.ndarray) -> object:
+            if series:  # beta x' in every row, then its powers
+                np.multiply(xi, series_beta, out=powers[1])
+                powers[2:] = powers[1]
+                np.multiply.accumulate(powers[1:], axis=0, out=powers[1:])
+            if exponential:  # -beta x', then cos, -sin, exp(-beta x'), exp(-beta (l - x'))
+                np.multiply(xi, minus_beta, out=waves[2])
+                np.cos(waves[2], out=waves[0])
+                np.sin(waves[2], out=waves[1])
+                np.subtract(minus_nu, waves[2], out=waves[3])
+                np.exp(waves[2:], out=waves[2:])
+            # (with two points or more, each point's sum in the order of the basis)
+            return np.einsum("qjp,jp->qp", coefficients, basis, out=out)
+
+        return values, left, length
+
+    def states(self, x: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(w, theta, M, V) of the first shape at ``x`` [m], each shaped like ``x``."""
+        flat = x.ravel()
+        if flat.size == 1:  # as two points: einsum adds up a single one in another order
+            flat = np.repeat(flat, 2)
+        k = self.nodes.searchsorted(flat)
+        values, left, length = self.at(k, 4)
+        xi = np.minimum(np.maximum(flat - left, 0.0), length)
+        out = np.empty((4, len(flat)))
+        values(xi, out)
+        w, theta, curvature, third = out
+        ei = self.rows[2, k]
+        return tuple(v[: x.size].reshape(x.shape) for v in (w, theta, ei * curvature, ei * third))
+
+    def deflection(self, k: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """w at ``x`` [m] on rows ``k`` (one point per row)."""
+        values, left, _ = self.at(k, 1)
+        out = np.empty((1, len(x)))
+        values(x - left, out)
+        w: np.ndarray = out[0]
+        return w
+
+
+class _OneByOne:
+    """Rayleigh / Timoshenko shapes of one chain, evaluated shape by shape (rows as in
+    `_EulerRows`)."""
 
     def __init__(self, shapes: list[ExactModeShape]) -> None:
         self.shapes = shapes
         chain = shapes[0].chain
-        self.batched = len(shapes) > 1 and not chain.kind_members.timoshenko
-        if self.batched:
-            self.b4 = np.array([s._beta4 for s in shapes])
-            self.coef = np.array([s.coefficients for s in shapes])
-            self.short = np.array([s.short for s in shapes])
-            self.ref = np.array([s.reference for s in shapes])
+        members = chain.members
+        self.n = members.n
+        #: the members' largest wavenumbers times length, (shapes, N)
+        self.waves = np.array([members.waves(np.array([s._trial]))[:, 0] for s in shapes])
+        self.left = np.tile(chain.x[:-1], len(shapes))
+        self.length = np.tile(members.length, len(shapes))
 
-    def states(self, owner: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(w, theta, M, V) of ``shapes[owner[p]]`` at ``x[p]`` [m]."""
-        if not self.batched:
-            parts = [np.empty_like(x) for _ in range(4)]
-            for i in np.unique(owner):
-                mine = owner == i
-                for q, value in enumerate(self.shapes[i]._states(x[mine])):
-                    parts[q][mine] = value
-            return tuple(parts)
-        chain = self.shapes[0].chain
-        m = np.clip(np.searchsorted(chain.x, x, side="left") - 1, 0, chain.members.n - 1)
-        xi = np.clip(x - chain.x[m], 0.0, chain.members.length[m])
-        return _euler_states(chain, m, xi, self.b4[owner, m], self.coef[owner, m],
-                             self.short[owner, m], self.ref[owner, m])
-
-    def shear_curvature(
-        self, owner: np.ndarray, m: np.ndarray, w: np.ndarray, bending: np.ndarray
-    ) -> np.ndarray:
-        """w'' of Rayleigh / Timoshenko shapes from w and M / E I (``bending``)."""
-        members = self.shapes[0].chain.members
-        out = np.empty_like(w)
+    def deflection(self, k: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """w at ``x`` [m] of the shapes of rows ``k``."""
+        owner = k // self.n
+        out = np.empty_like(x)
         for i in np.unique(owner):
             mine = owner == i
-            shape = self.shapes[i]
-            if shape.chain.kind_members.loaded:  # w'' = c M / EI + (k - rho A w^2) w / (kGA + P)
-                out[mine] = shape._loaded_curvature(m[mine], w[mine], bending[mine])
-            else:
-                shear = members.shear
-                assert shear is not None
-                out[mine] = bending[mine] - members.mass[m[mine]] * shape.omega**2 * w[
-                    mine] / shear[m[mine]]
+            out[mine] = self.shapes[i]._states(x[mine])[0]
         return out
 
+    def at(self, k: np.ndarray, derivatives: int) -> tuple[_Values, np.ndarray, np.ndarray]:
+        """(w, w', w'') (``derivatives`` = 3) on rows ``k`` as a function of x' [m] from
+        the members' left ends, w' = psi + Q / kGA, w'' = M / EI - rho A omega^2 w / kGA
+        (loaded: `ExactModeShape._loaded_curvature`); and the left ends and lengths."""
+        assert derivatives == 3
+        members = self.shapes[0].chain.members
+        shear = members.shear
+        assert shear is not None
+        owner, m = np.divmod(k, self.n)
+        left = self.left[k]
+        mine = [(self.shapes[i], owner == i) for i in np.unique(owner)]
 
-def _euler_states(
-    chain: MemberChain,
-    m: np.ndarray,
-    xi: np.ndarray,
-    b4: np.ndarray,
-    coef: np.ndarray,
-    short: np.ndarray,
-    ref: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(w, theta, M, V) at points ``xi`` [m] from the left end of members ``m``, each
-    point with its own beta^4 [1/m^4], coefficients (P, 4), basis and scale s [m]
-    (`ExactModeShape`; points of several shapes of one chain can be evaluated at once)."""
-    members = chain.members
-    ei = members.stiffness[m]
-    w = np.zeros_like(xi)
-    th = np.zeros_like(xi)
-    mo = np.zeros_like(xi)
-    v = np.zeros_like(xi)
-    if short.any():
-        s = short
-        r_s = ref[s]
-        e_s, b_s, xs = ei[s], b4[s], xi[s]
-        w0 = coef[s, 0]
-        t0 = coef[s, 1] / r_s
-        m0 = coef[s, 2] * e_s / r_s**2
-        v0 = coef[s, 3] * e_s / r_s**3
-        p0, p1, p2, p3 = transfer_phi(b_s * xs**4)
-        x2, x3 = xs * xs, xs**3
-        w[s] = p0 * w0 + xs * p1 * t0 + x2 * p2 / (2 * e_s) * m0 + x3 * p3 / (6 * e_s) * v0
-        th[s] = b_s * x3 * p3 / 6 * w0 + p0 * t0 + xs * p1 / e_s * m0 + x2 * p2 / (2 * e_s) * v0
-        mo[s] = e_s * b_s * (x2 * p2 / 2 * w0 + x3 * p3 / 6 * t0) + p0 * m0 + xs * p1 * v0
-        v[s] = e_s * b_s * (xs * p1 * w0 + x2 * p2 / 2 * t0) + b_s * x3 * p3 / 6 * m0 + p0 * v0
-    long_ = ~short
-    if long_.any():
-        s = long_
-        beta = np.sqrt(np.sqrt(b4[s]))
-        bx = beta * xi[s]
-        rest = beta * (members.length[m][s] - xi[s])
-        c, sn = np.cos(bx), np.sin(bx)
-        em, ep = np.exp(-bx), np.exp(-rest)
-        a_, b_, c_, e_ = coef[s, 0], coef[s, 1], coef[s, 2], coef[s, 3]
-        e_s = ei[s]
-        w[s] = a_ * c + b_ * sn + c_ * em + e_ * ep
-        th[s] = beta * (-a_ * sn + b_ * c - c_ * em + e_ * ep)
-        mo[s] = e_s * beta**2 * (-a_ * c - b_ * sn + c_ * em + e_ * ep)
-        v[s] = e_s * beta**3 * (a_ * sn - b_ * c - c_ * em + e_ * ep)
-    return w, th, mo, v
+        def values(xi: np.ndarray, out: np.ndarray) -> object:
+            x = left + xi
+            for shape, here in mine:
+                mh = m[here]
+                w, theta, moment, v = shape._states(x[here])
+                bending = moment / members.stiffness[mh]
+                if shape.chain.kind_members.loaded:
+                    curvature = shape._loaded_curvature(mh, w, bending)
+                else:
+                    curvature = bending - members.mass[mh] * shape.omega**2 * w / shear[mh]
+                out[:, here] = w, theta - v / shear[mh], curvature
+            return out
+
+        return values, left, self.length[k]
+
+
+def _evenly(start: np.ndarray, length: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """``counts[m]`` evenly spaced points on member m, both ends included."""
+    first = np.cumsum(counts) - counts
+    left, size, pieces, offset = np.array([start, length, counts - 1, first]).repeat(counts, axis=1)
+    out: np.ndarray = left + size * (np.arange(len(left)) - offset) / pieces
+    return out
 
 
 def _spread(
     start: np.ndarray, length: np.ndarray, counts: np.ndarray, unit: np.ndarray
 ) -> np.ndarray:
     """``counts[m]`` equal pieces of member m, each holding the points ``unit`` (in [0, 1])
-    scaled to it; with one point at 0 and ``counts - 1`` pieces: evenly spaced points."""
-    if len(unit) == 1:  # evenly spaced points, both ends included
-        pieces = counts - 1
-        member = np.repeat(np.arange(len(start)), counts)
-        index = np.arange(member.size) - np.repeat(np.cumsum(counts) - counts, counts)
-        return np.asarray(start[member] + length[member] * index / pieces[member])
+    scaled to it."""
     member = np.repeat(np.arange(len(start)), counts)
     piece = np.arange(member.size) - np.repeat(np.cumsum(counts) - counts, counts)
     left = start[member] + length[member] * piece / counts[member]
