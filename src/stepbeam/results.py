@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Literal, Self
@@ -150,14 +150,23 @@ class ModeShape:
         """The method's own discrete points (x [m], w): RMB particles, FEM nodes, or None."""
         return None
 
+    def _with(self, **changes: Any) -> Self:
+        """A copy with ``changes`` to its fields (``scale``, ``span``).
+
+        The copy keeps the values cached from the raw shape: they depend on neither.
+        """
+        new = object.__new__(type(self))
+        new.__dict__.update(self.__dict__, **changes)
+        return new
+
     def normalized(self, normalization: Normalization) -> Self:
         """A copy scaled to unit maximum deflection (``"max"``) or unit modal mass (``"mass"``)."""
         if normalization == "mass":
             raw = self._modal_mass()
-            return replace(self, scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
+            return self._with(scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
         if normalization == "max":  # the largest excursion made positive
             peak = self._peak()
-            return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
+            return self._with(scale=1.0 / peak if peak != 0 else 1.0)
         raise ValueError(f"normalization must be 'max' or 'mass', got {normalization!r}")
 
 
@@ -307,7 +316,7 @@ class ModalResult:
     def __post_init__(self) -> None:
         length = self.beam.length
         shapes = tuple(
-            s if s.span is not None else replace(s, span=length) for s in self.shapes
+            s if s.span is not None else s._with(span=length) for s in self.shapes
         )
         object.__setattr__(self, "shapes", shapes)
 
@@ -430,7 +439,7 @@ class BucklingResult:
         object.__setattr__(self, "load_factors", frozen_array(self.load_factors))
         length = self.beam.length
         shapes = tuple(
-            s if s.span is not None else replace(s, span=length) for s in self.shapes
+            s if s.span is not None else s._with(span=length) for s in self.shapes
         )
         object.__setattr__(self, "shapes", shapes)
         if len(shapes) != self.load_factors.size:
