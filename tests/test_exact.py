@@ -23,6 +23,7 @@ Sources of the reference values:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mpmath as mp
@@ -238,6 +239,43 @@ def test_shapes_satisfy_the_supports_and_the_beam_equation():
                 assert f(xb - 1e-9) == pytest.approx(f(xb + 1e-9), rel=1e-6, abs=1e-6 * scale)
 
 
+def _krylov_duncan_states(ei, mass, omega, start, xi):
+    """(w, w', M, V) at ``xi`` from a member's left end of the exact solution of
+    E I w'''' = omega^2 rho A w with state ``start`` there: the Krylov-Duncan functions
+    (mpmath, 30 digits)."""
+    with mp.workdps(30):
+        ei, beta = mp.mpf(ei), (mp.mpf(omega) ** 2 * mass / ei) ** mp.mpf(0.25)
+        w0, t0, m0, q0 = (mp.mpf(float(v)) for v in start)
+        out = []
+        for z in (beta * mp.mpf(float(v)) for v in xi):
+            s_, t_ = (mp.cosh(z) + mp.cos(z)) / 2, (mp.sinh(z) + mp.sin(z)) / 2
+            u_, v_ = (mp.cosh(z) - mp.cos(z)) / 2, (mp.sinh(z) - mp.sin(z)) / 2
+            out.append([
+                s_ * w0 + t_ * t0 / beta + u_ * m0 / (ei * beta**2) + v_ * q0 / (ei * beta**3),
+                beta * v_ * w0 + s_ * t0 + t_ * m0 / (ei * beta) + u_ * q0 / (ei * beta**2),
+                ei * beta**2 * (u_ * w0 + v_ * t0 / beta) + s_ * m0 + t_ * q0 / beta,
+                ei * beta**3 * (t_ * w0 + u_ * t0 / beta) + beta * v_ * m0 + s_ * q0,
+            ])
+    return np.array(out, dtype=float).T
+
+
+def test_shape_states_equal_the_krylov_duncan_solution():
+    """In every segment w, w', M and V of a shape (members of both bases) are the exact
+    solution from the shape's own state at the segment's left end, to 1e-12 of their
+    largest values there."""
+    beam = paper_beam()
+    for shape in modal_analysis(beam, "exact", 6).shapes:
+        for seg, a in zip(beam.segments, beam.boundaries[:-1], strict=True):
+            x = a + seg.length * np.linspace(0.0, 1.0, 17)
+            ours = np.array([f(x) for f in (shape.deflection, shape.slope,
+                                            shape.bending_moment, shape.shear_force)])
+            exact = _krylov_duncan_states(seg.bending_stiffness, seg.mass_per_length,
+                                          shape.omega, ours[:, 0], x - a)
+            for mine, theirs in zip(ours, exact, strict=True):
+                np.testing.assert_allclose(mine, theirs, rtol=0,
+                                           atol=1e-12 * np.abs(theirs).max())
+
+
 def test_normalisations():
     beam = paper_beam().with_supports("free", "free")
     by_max = modal_analysis(beam, "exact", 6)
@@ -391,3 +429,18 @@ def test_peaks_found_together_equal_one_by_one(theory):
         np.testing.assert_array_equal(x, alone_x)
         np.testing.assert_array_equal(w, alone_w)
         assert abs(shape.scale) * np.abs(w).max() == pytest.approx(1.0, abs=1e-12)
+        fresh = dataclasses.replace(shape)  # nothing cached: its own search
+        assert shape.scale == 1.0 / fresh._peak()
+
+
+@pytest.mark.parametrize("pieces", [1, 2, 3, 4])
+def test_max_normalization_makes_the_rightmost_of_tied_peaks_positive(pieces):
+    """Pinned-pinned uniform beam (cut into equal segments): w_n = sin(n pi x / L), whose
+    n peaks are equally large; "max" makes the one farthest right +1, so the normalized
+    shape is (-1)^(n + 1) sin(n pi x / L) (closed form). Modes of up to 4 peaks: the
+    search follows the 4 largest sampled ones."""
+    beam = uniform_beam(left=PINNED, right=PINNED, pieces=pieces)
+    x = np.linspace(0.0, beam.length, 201)
+    for n, shape in enumerate(modal_analysis(beam, "exact", 4).shapes, start=1):
+        expected = (-1) ** (n + 1) * np.sin(n * np.pi * x / beam.length)
+        np.testing.assert_allclose(shape.deflection(x), expected, atol=1e-9)

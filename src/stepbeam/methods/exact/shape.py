@@ -315,11 +315,12 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     peak[ends - 1] = False
     top = np.flatnonzero(peak) + 1  # grouped by shape
     owner = shape_of[top]
-    if np.bincount(owner).max(initial=0) > 4:  # the 4 largest of each shape
+    per_owner = np.bincount(owner)
+    if per_owner.max(initial=0) > 4:  # the 4 largest of each shape
         order = np.lexsort((size[top], owner))
         top, owner = top[order], owner[order]
-        rank = np.cumsum(np.bincount(owner, minlength=n_shapes))[owner] - np.arange(len(top))
-        top, owner = top[rank <= 4], owner[rank <= 4]
+        keep = np.cumsum(per_owner)[owner] - np.arange(len(top)) <= 4
+        top, owner = top[keep], owner[keep]
     # Newton from both sides of each sampled peak (a peak sampled at a node may lie in
     # either member next to it), still grouped by shape
     mid = (xs[1:] + xs[:-1]) / 2
