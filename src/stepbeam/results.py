@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Literal, Self
@@ -91,6 +91,11 @@ class ModeShape:
         """Raw deflections among which the largest is sought (default: at `_sample_points`)."""
         return self._deflection(self._sample_points())
 
+    def _peak(self) -> float:
+        """The raw value ``"max"`` scales to 1: the largest excursion of `_samples`."""
+        values = self._samples()
+        return float(largest_excursions(values, np.zeros(len(values), dtype=int), 1)[0])
+
     # -- public API ----------------------------------------------------------------
     def _at(self, x: float | Sequence[float] | np.ndarray) -> np.ndarray:
         """``x`` [m] as floats on the beam; within the node tolerance of an end, at it.
@@ -145,19 +150,53 @@ class ModeShape:
         """The method's own discrete points (x [m], w): RMB particles, FEM nodes, or None."""
         return None
 
+    def _with(self, **changes: Any) -> Self:
+        """A copy with ``changes`` to its fields (``scale``, ``span``).
+
+        The copy keeps the values cached from the raw shape: they depend on neither.
+        """
+        new = object.__new__(type(self))
+        new.__dict__.update(self.__dict__, **changes)
+        return new
+
     def normalized(self, normalization: Normalization) -> Self:
         """A copy scaled to unit maximum deflection (``"max"``) or unit modal mass (``"mass"``)."""
         if normalization == "mass":
             raw = self._modal_mass()
-            return replace(self, scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
-        if normalization == "max":
-            values = self._samples()
-            size = np.abs(values)
-            # the largest excursion made positive; of (near) ties, the one farthest right
-            k = int(np.flatnonzero(size >= (1 - 1e-9) * size.max())[-1])
-            peak = float(values[k])
-            return replace(self, scale=1.0 / peak if peak != 0 else 1.0)
+            return self._with(scale=1.0 / math.sqrt(raw) if raw > 0 else 1.0)
+        if normalization == "max":  # the largest excursion made positive
+            peak = self._peak()
+            return self._with(scale=1.0 / peak if peak != 0 else 1.0)
         raise ValueError(f"normalization must be 'max' or 'mass', got {normalization!r}")
+
+
+def largest_excursions(values: np.ndarray, group: np.ndarray, n_groups: int) -> np.ndarray:
+    """The largest excursion of every group of ``values`` (none empty).
+
+    The value of largest magnitude; of (near) ties, within 1e-9 relative, the last one
+    (sample points in ascending x: the one farthest right).
+
+    Parameters
+    ----------
+    values : ndarray, shape (n,)
+        Raw deflections (or rotations) of several shapes.
+    group : ndarray of int, shape (n,)
+        The shape, 0 .. ``n_groups`` - 1, of every value.
+    n_groups : int
+        Number of shapes.
+
+    Returns
+    -------
+    ndarray, shape (n_groups,)
+    """
+    size = np.abs(values)
+    top = np.zeros(n_groups)
+    np.maximum.at(top, group, size)
+    near = np.flatnonzero(size >= (1 - 1e-9) * top[group])
+    last = np.zeros(n_groups, dtype=int)
+    np.maximum.at(last, group[near], near)
+    out: np.ndarray = values[last]
+    return out
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -277,7 +316,7 @@ class ModalResult:
     def __post_init__(self) -> None:
         length = self.beam.length
         shapes = tuple(
-            s if s.span is not None else replace(s, span=length) for s in self.shapes
+            s if s.span is not None else s._with(span=length) for s in self.shapes
         )
         object.__setattr__(self, "shapes", shapes)
 
@@ -400,7 +439,7 @@ class BucklingResult:
         object.__setattr__(self, "load_factors", frozen_array(self.load_factors))
         length = self.beam.length
         shapes = tuple(
-            s if s.span is not None else replace(s, span=length) for s in self.shapes
+            s if s.span is not None else s._with(span=length) for s in self.shapes
         )
         object.__setattr__(self, "shapes", shapes)
         if len(shapes) != self.load_factors.size:
