@@ -1,15 +1,17 @@
-"""Guaranteed roots: bisection on the Wittrick-Williams count, then Brent's refinement.
+"""Guaranteed roots: bisection on the Wittrick-Williams count, then the determinant.
 
 Every requested mode k gets a bracket [lo, hi] with J(lo) < k <= J(hi) (J the count of
 natural frequencies below omega, with multiplicity). All brackets are bisected together,
 one vectorised sweep per round, every evaluated omega tightening every bracket it falls
-into. A bracket holding exactly one root (J(lo) = k - 1, J(hi) = k) goes to Brent's
-method (inverse quadratic interpolation safeguarded by bisection) on the determinant of
-the multiple-shooting system (`.shoot`), which is continuous, pole-free and
-changes sign there; all such modes are refined at once. A bracket that shrinks to the
+into. A bracket holding exactly one root (J(lo) = k - 1, J(hi) = k) is refined on the
+determinant of the multiple-shooting system (`.shoot`), which is continuous, pole-free
+and changes sign there; all such modes at once: a few modes in three rounds of
+interpolation (`refine`), many by Brent's method (inverse quadratic interpolation
+safeguarded by bisection, `brent`). A bracket that shrinks to the
 tolerance still holding several roots is a repeated root (or roots closer than the
-tolerance): every mode in it gets its midpoint. Finally the count is checked on both
-sides of every root, which confirms its mode number.
+tolerance): every mode in it gets its midpoint. Finally every root's mode number is
+confirmed by the count on both sides of it: by its isolating bracket where that is clear
+of the root, else by a count at omega (1 -+ d).
 
 References
 ----------
@@ -499,9 +501,12 @@ def find_roots(
     ``tolerance`` is relative on omega. ``seeds`` are trials already counted on ``chain``
     (trials, counts, ratings or None), e.g. brackets around a neighbouring problem's
     roots: if one of them counts ``last`` modes they replace the first grid (Weyl's
-    bound and the trials below it), and a root refined in a bracket that they isolate,
-    with both ends at least `VERIFY` from the root, needs no final check (they are
-    that check, further from the root).
+    bound and the trials below it).
+
+    A root refined in a bracket that the counted trials (grid, bisection or seeds)
+    isolate, with both ends at least `VERIFY` from the root and counted with a digit to
+    spare (`UNRESOLVED`), needs no final check: that bracket is the check, further from
+    the root. The others are counted at omega (1 -+ d) around the root.
     """
     k = np.arange(first, last + 1)
     n = len(k)
@@ -511,11 +516,7 @@ def find_roots(
         samples.insert(*seeds)
     if not seeded:
         _first_grid(samples, chain, last)
-    isolated_early = np.zeros(n, dtype=bool)
-    if seeded:
-        _, _, c_lo, c_hi = samples.brackets(k)
-        isolated_early = (c_lo == k - 1) & (c_hi == k)
-    return _refine(samples, chain, k, tolerance, isolated_early)
+    return _refine(samples, chain, k, tolerance)
 
 
 def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
@@ -543,13 +544,9 @@ def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
 
 
 def _refine(
-    samples: _Samples, chain: MemberChain, k: np.ndarray, tolerance: float,
-    seeded: np.ndarray,
+    samples: _Samples, chain: MemberChain, k: np.ndarray, tolerance: float
 ) -> Roots:
-    """`find_roots` from its first samples: isolation, Brent, the final check.
-
-    ``seeded``: the modes that the caller's seeds isolate (see `find_roots`).
-    """
+    """`find_roots` from its first samples: isolation, refinement, the final check."""
     n = len(k)
     isolated = samples.bisect(k, tolerance, isolate=True)
     x_lo, x_hi, c_lo, c_hi = samples.brackets(k)
@@ -632,13 +629,15 @@ def _refine(
     delta = np.clip(0.25 * gap, VERIFY, 1e-6)
     ok = np.zeros(n, dtype=bool)
     ill = np.zeros(n, dtype=bool)
-    if seeded.any():  # brackets the seeds isolate, clear of the root: already checked
-        s_lo, s_hi, c_lo, c_hi = samples.brackets(k)
-        ok = (
-            seeded & refined & (c_lo == k - 1) & (c_hi == k)
-            & (s_lo <= omega * (1 - VERIFY)) & (s_hi >= omega * (1 + VERIFY))
-            & (samples.end_rating(k) * _EPS <= UNRESOLVED)
-        )
+    # a refined root whose counted bracket isolates it, with both ends clear of it and
+    # counted with a digit to spare, is already numbered: that bracket is the check,
+    # further from the root
+    s_lo, s_hi, c_lo, c_hi = samples.brackets(k)
+    ok = (
+        refined & (c_lo == k - 1) & (c_hi == k)
+        & (s_lo <= omega * (1 - VERIFY)) & (s_hi >= omega * (1 + VERIFY))
+        & (samples.end_rating(k) * _EPS <= UNRESOLVED)
+    )
     todo = np.flatnonzero(~ok)
     checks = 0
     if len(todo):
