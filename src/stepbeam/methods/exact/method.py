@@ -433,13 +433,16 @@ def _shapes(
     buckling = chain.members.buckling
     elastic: list[ExactModeShape] = []
     groups = _groups(roots)
-    omega = np.array([np.mean(roots.omega[g]) for g in groups])
+    if len(groups) == len(roots.omega):  # no repeated roots
+        omega = np.array(roots.omega, dtype=float)
+    else:
+        omega = np.array([np.mean(roots.omega[g]) for g in groups])
     short_kinds = short_mask(chain, omega)
     references = reference_length(chain, omega)
     null = null_vectors(chain, omega, short_kinds, [len(g) for g in groups])
     for t, group in enumerate(groups):
         vectors = null[t]
-        if not np.all(np.isfinite(vectors)):
+        if not np.isfinite(vectors).all():
             raise SolverError(
                 f"exact: no mode shape at omega = {omega[t]:.12g} rad/s (non-finite null vector)"
             )
