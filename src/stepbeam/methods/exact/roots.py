@@ -509,7 +509,6 @@ def find_roots(
     the root. The others are counted at omega (1 -+ d) around the root.
     """
     k = np.arange(first, last + 1)
-    n = len(k)
     samples = _Samples(chain, n_zero)
     seeded = seeds is not None and len(seeds[0]) > 0 and int(np.max(seeds[1])) >= last
     if seeds is not None and len(seeds[0]):
