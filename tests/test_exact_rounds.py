@@ -70,16 +70,17 @@ def test_a_step_the_rounds_cannot_resolve_goes_to_brent() -> None:
 
 
 def test_interpolant_root_of_a_known_polynomial() -> None:
-    """The colleague-matrix root of the Chebyshev interpolant at the Lobatto points: the
-    degree-10 polynomial (s - 0.3)(s + 0.7)(s + 3)(s - 4)(s^2 + 1)(s^2 + 2)(s^2 + 3) has
-    one root, 0.3, in [0, 0.5]; none in [0.4, 0.5]."""
+    """Newton's method on the Chebyshev interpolant at the Lobatto points: the degree-10
+    polynomial (s - 0.3)(s + 0.7)(s + 3)(s - 4)(s^2 + 1)(s^2 + 2)(s^2 + 3) has the
+    root 0.3 between two neighbouring nodes, and none between the next two."""
     s = roots._NODES
     poly = (s - 0.3) * (s + 0.7) * (s + 3.0) * (s - 4.0) * (s**2 + 1) * (s**2 + 2) * (s**2 + 3)
     assert roots.DEGREE == 10
     values = poly[None, :]
-    found = roots._interpolant_root(values, np.array([0.0]), np.array([0.5]))
+    j = int(np.searchsorted(s, 0.3)) - 1
+    found = roots._interpolant_root(values, s[[j]], s[[j + 1]])
     np.testing.assert_allclose(found, [0.3], rtol=1e-14)
-    none = roots._interpolant_root(values, np.array([0.4]), np.array([0.5]))
+    none = roots._interpolant_root(values, s[[j + 1]], s[[j + 2]])
     assert np.isnan(none).all()
 
 

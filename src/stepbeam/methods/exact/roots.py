@@ -329,24 +329,22 @@ SPREAD = 1e-6
 ROUNDS_BRACKETS = 16
 
 
-def _lobatto(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The Lobatto points s_j = -cos(pi j / n) of [-1, 1], the matrix taking values there
-    to Chebyshev coefficients, and the colleague matrix's constant part and the scale of
-    its last column (numpy's ``chebcompanion``)."""
+def _lobatto(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The Lobatto points s_j = -cos(pi j / n) of [-1, 1] and the matrix taking values
+    there to Chebyshev coefficients."""
     s = -np.cos(np.pi * np.arange(n + 1) / n)
     t = np.cos(np.outer(np.arange(n + 1), np.arccos(s)))  # T_k(s_j)
     weight = np.ones(n + 1)
     weight[[0, -1]] = 0.5
     to_coefficients = 2.0 / n * t * weight
     to_coefficients[[0, -1]] *= 0.5
-    off = np.full(n - 1, 0.5)
-    off[0] = np.sqrt(0.5)
-    colleague = np.diag(off, 1) + np.diag(off, -1)
-    scale = np.array([1.0] + [np.sqrt(0.5)] * (n - 1))
-    return s, to_coefficients, colleague, 0.5 * scale / scale[-1]
+    return s, to_coefficients
 
 
-_NODES, _TO_COEFFICIENTS, _COLLEAGUE, _COLUMN_SCALE = _lobatto(DEGREE)
+_NODES, _TO_COEFFICIENTS = _lobatto(DEGREE)
+_ORDERS = np.arange(DEGREE + 1.0)
+#: Newton steps on the interpolant, from the secant of the samples' sub-bracket
+_NEWTON = 3
 
 
 def lobatto_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -359,20 +357,25 @@ def lobatto_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _interpolant_root(values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """The root in [lo, hi] (of s) of every row's Chebyshev interpolant of ``values``
-    (at `_NODES`): a real eigenvalue of its colleague matrix; NaN where none is."""
+    (at `_NODES`; [lo, hi] two neighbouring nodes where the values change sign): Newton's
+    method on the interpolant from the secant of the two nodes' values, kept in [lo, hi];
+    NaN where it does not settle there."""
     c = (values[:, None, :] * _TO_COEFFICIENTS).sum(axis=2)  # (k, DEGREE + 1), row by row
-    with np.errstate(divide="ignore", invalid="ignore"):
-        column = c[:, :-1] / c[:, -1:] * _COLUMN_SCALE
-    ok = np.all(np.isfinite(column), axis=1)
-    mat = np.repeat(_COLLEAGUE[None], len(c), axis=0)
-    mat[:, :, -1] -= np.where(ok[:, None], column, 0.0)
-    eig = np.linalg.eigvals(mat[:, ::-1, ::-1])
-    real = eig.real
-    usable = (np.abs(eig.imag) <= 1e-8) & (real >= lo[:, None]) & (real <= hi[:, None])
-    distance = np.where(usable & ok[:, None], np.abs(real - (0.5 * (lo + hi))[:, None]), np.inf)
-    best = np.argmin(distance, axis=1)
     rows = np.arange(len(c))
-    return np.where(np.isfinite(distance[rows, best]), real[rows, best], np.nan)
+    first = np.searchsorted(_NODES, lo)
+    f_lo, f_hi = values[rows, first], values[rows, np.minimum(first + 1, DEGREE)]
+    s = _secant(lo, hi, f_lo, f_hi)
+    step = np.full(len(c), np.inf)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        for _ in range(_NEWTON):
+            theta = np.arccos(s)
+            k_theta = theta[:, None] * _ORDERS
+            p = (np.cos(k_theta) * c).sum(axis=1)
+            dp = (np.sin(k_theta) * (_ORDERS * c)).sum(axis=1) / np.sin(theta)
+            step = p / dp
+            s = np.clip(s - step, lo, hi)
+    settled = np.isfinite(s) & (np.abs(step) <= 1e-6 * (hi - lo))
+    return np.where(settled, s, np.nan)
 
 
 def _secant(
