@@ -611,6 +611,16 @@ def band_log_det(ab: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return logs, signs
 
 
+@lru_cache(maxsize=64)
+def _starts(seed: int, size: int, counts: tuple[int, ...]) -> tuple[np.ndarray, ...]:
+    """The random starts of `null_vectors` (read-only; the same draws every call)."""
+    rng = np.random.default_rng(seed)
+    out = tuple(rng.standard_normal((size, c)) for c in counts)
+    for x in out:
+        x.flags.writeable = False
+    return out
+
+
 def null_vectors(
     chain: MemberChain, omega: np.ndarray, short: np.ndarray, counts: list[int], seed: int = 0
 ) -> list[np.ndarray]:
@@ -623,8 +633,7 @@ def null_vectors(
     """
     omega = np.asarray(omega, dtype=float)
     size = 4 * chain.members.n
-    rng = np.random.default_rng(seed)
-    starts = [rng.standard_normal((size, c)) for c in counts]
+    starts = _starts(seed, size, tuple(counts))
     out: list[np.ndarray] = []
     chunk = max(1, _CHUNK // (_ROWS * size))
     for first in range(0, len(omega), chunk):
