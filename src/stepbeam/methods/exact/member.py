@@ -219,9 +219,18 @@ def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
 
 
 # --------------------------------------------------------------------------- member values
+#: terms of `transfer_phi`: for u = nu^4 <= 61 (nu <= 2.8) the terms left out are below
+#: 1e-17 of the sum; at the transfer basis's u <= NU_TRANSFER^4 = 1 below 1/28! ~ 3e-30,
+#: and the doubles are those of all `_TERMS` (checked at 2e5 points of [0, 1])
+TRANSFER_TERMS = 7
+_PHI_TRANSFER = np.ascontiguousarray(_PHI_SERIES[:, :TRANSFER_TERMS])
+assert NU_TRANSFER <= 2.8
+
+
 def transfer_phi(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Krylov-Duncan series phi_k(u) = k! sum_j u^j / (4j + k)!, k = 0..3 (for small u)."""
-    p0, p1, p2, p3 = _horner(_PHI_SERIES, u)
+    """Krylov-Duncan series phi_k(u) = k! sum_j u^j / (4j + k)!, k = 0..3, for u <= 61
+    (`TRANSFER_TERMS` terms)."""
+    p0, p1, p2, p3 = _horner(_PHI_TRANSFER, u)
     return p0, p1, p2, p3
 
 
