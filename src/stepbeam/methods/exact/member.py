@@ -174,8 +174,9 @@ _TABLES = {
     "k+phi": np.vstack([_K_SERIES[_ORDER], _Q_SERIES, _PHI_SERIES]),
 }
 #: entries (members x trials) up to which `_series_rows` works on a copy of its table
-#: per entry (every operation on contiguous operands of one shape: the least overhead)
-_EXPAND = 4096
+#: per entry (every operation on contiguous operands of one shape: the least overhead;
+#: at most 12 x 11 x 512 numbers per cached size)
+_EXPAND = 512
 
 
 def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -209,7 +210,7 @@ def _series_rows(name: str, u: np.ndarray) -> np.ndarray:
     return _horner_rows(_TABLES[name].T[:, :, None], u)
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=16)
 def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
     """The table ``name`` of `_TABLES` as its terms, each (series, size), read-only."""
     table = _TABLES[name].T

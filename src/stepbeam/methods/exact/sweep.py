@@ -883,13 +883,21 @@ def _left_count(
     count = j0 + neg[:-1].sum(axis=0) + gamma_neg
     # the largest factor on the path (maximum propagates NaN, then taken as inf)
     rating = _finite_bad(np.maximum(bad[:-1].max(axis=0, initial=1.0), gamma_bad))
-    distance = values.pole if values.pole is not None else nu_pole_distance(values.nu)
+    if values.pole is not None:
+        near = _any_close(values.pole)
+    elif np.count_nonzero(values.nu >= _FIRST_ZONE):
+        near = _any_close(nu_pole_distance(values.nu))
+    else:  # every nu below the first clamped-clamped frequency's zone
+        near = np.zeros(values.nu.shape[1], dtype=bool)
+    return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
+
+
+def _any_close(distance: np.ndarray) -> np.ndarray:
+    """Whether a member (row) of ``distance`` is within `POLE_ZONE`, per trial (column)."""
     close = distance < _POLE_ZONE
     if np.count_nonzero(close):
-        near = close.any(axis=0)
-    else:
-        near = np.zeros(close.shape[1], dtype=bool)
-    return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
+        return np.asarray(close.any(axis=0))
+    return np.zeros(close.shape[1], dtype=bool)
 
 
 def _finite_bad(bad: np.ndarray) -> np.ndarray:
@@ -938,6 +946,9 @@ def _gamma_bad(
 #: are counted on a chain with that member halved (`halved`)
 POLE_ZONE = 1e-5
 _POLE_ZONE = np.array(POLE_ZONE)  # (0-d arrays: see `.member._ZERO`)
+#: nu below which no member is within `POLE_ZONE` of a clamped-clamped frequency (the
+#: first is 4.7300; |4.7 / 4.7300 - 1| = 6e-3)
+_FIRST_ZONE = np.array(4.7)
 
 
 def pole_distance(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
