@@ -273,3 +273,18 @@ def test_series_tables_per_entry_and_broadcast_agree() -> None:
         table = member._TABLES["k+phi"]
         for row in range(11):
             assert _same(got[row], _one_series(table[row], u[row]))
+
+
+def test_trials_in_chunks_count_as_all_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every operation of the sweep is per trial: chunks of trials change no bit."""
+    beam = Beam([Segment(0.05, Circle(0.02 if i % 2 else 0.025), STEEL) for i in range(20)])
+    chain = sw.build_chain(beam)
+    omega = np.geomspace(10.0, 3e5, 41)
+    whole = sw.sweep(chain, omega)
+    monkeypatch.setattr(sw, "_CHUNK", 3 * (len(chain.x) + chain.kind_members.n))
+    assert sw._chunk(chain) == 3
+    parts = sw.sweep(chain, omega)
+    for name in ("count", "j0", "twist"):
+        assert np.array_equal(getattr(parts, name), getattr(whole, name)), name
+    assert whole.rating is not None and parts.rating is not None
+    assert _same(parts.rating, whole.rating)

@@ -353,10 +353,10 @@ def stiffness_blocks(length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> Stif
 class MemberRows(NamedTuple):
     """`StiffnessBlocks` as one array, with what the transfer form needs.
 
-    ``k`` (6, ...) holds a, pww, c, ptt, pwt, b [N/m, N m] (the order of
-    `_coefficient_rows`); ``short`` is nu <=
-    `NU_TRANSFER` and ``phi`` (4, ...), where a member is short at some trial,
-    phi_0..phi_3 of nu^4 where short and of 0 elsewhere (`transfer_phi`), else None.
+    ``k`` (6, ...) holds a, pww, c, ptt, pwt, b [N/m, N, N m] (the order of
+    `_coefficient_rows`); ``short`` is nu <= `NU_TRANSFER` and ``phi`` (4, ...), where
+    a member is short at some trial, phi_0..phi_3 of nu^4 where short and of 0
+    elsewhere (`transfer_phi`), else None.
     """
 
     k: np.ndarray
@@ -430,7 +430,7 @@ def transfer_rows(
     """`TransferTerms` (tp, tq, tr, te, tf, tg, th) as one array (7, ...) (or into
     ``out``), from ``phi`` (4, ...): phi_0..phi_3 (`transfer_phi`)."""
     if out is None:
-        out = np.empty((7, *phi.shape[1:]))
+        out = np.empty((7, *np.broadcast_shapes(length.shape, ei.shape, b4.shape, phi.shape[1:])))
     p0, p1, p2, p3 = phi
     l3 = length**3
     out[0] = p0

@@ -62,7 +62,8 @@ Entries = tuple[np.ndarray | float, np.ndarray | float, np.ndarray | float, np.n
 
 _TINY = 1e-300
 _EPS = float(np.finfo(float).eps)
-#: trial frequencies are processed in chunks of about this many (node, trial) pairs
+#: trial frequencies are processed in chunks of about this many (node, trial) and
+#: (member kind, trial) pairs (`_chunk`)
 _CHUNK = 2_000_000
 #: nodes whose step terms are gathered at once
 _BLOCK = 2048
@@ -1078,7 +1079,7 @@ def _sweep_timoshenko(chain: MemberChain, omega: np.ndarray, depth: int = 0) -> 
     """`sweep` for Rayleigh and Timoshenko members: the members near a pole are found
     from the size of their K (`.._timoshenko.member_grid`) and halved (two levels)."""
     n = len(omega)
-    chunk = max(1, _CHUNK // len(chain.x))
+    chunk = _chunk(chain)
     parts = []
     for i in range(0, n, chunk):
         om = omega[i : i + chunk]
@@ -1114,7 +1115,7 @@ def _sweep_timoshenko(chain: MemberChain, omega: np.ndarray, depth: int = 0) -> 
 
 def _count(chain: MemberChain, omega: np.ndarray, values: _Values | None = None) -> SweepResult:
     n = len(omega)
-    chunk = max(1, _CHUNK // len(chain.x))
+    chunk = _chunk(chain)
     if n > chunk and values is None:
         parts = [_count(chain, omega[i : i + chunk]) for i in range(0, n, chunk)]
         return SweepResult(
@@ -1139,6 +1140,13 @@ def _count(chain: MemberChain, omega: np.ndarray, values: _Values | None = None)
     cols = np.arange(n)
     neg = before[k, cols] + after[k, cols] + tw.gamma_neg[k, cols]
     return SweepResult(count=j0 + neg, j0=j0, twist=k, rating=tw.path_bad[k, cols])
+
+
+def _chunk(chain: MemberChain) -> int:
+    """Trials per chunk of `sweep`: the elimination keeps some 10 numbers per (node,
+    trial) and `_Values` some 40 per (member kind, trial), so that a chunk takes about
+    `_CHUNK` x 24 numbers when every member is a kind of its own."""
+    return max(1, _CHUNK // (len(chain.x) + chain.kind_members.n))
 
 
 def _rating(result: SweepResult) -> np.ndarray:
