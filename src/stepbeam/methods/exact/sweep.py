@@ -329,8 +329,10 @@ class _Values:
         kinds = chain.kind_members
         self.pole: np.ndarray | None = None
         #: (members, trials, 4, 4) transfer matrices of short loaded members (None:
-        #: Euler-Bernoulli's entries tp .. th, or no transfer form)
+        #: Euler-Bernoulli's entries ``t``, or no transfer form)
         self.tm: np.ndarray | None = None
+        #: (10, members, trials): tp, tq, tr, te, tf, tg, th (`.member.TransferTerms`) and
+        #: th te, th tf, th tg of Euler-Bernoulli members short at some trial
         self.t: np.ndarray | None = None
         self.c: np.ndarray | None = None
         self.c0: np.ndarray | None = None
@@ -1031,7 +1033,7 @@ LEAN_MEMBERS = 12
 #: while ordinary beams' left paths are rated up to ~1e-7 / eps (the random designs of
 #: tests/test_batch_exact.py): an empirical limit between the two
 LEAN_RATING = 1e-5
-_LEAN_EPS = np.array(LEAN_RATING), np.array(_EPS)
+_LEAN_RATING, _EPS_0D = np.array(LEAN_RATING), np.array(_EPS)  # (see `.member._ZERO`)
 
 
 def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
@@ -1063,7 +1065,7 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     twist = np.empty(len(omega), dtype=np.int64)
     twist.fill(len(chain.x) - 1)
     result = SweepResult(count=count, j0=j0, twist=twist, rating=rating)
-    kept = rating * _LEAN_EPS[1] <= _LEAN_EPS[0]
+    kept = rating * _EPS_0D <= _LEAN_RATING
     doubtful = (near | ~kept).nonzero()[0]
     if len(doubtful):
         part = sweep(chain, omega[doubtful])
