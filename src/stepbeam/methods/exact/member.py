@@ -174,8 +174,9 @@ _TABLES = {
     "k+phi": np.vstack([_K_SERIES[_ORDER], _Q_SERIES, _PHI_SERIES]),
 }
 #: entries (members x trials) up to which `_series_rows` works on a copy of its table
-#: per entry (every operation on contiguous operands of one shape: the least overhead)
-_EXPAND = 4096
+#: per entry (every operation on contiguous operands of one shape: the least overhead;
+#: at most 12 x 11 x 512 numbers per cached size)
+_EXPAND = 512
 
 
 def _horner(coefficients: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -209,7 +210,7 @@ def _series_rows(name: str, u: np.ndarray) -> np.ndarray:
     return _horner_rows(_TABLES[name].T[:, :, None], u)
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=16)
 def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
     """The table ``name`` of `_TABLES` as its terms, each (series, size), read-only."""
     table = _TABLES[name].T
@@ -361,10 +362,10 @@ def stiffness_blocks(length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> Stif
 class MemberRows(NamedTuple):
     """`StiffnessBlocks` as one array, with what the transfer form needs.
 
-    ``k`` (6, ...) holds a, pww, c, ptt, pwt, b [N/m, N m] (the order of
-    `_coefficient_rows`); ``short`` is nu <=
-    `NU_TRANSFER` and ``phi`` (4, ...), where a member is short at some trial,
-    phi_0..phi_3 of nu^4 where short and of 0 elsewhere (`transfer_phi`), else None.
+    ``k`` (6, ...) holds a, pww, c, ptt, pwt, b [N/m, N, N m] (the order of
+    `_coefficient_rows`); ``short`` is nu <= `NU_TRANSFER` and ``phi`` (4, ...), where
+    a member is short at some trial, phi_0..phi_3 of nu^4 where short and of 0
+    elsewhere (`transfer_phi`), else None.
     """
 
     k: np.ndarray
@@ -438,7 +439,7 @@ def transfer_rows(
     """`TransferTerms` (tp, tq, tr, te, tf, tg, th) as one array (7, ...) (or into
     ``out``), from ``phi`` (4, ...): phi_0..phi_3 (`transfer_phi`)."""
     if out is None:
-        out = np.empty((7, *phi.shape[1:]))
+        out = np.empty((7, *np.broadcast_shapes(length.shape, ei.shape, b4.shape, phi.shape[1:])))
     p0, p1, p2, p3 = phi
     l3 = length**3
     out[0] = p0

@@ -62,7 +62,8 @@ Entries = tuple[np.ndarray | float, np.ndarray | float, np.ndarray | float, np.n
 
 _TINY = 1e-300
 _EPS = float(np.finfo(float).eps)
-#: trial frequencies are processed in chunks of about this many (node, trial) pairs
+#: trial frequencies are processed in chunks of about this many (node, trial) and
+#: (member kind, trial) pairs (`_chunk`)
 _CHUNK = 2_000_000
 #: nodes whose step terms are gathered at once
 _BLOCK = 2048
@@ -328,8 +329,10 @@ class _Values:
         kinds = chain.kind_members
         self.pole: np.ndarray | None = None
         #: (members, trials, 4, 4) transfer matrices of short loaded members (None:
-        #: Euler-Bernoulli's entries tp .. th, or no transfer form)
+        #: Euler-Bernoulli's entries ``t``, or no transfer form)
         self.tm: np.ndarray | None = None
+        #: (10, members, trials): tp, tq, tr, te, tf, tg, th (`.member.TransferTerms`) and
+        #: th te, th tf, th tg of Euler-Bernoulli members short at some trial
         self.t: np.ndarray | None = None
         self.c: np.ndarray | None = None
         self.c0: np.ndarray | None = None
@@ -883,13 +886,21 @@ def _left_count(
     count = j0 + neg[:-1].sum(axis=0) + gamma_neg
     # the largest factor on the path (maximum propagates NaN, then taken as inf)
     rating = _finite_bad(np.maximum(bad[:-1].max(axis=0, initial=1.0), gamma_bad))
-    distance = values.pole if values.pole is not None else nu_pole_distance(values.nu)
+    if values.pole is not None:
+        near = _any_close(values.pole)
+    elif np.count_nonzero(values.nu >= _FIRST_ZONE):
+        near = _any_close(nu_pole_distance(values.nu))
+    else:  # every nu below the first clamped-clamped frequency's zone
+        near = np.zeros(values.nu.shape[1], dtype=bool)
+    return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
+
+
+def _any_close(distance: np.ndarray) -> np.ndarray:
+    """Whether a member (row) of ``distance`` is within `POLE_ZONE`, per trial (column)."""
     close = distance < _POLE_ZONE
     if np.count_nonzero(close):
-        near = close.any(axis=0)
-    else:
-        near = np.zeros(close.shape[1], dtype=bool)
-    return np.asarray(count), np.asarray(j0), np.asarray(rating), np.asarray(near)
+        return np.asarray(close.any(axis=0))
+    return np.zeros(close.shape[1], dtype=bool)
 
 
 def _finite_bad(bad: np.ndarray) -> np.ndarray:
@@ -938,6 +949,9 @@ def _gamma_bad(
 #: are counted on a chain with that member halved (`halved`)
 POLE_ZONE = 1e-5
 _POLE_ZONE = np.array(POLE_ZONE)  # (0-d arrays: see `.member._ZERO`)
+#: nu below which no member is within `POLE_ZONE` of a clamped-clamped frequency (the
+#: first is 4.7300; |4.7 / 4.7300 - 1| = 6e-3)
+_FIRST_ZONE = np.array(4.7)
 
 
 def pole_distance(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
@@ -1019,7 +1033,7 @@ LEAN_MEMBERS = 12
 #: while ordinary beams' left paths are rated up to ~1e-7 / eps (the random designs of
 #: tests/test_batch_exact.py): an empirical limit between the two
 LEAN_RATING = 1e-5
-_LEAN_EPS = np.array(LEAN_RATING), np.array(_EPS)
+_LEAN_RATING, _EPS_0D = np.array(LEAN_RATING), np.array(_EPS)  # (see `.member._ZERO`)
 
 
 def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
@@ -1051,7 +1065,7 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     twist = np.empty(len(omega), dtype=np.int64)
     twist.fill(len(chain.x) - 1)
     result = SweepResult(count=count, j0=j0, twist=twist, rating=rating)
-    kept = rating * _LEAN_EPS[1] <= _LEAN_EPS[0]
+    kept = rating * _EPS_0D <= _LEAN_RATING
     doubtful = (near | ~kept).nonzero()[0]
     if len(doubtful):
         part = sweep(chain, omega[doubtful])
@@ -1067,7 +1081,7 @@ def _sweep_timoshenko(chain: MemberChain, omega: np.ndarray, depth: int = 0) -> 
     """`sweep` for Rayleigh and Timoshenko members: the members near a pole are found
     from the size of their K (`.._timoshenko.member_grid`) and halved (two levels)."""
     n = len(omega)
-    chunk = max(1, _CHUNK // len(chain.x))
+    chunk = _chunk(chain)
     parts = []
     for i in range(0, n, chunk):
         om = omega[i : i + chunk]
@@ -1103,7 +1117,7 @@ def _sweep_timoshenko(chain: MemberChain, omega: np.ndarray, depth: int = 0) -> 
 
 def _count(chain: MemberChain, omega: np.ndarray, values: _Values | None = None) -> SweepResult:
     n = len(omega)
-    chunk = max(1, _CHUNK // len(chain.x))
+    chunk = _chunk(chain)
     if n > chunk and values is None:
         parts = [_count(chain, omega[i : i + chunk]) for i in range(0, n, chunk)]
         return SweepResult(
@@ -1128,6 +1142,13 @@ def _count(chain: MemberChain, omega: np.ndarray, values: _Values | None = None)
     cols = np.arange(n)
     neg = before[k, cols] + after[k, cols] + tw.gamma_neg[k, cols]
     return SweepResult(count=j0 + neg, j0=j0, twist=k, rating=tw.path_bad[k, cols])
+
+
+def _chunk(chain: MemberChain) -> int:
+    """Trials per chunk of `sweep`: the elimination keeps some 10 numbers per (node,
+    trial) and `_Values` some 40 per (member kind, trial), so that a chunk takes about
+    `_CHUNK` x 24 numbers when every member is a kind of its own."""
+    return max(1, _CHUNK // (len(chain.x) + chain.kind_members.n))
 
 
 def _rating(result: SweepResult) -> np.ndarray:
