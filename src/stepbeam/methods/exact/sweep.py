@@ -212,7 +212,7 @@ def _chain(
     theory: str = "euler-bernoulli",
     buckling: bool = False,
 ) -> MemberChain:
-    unique, kinds = np.unique(props, axis=0, return_inverse=True)
+    unique, kinds = _unique_rows(props)
     return MemberChain(
         x=x,
         members=Member.from_rows(props, buckling),
@@ -221,10 +221,24 @@ def _chain(
         k_r=k_r,
         mass=mass,
         inertia=inertia,
-        kinds=np.asarray(kinds).reshape(-1),
+        kinds=kinds,
         kind_members=Member.from_rows(unique, buckling),
         theory=theory,
     )
+
+
+def _unique_rows(props: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(props, axis=0, return_inverse=True)``: the distinct rows in ascending
+    (lexicographic) order and each row's index among them; a few rows by a set of tuples
+    (the same rows and indices, without numpy's structured sort)."""
+    if len(props) > 64:
+        unique, kinds = np.unique(props, axis=0, return_inverse=True)
+        return unique, np.asarray(kinds).reshape(-1)
+    rows = [tuple(r) for r in props.tolist()]
+    distinct = sorted(set(rows))
+    index = {r: i for i, r in enumerate(distinct)}
+    kinds = np.array([index[r] for r in rows], dtype=np.intp)
+    return np.array(distinct, dtype=float).reshape(len(distinct), props.shape[1]), kinds
 
 
 def halved(chain: MemberChain, kinds: frozenset[int]) -> MemberChain:
