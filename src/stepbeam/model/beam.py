@@ -6,6 +6,7 @@ import math
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, fields, replace
+from functools import cached_property
 from typing import TYPE_CHECKING, Any, Literal, get_args
 
 import numpy as np
@@ -535,6 +536,11 @@ class Beam:
 
     def split_at_attachments(self) -> Beam:
         """The beam with a segment boundary at every point mass and spring."""
+        return self._split_at_attachments
+
+    @cached_property
+    def _split_at_attachments(self) -> Beam:
+        """`split_at_attachments`, computed once per beam (the beam is immutable)."""
         return self.split_at([m.position for m in self.masses] + [s.position for s in self.springs])
 
     def reversed(self) -> Beam:
@@ -773,6 +779,11 @@ class Beam:
         ndarray, shape (n_rigid, 2)
             Rows (a [m], b [rad]) spanning the motions; n_rigid is 0, 1 or 2.
         """
+        return self._rigid_body_modes.copy()
+
+    @cached_property
+    def _rigid_body_modes(self) -> np.ndarray:
+        """`rigid_body_modes`, computed once per beam (the beam is immutable)."""
         length = self.length
         rows = []
         for x, k_t, k_r in self.ground_springs():
