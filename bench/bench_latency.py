@@ -7,7 +7,8 @@ Run from the repository root::
     python bench/bench_latency.py --runs 200   # more runs per case
 
 Every case calls ``modal_analysis(beam, method, n_modes, **options)`` (mode shapes
-included, ``normalization="max"``) many times in one process, after one warm-up call, and
+included, ``normalization="max"``) many times in one process, after one warm-up call,
+each time on a new copy of the beam (what a beam caches about itself is not reused), and
 prints the median and the minimum of the wall-clock times [ms] and the number of runs:
 
 - exact: 3 and 10 modes of the paper's beam (4 segments), 3 modes of a 20-segment
@@ -28,6 +29,7 @@ from __future__ import annotations
 import argparse
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -61,14 +63,19 @@ def cases() -> list[tuple[str, str, Beam, int, dict[str, Any]]]:
     return out
 
 
-def timings(call: Callable[[], object], runs: int, budget: float) -> list[float]:
-    """Wall-clock times [s] of ``runs`` calls (fewer if they exceed ``budget`` seconds)."""
-    call()  # warm-up: imports, caches
+def timings(
+    call: Callable[[Beam], object], beam: Beam, runs: int, budget: float
+) -> list[float]:
+    """Wall-clock times [s] of ``runs`` calls (fewer if they exceed ``budget`` seconds),
+    each on a new copy of ``beam`` made before its clock starts (so nothing a beam
+    caches about itself carries over from one call to the next)."""
+    call(replace(beam))  # warm-up: imports, module caches
     times: list[float] = []
     spent = 0.0
     while len(times) < runs and (spent < budget or len(times) < 5):
+        fresh = replace(beam)
         start = time.perf_counter()
-        call()
+        call(fresh)
         times.append(time.perf_counter() - start)
         spent += times[-1]
     return times
@@ -87,7 +94,8 @@ def main() -> None:
         if args.only and method != args.only:
             continue
         times = timings(
-            lambda: modal_analysis(beam, method, n_modes, **options),  # noqa: B023
+            lambda b: modal_analysis(b, method, n_modes, **options),  # noqa: B023
+            beam,
             args.runs,
             args.budget,
         )
