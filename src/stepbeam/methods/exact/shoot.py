@@ -511,7 +511,7 @@ def _layout(n_members: int, free_bytes: bytes) -> _Layout:
 
 #: entries of A computed at once (a few chunks of this size stay in the allocator's
 #: heap: larger temporaries are fresh pages every time, several times slower)
-_ENTRIES_AT_ONCE = 8192
+_ENTRIES_AT_ONCE = 32768
 
 
 def _fill(
