@@ -39,9 +39,9 @@ def test_three_determinant_calls_for_a_few_modes(monkeypatch: pytest.MonkeyPatch
     calls: list[int] = []
     log_det = roots.log_det
 
-    def counted(chain, omega, short):  # type: ignore[no-untyped-def]
+    def counted(chain, omega, short, keep=None):  # type: ignore[no-untyped-def]
         calls.append(len(omega))
-        return log_det(chain, omega, short)
+        return log_det(chain, omega, short, keep)
 
     monkeypatch.setattr(roots, "log_det", counted)
     result = modal_analysis(paper_beam(), "exact", 3)
@@ -95,3 +95,34 @@ def test_shooting_determinant_changes_sign_once_per_isolated_bracket() -> None:
         short = shoot.short_mask(chain, np.full(len(x), 0.5 * (lo + hi)))
         _, sign = shoot.log_det(chain, x, short)
         assert np.count_nonzero(sign[1:] != sign[:-1]) == 1
+
+
+def test_shapes_from_the_final_brackets_matrices(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The null vectors come from the final round's full matrices interpolated to the
+    root (no new assembly), in the refinement's basis; the shapes equal those of a new
+    assembly at the root to rounding (mode 1 of the paper's beam: its first member is in
+    the transfer basis at the bracket's middle, not at the root)."""
+    beam = paper_beam()
+    assembled: list[int] = []
+    assemble = shoot._assemble
+
+    def counted(chain, omega, short):  # type: ignore[no-untyped-def]
+        assembled.append(len(omega))
+        return assemble(chain, omega, short)
+
+    monkeypatch.setattr(shoot, "_assemble", counted)
+    result = modal_analysis(beam, "exact", 6, normalization="mass")
+    # every shape from the final brackets' matrices, but those singular to LU (the band
+    # path moves them off the root by a rounding error)
+    found = roots.find_roots(build_chain(beam), 0, 1, 6, 1e-12)
+    assert found.systems is not None and all(a is not None for a in found.systems)
+    singular = sum(int(np.linalg.slogdet(a)[0] == 0.0) for a in found.systems)
+    assert sum(assembled) == singular < 6
+    monkeypatch.setattr(roots, "_systems_at_roots", lambda *args: None)
+    again = modal_analysis(beam, "exact", 6, normalization="mass")
+    assert assembled == [6]
+    x = np.linspace(0.0, beam.length, 41)
+    for shape, other in zip(result.shapes, again.shapes, strict=True):
+        w, v = shape.deflection(x), other.deflection(x)
+        np.testing.assert_allclose(w * np.sign(w @ v), v, rtol=0, atol=1e-12 * np.abs(v).max())
+        assert shape.modal_mass() == pytest.approx(1.0, rel=1e-12)

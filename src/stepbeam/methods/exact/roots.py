@@ -63,6 +63,11 @@ class Roots:
     determinants: int = 0  # determinant evaluations of the refinement
     sweeps: int = 0
     unverified: list[int] = field(default_factory=list)  # modes failing the final check
+    #: A(omega) of each mode as a full matrix, where the last round left it at hand
+    #: (`_systems_at_roots`), in the basis ``bases[:, mode]``; else None
+    systems: list[np.ndarray | None] | None = None
+    #: the refinement's basis of each mode (`.shoot.short_mask`, (kinds, n)), if known
+    bases: np.ndarray | None = None
 
 
 class _Samples:
@@ -545,6 +550,37 @@ def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
         samples.insert(first_trials[1:], counts[1:])
 
 
+def _systems_at_roots(
+    last: list[np.ndarray],
+    root: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    changes: np.ndarray,
+    idx: np.ndarray,
+    n: int,
+) -> list[np.ndarray | None] | None:
+    """A(root) of every mode that `refine` finished on its last call's final bracket,
+    interpolated linearly between that call's full matrices at the bracket's ends (A is
+    entire in omega and the bracket 2 tol1 wide: the interpolation's error is of order
+    tol1^2, below rounding), for the mode shapes without another assembly. ``last`` holds
+    that call's trials and matrices (in the refinement's basis ``short``); a mode
+    whose bracket is not among those trials gets None."""
+    if len(last) != 2:
+        return None
+    x, a = last
+    if a.shape[0] != len(x) or len(x) % 2:
+        return None
+    pairs = {(float(p), float(q)): j for j, (p, q) in enumerate(x.reshape(-1, 2))}
+    out: list[np.ndarray | None] = [None] * n
+    for i in np.flatnonzero(changes):
+        j = pairs.get((float(lower[i]), float(upper[i])))
+        if j is None or upper[i] <= lower[i]:
+            continue
+        t = (root[i] - lower[i]) / (upper[i] - lower[i])
+        out[idx[i]] = a[2 * j] + t * (a[2 * j + 1] - a[2 * j])
+    return out
+
+
 def _refine(
     samples: _Samples, chain: MemberChain, k: np.ndarray, tolerance: float
 ) -> Roots:
@@ -559,6 +595,8 @@ def _refine(
     determinants = 0
 
     idx = np.flatnonzero(isolated)
+    systems: list[np.ndarray | None] | None = None
+    bases: np.ndarray | None = None
     if len(idx):
         a, b = x_lo[idx].copy(), x_hi[idx].copy()
         # one basis per mode for the whole refinement, so the determinant is continuous
@@ -599,8 +637,11 @@ def _refine(
             fa[sel] = swa[good] * np.exp(lwa[good] - ref[sel])
             fb[sel] = swb[good] * np.exp(lwb[good] - ref[sel])
             changes[sel] = True
+        last: list[np.ndarray] = []  # the latest call's trials and full matrices
+
         def evaluate(x: np.ndarray, act: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            return log_det(chain, x, short[:, act])
+            last[:] = [x]
+            return log_det(chain, x, short[:, act], keep=last)
 
         if rounds:
             assert inner is not None
@@ -610,6 +651,10 @@ def _refine(
         else:
             root, low, high, used = brent(a, b, fa, fb, ref, changes, tolerance, evaluate)
         determinants += used
+        if rounds:
+            systems = _systems_at_roots(last, root, low, high, changes, idx, n)
+            bases = np.zeros((short.shape[0], n), dtype=bool)
+            bases[:, idx] = short
         done = idx[changes]
         omega[done] = root[changes]
         lower[done] = low[changes]
@@ -683,4 +728,6 @@ def _refine(
         determinants=determinants,
         sweeps=samples.sweeps + rechecks[1],
         unverified=[int(m) for m in k[~ok | ill]],
+        systems=systems,
+        bases=bases,
     )

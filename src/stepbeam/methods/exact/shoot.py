@@ -565,12 +565,16 @@ def _entries(
 
 
 def log_det(
-    chain: MemberChain, omega: np.ndarray, short: np.ndarray
+    chain: MemberChain,
+    omega: np.ndarray,
+    short: np.ndarray,
+    keep: list[np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """log |det A(omega)| and its sign for every trial (``short``: the basis, (N, n)).
 
     Up to `DENSE_MEMBERS` members A is factored as a full matrix (`dense_log_det`: the
-    same pivots, fewer calls), beyond as a band.
+    same pivots, fewer calls), beyond as a band. With ``keep`` (a list), the full
+    matrices are appended to it (one array per chunk of trials; none for a band).
     """
     omega = np.asarray(omega, dtype=float)
     n = len(omega)
@@ -581,7 +585,10 @@ def log_det(
         stop = min(n, start + chunk)
         parts = _parts(chain, omega[start:stop], short[:, start:stop])
         if small:
-            logs[start:stop], signs[start:stop] = dense_log_det(dense(*parts))
+            a = dense(*parts)
+            logs[start:stop], signs[start:stop] = dense_log_det(a)
+            if keep is not None:
+                keep.append(a)
         else:
             logs[start:stop], signs[start:stop] = band_log_det(band(*parts))
     return logs, signs
@@ -622,22 +629,43 @@ def _starts(seed: int, size: int, counts: tuple[int, ...]) -> tuple[np.ndarray, 
 
 
 def null_vectors(
-    chain: MemberChain, omega: np.ndarray, short: np.ndarray, counts: list[int], seed: int = 0
+    chain: MemberChain,
+    omega: np.ndarray,
+    short: np.ndarray,
+    counts: list[int],
+    seed: int = 0,
+    systems: list[np.ndarray | None] | None = None,
 ) -> list[np.ndarray]:
     """``counts[t]`` orthonormal (near-)null vectors of A(omega[t]), each (count, N, 4).
 
     Inverse subspace iteration on A^T A from random starts: its smallest eigenvectors
     are the right singular vectors of the smallest singular values (a well-conditioned
     basis of the null space even when it has several dimensions), orthonormalized after
-    every step (a single vector: normalized).
+    every step (a single vector: normalized). ``systems[t]``, where given, is A(omega[t])
+    as a full matrix already at hand (`.roots.Roots.systems`): the single vectors of those
+    trials are iterated on them, all in each solve; the others on the band, one by one.
     """
     omega = np.asarray(omega, dtype=float)
     size = 4 * chain.members.n
     starts = _starts(seed, size, tuple(counts))
-    out: list[np.ndarray] = []
+    out: list[np.ndarray | None] = [None] * len(omega)
+    given = [] if systems is None else [
+        t for t, a in enumerate(systems) if a is not None and counts[t] == 1
+    ]
+    if given:
+        assert systems is not None
+        matrices = np.stack([a for a in (systems[t] for t in given) if a is not None])
+        regular = np.linalg.slogdet(matrices)[0] != 0.0  # the others: the band path
+        given = [t for t, ok in zip(given, regular, strict=True) if ok]
+        found = None if not given else _dense_null_vectors(
+            matrices[regular], np.stack([starts[t] for t in given]))
+        if found is not None:
+            for t, x in zip(given, found, strict=True):
+                out[t] = x.reshape(1, chain.members.n, 4)
+    rest = np.array([t for t, x in enumerate(out) if x is None], dtype=np.int64)
     chunk = max(1, _CHUNK // (_ROWS * size))
-    for first in range(0, len(omega), chunk):
-        part = np.arange(first, min(len(omega), first + chunk))
+    for first in range(0, len(rest), chunk):
+        part = rest[first : first + chunk]
         bands = _assemble(chain, omega[part], short[:, part])
         for t, ab in zip(part, bands, strict=True):
             lu, ipiv, info = lapack.dgbtrf(ab, KL, KU)
@@ -658,5 +686,20 @@ def null_vectors(
                     x = x / np.sqrt(x[:, 0] @ x[:, 0])
                 else:
                     x = np.linalg.qr(x)[0]
-            out.append(x.T.reshape(-1, chain.members.n, 4))
-    return out
+            out[t] = x.T.reshape(-1, chain.members.n, 4)
+    return [x for x in out if x is not None]
+
+
+def _dense_null_vectors(a: np.ndarray, x: np.ndarray) -> np.ndarray | None:
+    """The inverse iteration of `null_vectors` for single vectors of full systems ``a``
+    (n, size, size) from starts ``x`` (n, size, 1), all in each solve: (n, size); None
+    where a system is singular to LU (the band path then moves off it)."""
+    at = a.transpose(0, 2, 1)
+    try:
+        for _ in range(3):
+            x = np.linalg.solve(a, np.linalg.solve(at, x))
+            x = x / np.abs(x).max(axis=1, keepdims=True)  # no overflow in the norm
+            x = x / np.sqrt((x * x).sum(axis=1, keepdims=True))
+    except np.linalg.LinAlgError:
+        return None
+    return x[:, :, 0] if np.all(np.isfinite(x)) else None
