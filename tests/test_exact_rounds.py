@@ -118,6 +118,7 @@ def test_shapes_from_the_final_brackets_matrices(monkeypatch: pytest.MonkeyPatch
     assert found.systems is not None and all(a is not None for a in found.systems)
     singular = sum(int(np.linalg.slogdet(a)[0] == 0.0) for a in found.systems)
     assert sum(assembled) == singular < 6
+    assembled.clear()
     monkeypatch.setattr(roots, "_systems_at_roots", lambda *args: None)
     again = modal_analysis(beam, "exact", 6, normalization="mass")
     assert assembled == [6]
