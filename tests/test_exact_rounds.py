@@ -126,4 +126,4 @@ def test_shapes_from_the_final_brackets_matrices(monkeypatch: pytest.MonkeyPatch
     for shape, other in zip(result.shapes, again.shapes, strict=True):
         w, v = shape.deflection(x), other.deflection(x)
         np.testing.assert_allclose(w * np.sign(w @ v), v, rtol=0, atol=1e-12 * np.abs(v).max())
-        assert shape.modal_mass() == pytest.approx(1.0, rel=1e-12)
+        assert shape.modal_mass == pytest.approx(1.0, rel=1e-12)
