@@ -112,12 +112,11 @@ def test_shapes_from_the_final_brackets_matrices(monkeypatch: pytest.MonkeyPatch
 
     monkeypatch.setattr(shoot, "_assemble", counted)
     result = modal_analysis(beam, "exact", 6, normalization="mass")
-    # every shape from the final brackets' matrices, but those singular to LU (the band
-    # path moves them off the root by a rounding error)
+    # every shape from the final brackets' matrices, one of them singular to LU
     found = roots.find_roots(build_chain(beam), 0, 1, 6, 1e-12)
     assert found.systems is not None and all(a is not None for a in found.systems)
-    singular = sum(int(np.linalg.slogdet(a)[0] == 0.0) for a in found.systems)
-    assert sum(assembled) == singular < 6
+    assert sum(int(np.linalg.slogdet(a)[0] == 0.0) for a in found.systems) == 1
+    assert assembled == []
     assembled.clear()
     monkeypatch.setattr(roots, "_systems_at_roots", lambda *args: None)
     again = modal_analysis(beam, "exact", 6, normalization="mass")

@@ -655,10 +655,14 @@ def null_vectors(
     if given:
         assert systems is not None
         matrices = np.stack([a for a in (systems[t] for t in given) if a is not None])
-        regular = np.linalg.slogdet(matrices)[0] != 0.0  # the others: the band path
-        given = [t for t, ok in zip(given, regular, strict=True) if ok]
-        found = None if not given else _dense_null_vectors(
-            matrices[regular], np.stack([starts[t] for t in given]))
+        singular = np.flatnonzero(np.linalg.slogdet(matrices)[0] == 0.0)
+        if len(singular):  # singular to LU at the root: move its diagonal by a rounding
+            # error of its largest entry (as the band path moves omega by one), the null
+            # vector by that over the second smallest singular value
+            diagonal = np.arange(size)
+            largest = np.abs(matrices[singular]).max(axis=(1, 2))
+            matrices[singular[:, None], diagonal, diagonal] += 4.0 * _EPS * largest[:, None]
+        found = _dense_null_vectors(matrices, np.stack([starts[t] for t in given]))
         if found is not None:
             for t, x in zip(given, found, strict=True):
                 out[t] = x.reshape(1, chain.members.n, 4)
@@ -698,8 +702,8 @@ def _dense_null_vectors(a: np.ndarray, x: np.ndarray) -> np.ndarray | None:
     try:
         for _ in range(3):
             x = np.linalg.solve(a, np.linalg.solve(at, x))
-            x = x / np.abs(x).max(axis=1, keepdims=True)  # no overflow in the norm
-            x = x / np.sqrt((x * x).sum(axis=1, keepdims=True))
+            x /= np.abs(x).max(axis=1, keepdims=True)  # no overflow in the next step
     except np.linalg.LinAlgError:
         return None
-    return x[:, :, 0] if np.all(np.isfinite(x)) else None
+    x = x[:, :, 0] / np.sqrt((x[:, :, 0] ** 2).sum(axis=1, keepdims=True))
+    return x if np.all(np.isfinite(x)) else None
