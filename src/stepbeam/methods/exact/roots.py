@@ -75,6 +75,8 @@ class _Samples:
         self.rating = np.ones(1)  # the count's rating (`.sweep.SweepResult.rating`)
         self.evaluations = 0
         self.sweeps = 0
+        # the last `_ends` (its k, and its result) until the samples change
+        self._last: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
 
     def add(self, x: np.ndarray, keep: int | None = None) -> np.ndarray:
         """Count at the trials ``x`` (one sweep) and keep the first ``keep`` of them
@@ -83,25 +85,33 @@ class _Samples:
         counts = result.count
         self.evaluations += len(x)
         self.sweeps += 1
-        stop = len(x) if keep is None else keep
-        rating = None if result.rating is None else result.rating[:stop]
-        self.insert(x[:stop], counts[:stop], rating)
+        if keep is None:
+            self.insert(x, counts, result.rating)
+        else:
+            rating = None if result.rating is None else result.rating[:keep]
+            self.insert(x[:keep], counts[:keep], rating)
         return counts
 
     def insert(self, x: np.ndarray, counts: np.ndarray, rating: np.ndarray | None = None) -> None:
         """Keep trials ``x`` already counted (``counts``, ``rating``) as samples."""
-        xs = np.concatenate([self.x, x])
+        xs = np.concatenate((self.x, x))
         order = np.argsort(xs, kind="stable")
         self.x = xs[order]
-        self.count = np.concatenate([self.count, counts])[order]
+        self.count = np.concatenate((self.count, counts))[order]
         rated = np.ones(len(x)) if rating is None else rating
-        self.rating = np.concatenate([self.rating, rated])[order]
+        self.rating = np.concatenate((self.rating, rated))[order]
+        self._last = None
 
     def _ends(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Sample indices of the tightest bracket of each k, and the running max count."""
+        last = self._last
+        if last is not None and last[0] is k:  # the same modes, the same samples
+            return last[1]
         mono = np.maximum.accumulate(self.count)
         hi = np.searchsorted(mono, k, side="left")
-        return hi - 1, hi, mono
+        ends = (hi - 1, hi, mono)
+        self._last = (k, ends)
+        return ends
 
     def brackets(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The tightest bracket [x_lo, x_hi] of each k and the counts at its ends."""
@@ -149,14 +159,18 @@ def bisect(
     """
     stuck = np.zeros(k.shape, dtype=bool)
     width = np.full(k.shape, np.inf)
+    below = k - 1
     for _ in range(_MAX_ROUNDS):
         x_lo, x_hi, c_lo, c_hi = brackets()
-        isolated = (c_lo == k - 1) & (c_hi == k) & (x_lo > 0)
-        narrow = (x_hi - x_lo) <= tolerance * x_hi
-        stuck |= (x_hi - x_lo) >= width
-        width = x_hi - x_lo
-        todo = ~narrow & ~stuck & ~(isolated if isolate else np.zeros_like(narrow)) & active()
-        if not todo.any():
+        isolated = (c_lo == below) & (c_hi == k) & (x_lo > 0)
+        span = x_hi - x_lo
+        stuck |= span >= width
+        width = span
+        todo = ~((span <= tolerance * x_hi) | stuck)  # neither narrow nor stuck
+        if isolate:
+            todo &= ~isolated
+        todo &= active()
+        if not np.count_nonzero(todo):
             return np.asarray(isolated)
         add(todo, (0.5 * (np.sqrt(x_lo) + np.sqrt(x_hi))) ** 2)
     return None
@@ -558,30 +572,33 @@ def _refine(
     refined = np.zeros(n, dtype=bool)
     determinants = 0
 
-    idx = np.flatnonzero(isolated)
-    if len(idx):
-        a, b = x_lo[idx].copy(), x_hi[idx].copy()
+    idx = isolated.nonzero()[0]
+    m = len(idx)
+    if m:
+        # (x_lo, x_hi are fresh arrays, not used below: every bracket isolated, they
+        # serve as a, b themselves)
+        a, b = (x_lo, x_hi) if m == n else (x_lo[idx], x_hi[idx])
         # one basis per mode for the whole refinement, so the determinant is continuous
         short = short_mask(chain, 0.5 * (a + b))
-        m = len(idx)
         rounds = m <= ROUNDS_BRACKETS
         inner: tuple[np.ndarray, np.ndarray] | None = None
         if rounds:  # the ends with the first round's points, in one call
             x = lobatto_points(a, b)
-            lx, sx = log_det(chain, x.ravel(), short[:, np.repeat(np.arange(m), DEGREE + 1)])
+            lx, sx = log_det(chain, x.ravel(), np.repeat(short, DEGREE + 1, axis=1))
             lx, sx = lx.reshape(x.shape), sx.reshape(x.shape)
-            lab, sab = np.concatenate([lx[:, 0], lx[:, -1]]), np.concatenate([sx[:, 0], sx[:, -1]])
+            la, sa, lb, sb = lx[:, 0], sx[:, 0], lx[:, -1], sx[:, -1]
             inner = (lx[:, 1:-1], sx[:, 1:-1])
             determinants += x.size
         else:
-            lab, sab = log_det(chain, np.concatenate([a, b]),
-                               np.concatenate([short, short], axis=1))
+            lab, sab = log_det(chain, np.concatenate((a, b)),
+                               np.concatenate((short, short), axis=1))
+            la, sa, lb, sb = lab[:m], sab[:m], lab[m:], sab[m:]
             determinants += 2 * m
-        ref, fa, fb, changes = bracket_values(lab[:m], sab[:m], lab[m:], sab[m:])
-        widened = np.zeros(m, dtype=bool)
+        ref, fa, fb, changes = bracket_values(la, sa, lb, sb)
+        widened: np.ndarray | None = None
         # rounding can shift the count's step by a hair: widen such brackets a little
         for widen in (1e-9, 1e-8, 1e-7, 1e-6):
-            miss = np.flatnonzero(~changes)
+            miss = (~changes).nonzero()[0]
             if not len(miss):
                 break
             wa, wb = a[miss] * (1.0 - widen), b[miss] * (1.0 + widen)
@@ -593,6 +610,8 @@ def _refine(
             determinants += 2 * len(miss)
             good = ok & (swa * swb < 0) & np.isfinite(lwa) & np.isfinite(lwb)
             sel = miss[good]
+            if widened is None:
+                widened = np.zeros(m, dtype=bool)
             widened[sel] = True
             a[sel], b[sel] = wa[good], wb[good]
             ref[sel] = np.maximum(lwa, lwb)[good]
@@ -604,33 +623,37 @@ def _refine(
 
         if rounds:
             assert inner is not None
-            known = (np.where(widened[:, None], np.nan, inner[0]), inner[1])
+            known = inner if widened is None else (
+                np.where(widened[:, None], np.nan, inner[0]), inner[1])
             root, low, high, used = refine(a, b, fa, fb, ref, changes, tolerance, evaluate,
                                            known)
         else:
             root, low, high, used = brent(a, b, fa, fb, ref, changes, tolerance, evaluate)
         determinants += used
-        done = idx[changes]
-        omega[done] = root[changes]
-        lower[done] = low[changes]
-        upper_b[done] = high[changes]
-        refined[done] = True
-        # no sign change of the determinant (should not happen): bisect on the count
-        rest = idx[~changes]
-        if len(rest):
-            samples.bisect(k[rest], tolerance, isolate=False)
-            x_lo, x_hi, c_lo, c_hi = samples.brackets(k[rest])
-            omega[rest] = 0.5 * (x_lo + x_hi)
-            lower[rest], upper_b[rest] = x_lo, x_hi
+        if m == n and changes.all():  # (the returns are fresh arrays)
+            omega, lower, upper_b = root, low, high
+            refined[:] = True
+        else:
+            done = idx[changes]
+            omega[done] = root[changes]
+            lower[done] = low[changes]
+            upper_b[done] = high[changes]
+            refined[done] = True
+            # no sign change of the determinant (should not happen): bisect on the count
+            rest = idx[~changes]
+            if len(rest):
+                samples.bisect(k[rest], tolerance, isolate=False)
+                x_lo, x_hi, c_lo, c_hi = samples.brackets(k[rest])
+                omega[rest] = 0.5 * (x_lo + x_hi)
+                lower[rest], upper_b[rest] = x_lo, x_hi
 
     # the numbering: J(lo) < first and J(hi) >= last of each group of equal roots, where
     # [lo, hi] holds the final bracket [lower, upper] (which holds the root, and the
     # result to the tolerance) and omega (1 -+ d), d a quarter of the gap to the next
     # distinct root, from VERIFY (clear of the count's rounding) up to 1e-6
     k_first, k_last, gap = _groups(omega, k, multiplicity)
-    delta = np.clip(0.25 * gap, VERIFY, 1e-6)
-    ok = np.zeros(n, dtype=bool)
-    ill = np.zeros(n, dtype=bool)
+    delta = np.minimum(np.maximum(0.25 * gap, VERIFY), 1e-6)
+    ill: np.ndarray | None = None
     # a refined root whose counted bracket isolates it, with both ends clear of it and
     # counted with a digit to spare, is already numbered: that bracket is the check,
     # further from the root
@@ -640,7 +663,7 @@ def _refine(
         & (s_lo <= omega * (1 - VERIFY)) & (s_hi >= omega * (1 + VERIFY))
         & (samples.end_rating(k) * _EPS <= UNRESOLVED)
     )
-    todo = np.flatnonzero(~ok)
+    todo = (~ok).nonzero()[0]
     checks = 0
     if len(todo):
         m = len(todo)
@@ -650,6 +673,7 @@ def _refine(
         check = checked.count
         if checked.rating is not None:
             worst = np.maximum(checked.rating[:m], checked.rating[m:])
+            ill = np.zeros(n, dtype=bool)
             ill[todo] = worst * _EPS > UNRESOLVED
         ok[todo] = (check[:m] <= k_first[todo] - 1) & (check[m:] >= k_last[todo])
         checks = 1
@@ -660,8 +684,8 @@ def _refine(
     # keeps only a few digits): further out, the count is clear of that rounding, and it
     # confirms the number if exactly the group's roots lie between (J(lo) = first - 1,
     # J(hi) = last), at most a quarter of the gap to the neighbouring roots found
-    for wider in RECHECK:
-        bad = np.flatnonzero(~ok & (np.minimum(wider, 0.25 * gap) > delta))
+    for wider in RECHECK if len(todo) else ():  # (every root confirmed: none to recheck)
+        bad = (~ok & (np.minimum(wider, 0.25 * gap) > delta)).nonzero()[0]
         if not len(bad):
             break
         d = np.minimum(wider, 0.25 * gap[bad])
@@ -673,6 +697,7 @@ def _refine(
         rechecks[1] += 1
         ok[bad] = (again[:m] == k_first[bad] - 1) & (again[m:] == k_last[bad])
         delta[bad] = d
+    failed = ~ok if ill is None else ~ok | ill
     return Roots(
         omega=omega,
         lower=lower,
@@ -682,5 +707,5 @@ def _refine(
         evaluations=samples.evaluations + rechecks[0],
         determinants=determinants,
         sweeps=samples.sweeps + rechecks[1],
-        unverified=[int(m) for m in k[~ok | ill]],
+        unverified=k[failed].tolist(),
     )
