@@ -361,44 +361,65 @@ _ORDERS = np.arange(DEGREE + 1.0)
 _NEWTON = 3
 
 
+#: the Lobatto points' places in [0, 1]
+_FRACTIONS = (_NODES + 1.0) * 0.5
+
+
 def lobatto_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The `DEGREE` + 1 Chebyshev-Lobatto points of every bracket [a, b], (m, DEGREE + 1),
     ends exactly a and b."""
-    x: np.ndarray = a[:, None] + (b - a)[:, None] * ((_NODES + 1.0) * 0.5)
+    x: np.ndarray = a[:, None] + (b - a)[:, None] * _FRACTIONS
     x[:, 0], x[:, -1] = a, b
     return x
 
 
-def _interpolant_root(values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+def _interpolant_root(
+    values: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+    ends: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """The root in [lo, hi] (of s) of every row's Chebyshev interpolant of ``values``
     (at `_NODES`; [lo, hi] two neighbouring nodes where the values change sign): Newton's
     method on the interpolant from the secant of the two nodes' values, kept in [lo, hi];
-    NaN where it does not settle there."""
+    NaN where it does not settle there. ``ends``: the values at lo and hi, if known to
+    be finite and of opposite signs."""
     c = (values[:, None, :] * _TO_COEFFICIENTS).sum(axis=2)  # (k, DEGREE + 1), row by row
-    rows = np.arange(len(c))
-    first = np.searchsorted(_NODES, lo)
-    f_lo, f_hi = values[rows, first], values[rows, np.minimum(first + 1, DEGREE)]
-    s = _secant(lo, hi, f_lo, f_hi)
-    step = np.full(len(c), np.inf)
+    if ends is None:
+        rows = np.arange(len(c))
+        first = np.searchsorted(_NODES, lo)
+        f_lo, f_hi = values[rows, first], values[rows, np.minimum(first + 1, DEGREE)]
+        s = _secant(lo, hi, f_lo, f_hi)
+    else:
+        s = _secant(lo, hi, *ends, changes=True)
+    oc = _ORDERS * c
     with np.errstate(invalid="ignore", divide="ignore"):
         for _ in range(_NEWTON):
             theta = np.arccos(s)
             k_theta = theta[:, None] * _ORDERS
             p = (np.cos(k_theta) * c).sum(axis=1)
-            dp = (np.sin(k_theta) * (_ORDERS * c)).sum(axis=1) / np.sin(theta)
+            dp = (np.sin(k_theta) * oc).sum(axis=1) / np.sin(theta)
             step = p / dp
-            s = np.clip(s - step, lo, hi)
+            s = np.minimum(np.maximum(s - step, lo), hi)
     settled = np.isfinite(s) & (np.abs(step) <= 1e-6 * (hi - lo))
     return np.where(settled, s, np.nan)
 
 
 def _secant(
-    lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
+    lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray, changes: bool = False
 ) -> np.ndarray:
-    """The secant root of brackets [lo, hi] (their midpoints where it is not inside)."""
-    with np.errstate(invalid="ignore", divide="ignore"):
+    """The secant root of brackets [lo, hi] (their midpoints where it is not inside);
+    ``changes``: the values are known finite and of opposite signs (nothing to divide by
+    zero)."""
+    if changes:
         x = lo - flo * (hi - lo) / (fhi - flo)
+    else:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = lo - flo * (hi - lo) / (fhi - flo)
     return np.asarray(np.where(np.isfinite(x) & (x >= lo) & (x <= hi), x, 0.5 * (lo + hi)))
+
+
+def _clamp(x: np.ndarray, lo: np.ndarray | float, hi: np.ndarray | float) -> np.ndarray:
+    """``np.clip(x, lo, hi)`` (the same values), without its Python wrapper."""
+    return np.asarray(np.minimum(np.maximum(x, lo), hi))
 
 
 def refine(
@@ -432,46 +453,54 @@ def refine(
     instead of about eight.
     """
     root, lower, upper = b.copy(), a.copy(), b.copy()
-    act = np.flatnonzero(changes)
+    act = changes.nonzero()[0]
     if not len(act):
         return root, lower, upper, 0
     evaluations = 0
     ra = ref[act]
+    ra_rows = ra[:, None]
 
-    def values(x: np.ndarray, index: np.ndarray) -> np.ndarray:
-        """Scaled determinant values at trials ``x`` (k, j) of brackets ``act[index]``."""
+    def values(x: np.ndarray, index: np.ndarray | None = None) -> np.ndarray:
+        """Scaled determinant values at trials ``x`` (k, j) of brackets ``act[index]``
+        (every bracket by default)."""
         nonlocal evaluations
-        rows = np.repeat(index, x.shape[1])
-        lx, sx = evaluate(x.ravel(), act[rows])
+        brackets, ref_rows = (act, ra_rows) if index is None else (act[index], ra[index][:, None])
+        lx, sx = evaluate(x.ravel(), np.repeat(brackets, x.shape[1]))
         evaluations += x.size
-        return np.asarray(sx * np.exp(np.clip(lx - ra[rows], -700.0, 700.0))).reshape(x.shape)
+        scaled = np.exp(_clamp(lx.reshape(x.shape) - ref_rows, -700.0, 700.0))
+        return np.asarray(sx.reshape(x.shape) * scaled)
 
-    k = len(act)
-    every = np.arange(k)
     lo_a, hi_b = a[act], b[act]
     # round 1: the Chebyshev interpolant of every bracket
     x = lobatto_points(lo_a, hi_b)
     if known is None:
-        inner = values(x[:, 1:-1], every)
+        inner = values(x[:, 1:-1])
     else:
         lx, sx = known[0][act], known[1][act]
-        inner = np.asarray(sx * np.exp(np.clip(lx - ra[:, None], -700.0, 700.0)))
-        missing = np.flatnonzero(np.isnan(lx).any(axis=1))
-        if len(missing):
+        inner = sx * np.exp(_clamp(lx - ra_rows, -700.0, 700.0))
+        unknown = np.isnan(lx)
+        if unknown.any():
+            missing = unknown.any(axis=1).nonzero()[0]
             inner[missing] = values(x[missing, 1:-1], missing)
-    f = np.concatenate([fa[act, None], inner, fb[act, None]], axis=1)
+    f = np.concatenate((fa[act, None], inner, fb[act, None]), axis=1)
     change = f[:, :-1] * f[:, 1:] < 0.0
     j = np.argmax(change, axis=1)
-    ok = change[every, j] & np.all(np.isfinite(f), axis=1)
-    lo, hi, flo, fhi = x[every, j], x[every, j + 1], f[every, j], f[every, j + 1]
-    s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
+    ok = change.any(axis=1) & np.isfinite(f).all(axis=1)  # (change[row, j] is the first)
+    at = np.arange(len(act)) * (DEGREE + 1) + j  # (flat index of every row's j)
+    lo, hi, flo, fhi = x.take(at), x.take(at + 1), f.take(at), f.take(at + 1)
+    if ok.all():
+        s_root = _interpolant_root(f, _NODES[j], _NODES[j + 1], (flo, fhi))
+    else:
+        s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
     x1 = lo_a + (hi_b - lo_a) * (s_root + 1.0) * 0.5
-    x1 = np.where(np.isfinite(x1) & (x1 >= lo) & (x1 <= hi), x1, _secant(lo, hi, flo, fhi))
+    inside = np.isfinite(x1) & (x1 >= lo) & (x1 <= hi)
+    if not inside.all():
+        x1 = np.where(inside, x1, _secant(lo, hi, flo, fhi))
     # round 2: inverse quadratic interpolation at x1 (1 -+ SPREAD)
     size = np.abs(x1)
     d = np.maximum(SPREAD * size, 4.0 * _EPS * size + 0.5 * tolerance * size)
-    p = np.clip(x1[:, None] + d[:, None] * _AROUND, lo[:, None], hi[:, None])
-    g = values(p, every)
+    p = _clamp(x1[:, None] + d[:, None] * _AROUND, lo[:, None], hi[:, None])
+    g = values(p)
     f0, f1, f2 = g[:, 0], g[:, 1], g[:, 2]
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         x2 = (
@@ -479,24 +508,31 @@ def refine(
             + p[:, 1] * f0 * f2 / ((f1 - f0) * (f1 - f2))
             + p[:, 2] * f0 * f1 / ((f2 - f0) * (f2 - f1))
         )
-    x2 = np.where(np.isfinite(x2) & (x2 >= lo) & (x2 <= hi), x2, x1)
+    inside = np.isfinite(x2) & (x2 >= lo) & (x2 <= hi)
+    if not inside.all():
+        x2 = np.where(inside, x2, x1)
     # round 3: the final bracket x2 -+ tol1
-    h = 2.0 * _EPS * np.abs(x2) + 0.25 * tolerance * np.abs(x2)
-    q = np.clip(x2[:, None] + h[:, None] * _EITHER_SIDE, lo_a[:, None], hi_b[:, None])
-    e = values(q, every)
+    size = np.abs(x2)
+    h = 2.0 * _EPS * size + 0.25 * tolerance * size
+    q = _clamp(x2[:, None] + h[:, None] * _EITHER_SIDE, lo_a[:, None], hi_b[:, None])
+    e = values(q)
     final = ok & (e[:, 0] * e[:, 1] < 0.0) & np.isfinite(e).all(axis=1)
+    if final.all():  # (the usual case)
+        root[act] = _secant(q[:, 0], q[:, 1], e[:, 0], e[:, 1], changes=True)
+        lower[act], upper[act] = q[:, 0], q[:, 1]
+        return root, lower, upper, evaluations
     done = act[final]
-    root[done] = _secant(q[final, 0], q[final, 1], e[final, 0], e[final, 1])
+    root[done] = _secant(q[final, 0], q[final, 1], e[final, 0], e[final, 1], changes=True)
     lower[done], upper[done] = q[final, 0], q[final, 1]
     rest = ~final
-    if rest.any():  # Brent from the first round's sub-bracket (or the whole one)
-        use = rest & ok
-        start_lo, start_hi = np.where(use, lo, lo_a), np.where(use, hi, hi_b)
-        start_flo, start_fhi = np.where(use, flo, fa[act]), np.where(use, fhi, fb[act])
-        r, low, high, used = brent(start_lo, start_hi, start_flo, start_fhi, ra, rest,
-                                   tolerance, lambda t, i: evaluate(t, act[i]))
-        evaluations += used
-        root[act[rest]], lower[act[rest]], upper[act[rest]] = r[rest], low[rest], high[rest]
+    # Brent from the first round's sub-bracket (or the whole one)
+    use = rest & ok
+    start_lo, start_hi = np.where(use, lo, lo_a), np.where(use, hi, hi_b)
+    start_flo, start_fhi = np.where(use, flo, fa[act]), np.where(use, fhi, fb[act])
+    r, low, high, used = brent(start_lo, start_hi, start_flo, start_fhi, ra, rest,
+                               tolerance, lambda t, i: evaluate(t, act[i]))
+    evaluations += used
+    root[act[rest]], lower[act[rest]], upper[act[rest]] = r[rest], low[rest], high[rest]
     return root, lower, upper, evaluations
 
 
