@@ -176,25 +176,38 @@ def bisect(
     return None
 
 
-def _groups(
-    omega: np.ndarray, k: np.ndarray, multiplicity: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For each root: first and last k of its group of equal roots, and the relative gap
-    to the nearest root outside the group (inf if none)."""
-    n = len(omega)
-    same = np.zeros(max(n - 1, 0), dtype=bool)
-    if n > 1:
-        close = omega[1:] <= omega[:-1] * (1.0 + 1e-9)
-        same = close | ((multiplicity[1:] > 1) & (multiplicity[:-1] > 1) & close)
-    group = np.concatenate([[0], np.cumsum(~same)])
-    starts = np.flatnonzero(np.concatenate([[True], ~same]))
-    ends = np.concatenate([starts[1:] - 1, [n - 1]])
-    w = omega[starts]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        below = np.where(starts > 0, 1.0 - omega[np.maximum(starts - 1, 0)] / w, np.inf)
-        above = np.where(ends < n - 1, omega[np.minimum(ends + 1, n - 1)] / w - 1.0, np.inf)
-    gap = np.minimum(np.minimum(np.inf, below), above)
-    return k[starts][group], k[ends][group], gap[group]
+def _groups(omega: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each root: first and last k of its group of equal roots (each within 1e-9
+    relative of the one below it), and the relative gap to the nearest root outside the
+    group (inf if none).
+
+    In Python floats (the same IEEE operations as numpy's, without its per-call cost on
+    a few roots), a division by zero giving numpy's inf or NaN.
+    """
+    w = omega.tolist()
+    n = len(w)
+    starts = [0] + [i for i in range(1, n) if not w[i] <= w[i - 1] * (1.0 + 1e-9)]
+    ends = [s - 1 for s in starts[1:]] + [n - 1]
+    ks = k.tolist()
+    first: list[int] = []
+    last: list[int] = []
+    gap: list[float] = []
+    for s, e in zip(starts, ends, strict=True):
+        below = 1.0 - _quotient(w[s - 1], w[s]) if s > 0 else np.inf
+        above = _quotient(w[e + 1], w[s]) - 1.0 if e < n - 1 else np.inf
+        size = e - s + 1
+        first += [ks[s]] * size
+        last += [ks[e]] * size
+        gap += [below if below != below or below <= above else above] * size  # np.minimum
+    return np.array(first, dtype=k.dtype), np.array(last, dtype=k.dtype), np.array(gap)
+
+
+def _quotient(a: float, b: float) -> float:
+    """a / b, with numpy's inf or NaN where b is zero."""
+    try:
+        return a / b
+    except ZeroDivisionError:
+        return np.nan if a == 0.0 or a != a else np.copysign(np.inf, a) * np.copysign(1.0, b)
 
 
 def _weyl_upper(chain: MemberChain, n: int) -> float:
@@ -687,7 +700,7 @@ def _refine(
     # [lo, hi] holds the final bracket [lower, upper] (which holds the root, and the
     # result to the tolerance) and omega (1 -+ d), d a quarter of the gap to the next
     # distinct root, from VERIFY (clear of the count's rounding) up to 1e-6
-    k_first, k_last, gap = _groups(omega, k, multiplicity)
+    k_first, k_last, gap = _groups(omega, k)
     delta = np.minimum(np.maximum(0.25 * gap, VERIFY), 1e-6)
     ill: np.ndarray | None = None
     # a refined root whose counted bracket isolates it, with both ends clear of it and
