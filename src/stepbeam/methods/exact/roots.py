@@ -430,6 +430,11 @@ def _secant(
     return np.asarray(np.where(np.isfinite(x) & (x >= lo) & (x <= hi), x, 0.5 * (lo + hi)))
 
 
+def _every(mask: np.ndarray) -> bool:
+    """``mask.all()``, without its Python wrapper."""
+    return bool(np.count_nonzero(mask) == mask.size)
+
+
 def _clamp(x: np.ndarray, lo: np.ndarray | float, hi: np.ndarray | float) -> np.ndarray:
     """``np.clip(x, lo, hi)`` (the same values), without its Python wrapper."""
     return np.asarray(np.minimum(np.maximum(x, lo), hi))
@@ -445,6 +450,7 @@ def refine(
     tolerance: float,
     evaluate: LogDet,
     known: tuple[np.ndarray, np.ndarray] | None = None,
+    points: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """The root of the determinant in every bracket, in three rounds of evaluations.
 
@@ -463,14 +469,21 @@ def refine(
     signs at the first round's inner points, (m, DEGREE - 1), NaN logs where not known
     (e.g. taken with the ends). The rounds take DEGREE - 1 + 3 + 2 trials per bracket
     where Brent takes about 8, in three calls of ``evaluate`` (two with ``known``)
-    instead of about eight.
+    instead of about eight. ``points``: the brackets' `lobatto_points`, if taken.
     """
     root, lower, upper = b.copy(), a.copy(), b.copy()
     act = changes.nonzero()[0]
     if not len(act):
         return root, lower, upper, 0
     evaluations = 0
-    ra = ref[act]
+    if len(act) == len(changes):  # every bracket (the usual case): no gathers
+        ra, lo_a, hi_b, f_a, f_b = ref, a, b, fa, fb
+    else:
+        ra, lo_a, hi_b, f_a, f_b = ref[act], a[act], b[act], fa[act], fb[act]
+        if known is not None:
+            known = (known[0][act], known[1][act])
+        if points is not None:
+            points = points[act]
     ra_rows = ra[:, None]
 
     def values(x: np.ndarray, index: np.ndarray | None = None) -> np.ndarray:
@@ -478,36 +491,36 @@ def refine(
         (every bracket by default)."""
         nonlocal evaluations
         brackets, ref_rows = (act, ra_rows) if index is None else (act[index], ra[index][:, None])
-        lx, sx = evaluate(x.ravel(), np.repeat(brackets, x.shape[1]))
+        lx, sx = evaluate(x.ravel(), brackets.repeat(x.shape[1]))
         evaluations += x.size
         scaled = np.exp(_clamp(lx.reshape(x.shape) - ref_rows, -700.0, 700.0))
         return np.asarray(sx.reshape(x.shape) * scaled)
 
-    lo_a, hi_b = a[act], b[act]
     # round 1: the Chebyshev interpolant of every bracket
-    x = lobatto_points(lo_a, hi_b)
+    x = lobatto_points(lo_a, hi_b) if points is None else points
     if known is None:
         inner = values(x[:, 1:-1])
     else:
-        lx, sx = known[0][act], known[1][act]
+        lx, sx = known
         inner = sx * np.exp(_clamp(lx - ra_rows, -700.0, 700.0))
         unknown = np.isnan(lx)
-        if unknown.any():
-            missing = unknown.any(axis=1).nonzero()[0]
+        if np.count_nonzero(unknown):
+            missing = np.logical_or.reduce(unknown, axis=1).nonzero()[0]
             inner[missing] = values(x[missing, 1:-1], missing)
-    f = np.concatenate((fa[act, None], inner, fb[act, None]), axis=1)
+    f = np.concatenate((f_a[:, None], inner, f_b[:, None]), axis=1)
     change = f[:, :-1] * f[:, 1:] < 0.0
-    j = np.argmax(change, axis=1)
-    ok = change.any(axis=1) & np.isfinite(f).all(axis=1)  # (change[row, j] is the first)
+    j = change.argmax(axis=1)
+    # (change[row, j] is its first True, if any)
+    ok = np.logical_or.reduce(change, axis=1) & np.logical_and.reduce(np.isfinite(f), axis=1)
     at = np.arange(len(act)) * (DEGREE + 1) + j  # (flat index of every row's j)
     lo, hi, flo, fhi = x.take(at), x.take(at + 1), f.take(at), f.take(at + 1)
-    if ok.all():
+    if _every(ok):
         s_root = _interpolant_root(f, _NODES[j], _NODES[j + 1], (flo, fhi))
     else:
         s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
     x1 = lo_a + (hi_b - lo_a) * (s_root + 1.0) * 0.5
     inside = np.isfinite(x1) & (x1 >= lo) & (x1 <= hi)
-    if not inside.all():
+    if not _every(inside):
         x1 = np.where(inside, x1, _secant(lo, hi, flo, fhi))
     # round 2: inverse quadratic interpolation at x1 (1 -+ SPREAD)
     size = np.abs(x1)
@@ -522,15 +535,15 @@ def refine(
             + p[:, 2] * f0 * f1 / ((f2 - f0) * (f2 - f1))
         )
     inside = np.isfinite(x2) & (x2 >= lo) & (x2 <= hi)
-    if not inside.all():
+    if not _every(inside):
         x2 = np.where(inside, x2, x1)
     # round 3: the final bracket x2 -+ tol1
     size = np.abs(x2)
     h = 2.0 * _EPS * size + 0.25 * tolerance * size
     q = _clamp(x2[:, None] + h[:, None] * _EITHER_SIDE, lo_a[:, None], hi_b[:, None])
     e = values(q)
-    final = ok & (e[:, 0] * e[:, 1] < 0.0) & np.isfinite(e).all(axis=1)
-    if final.all():  # (the usual case)
+    final = ok & (e[:, 0] * e[:, 1] < 0.0) & np.logical_and.reduce(np.isfinite(e), axis=1)
+    if _every(final):  # (the usual case)
         root[act] = _secant(q[:, 0], q[:, 1], e[:, 0], e[:, 1], changes=True)
         lower[act], upper[act] = q[:, 0], q[:, 1]
         return root, lower, upper, evaluations
@@ -541,7 +554,7 @@ def refine(
     # Brent from the first round's sub-bracket (or the whole one)
     use = rest & ok
     start_lo, start_hi = np.where(use, lo, lo_a), np.where(use, hi, hi_b)
-    start_flo, start_fhi = np.where(use, flo, fa[act]), np.where(use, fhi, fb[act])
+    start_flo, start_fhi = np.where(use, flo, f_a), np.where(use, fhi, f_b)
     r, low, high, used = brent(start_lo, start_hi, start_flo, start_fhi, ra, rest,
                                tolerance, lambda t, i: evaluate(t, act[i]))
     evaluations += used
@@ -675,11 +688,11 @@ def _refine(
             known = inner if widened is None else (
                 np.where(widened[:, None], np.nan, inner[0]), inner[1])
             root, low, high, used = refine(a, b, fa, fb, ref, changes, tolerance, evaluate,
-                                           known)
+                                           known, x if widened is None else None)
         else:
             root, low, high, used = brent(a, b, fa, fb, ref, changes, tolerance, evaluate)
         determinants += used
-        if m == n and changes.all():  # (the returns are fresh arrays)
+        if m == n and _every(changes):  # (the returns are fresh arrays)
             omega, lower, upper_b = root, low, high
             refined[:] = True
         else:
