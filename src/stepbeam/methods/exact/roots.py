@@ -29,7 +29,7 @@ import numpy as np
 
 from ...errors import SolverError
 from .shoot import log_det, short_mask
-from .sweep import MemberChain, count_trials
+from .sweep import MemberChain, SweepResult, count_trials
 
 __all__ = ["Roots", "bisect", "bracket_values", "brent", "find_roots", "refine"]
 
@@ -78,19 +78,18 @@ class _Samples:
         # the last `_ends` (its k, and its result) until the samples change
         self._last: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
 
-    def add(self, x: np.ndarray, keep: int | None = None) -> np.ndarray:
-        """Count at the trials ``x`` (one sweep) and keep the first ``keep`` of them
-        (all by default) as samples; returns the counts at every trial."""
-        result = count_trials(self.chain, x)
-        counts = result.count
+    def add(self, x: np.ndarray) -> np.ndarray:
+        """Count at the trials ``x`` (one sweep) and keep them as samples; returns the
+        counts."""
+        result = self.count_at(x)
+        self.insert(x, result.count, result.rating)
+        return result.count
+
+    def count_at(self, x: np.ndarray) -> SweepResult:
+        """The count at the trials ``x`` (one sweep), not kept as samples."""
         self.evaluations += len(x)
         self.sweeps += 1
-        if keep is None:
-            self.insert(x, counts, result.rating)
-        else:
-            rating = None if result.rating is None else result.rating[:keep]
-            self.insert(x[:keep], counts[:keep], rating)
-        return counts
+        return count_trials(self.chain, x)
 
     def insert(self, x: np.ndarray, counts: np.ndarray, rating: np.ndarray | None = None) -> None:
         """Keep trials ``x`` already counted (``counts``, ``rating``) as samples."""
@@ -158,7 +157,7 @@ def bisect(
     brackets isolate their root, or None after `_MAX_ROUNDS` rounds.
     """
     stuck = np.zeros(k.shape, dtype=bool)
-    width = np.full(k.shape, np.inf)
+    width: np.ndarray | float = np.inf
     below = k - 1
     for _ in range(_MAX_ROUNDS):
         x_lo, x_hi, c_lo, c_hi = brackets()
@@ -219,7 +218,7 @@ def _weyl_upper(chain: MemberChain, n: int) -> float:
         return weyl_load(chain, n)
     m = chain.members
     per_sqrt_omega = float(np.sum(m.length * (m.mass / m.stiffness) ** 0.25))
-    target = np.pi * (n + 2 + int((~chain.free).sum()))
+    target = np.pi * (n + 2 + int(np.count_nonzero(~chain.free)))
     return float((target / per_sqrt_omega) ** 2)
 
 
@@ -395,7 +394,7 @@ def _interpolant_root(
     method on the interpolant from the secant of the two nodes' values, kept in [lo, hi];
     NaN where it does not settle there. ``ends``: the values at lo and hi, if known to
     be finite and of opposite signs."""
-    c = (values[:, None, :] * _TO_COEFFICIENTS).sum(axis=2)  # (k, DEGREE + 1), row by row
+    c = np.add.reduce(values[:, None, :] * _TO_COEFFICIENTS, axis=2)  # (k, DEGREE + 1)
     if ends is None:
         rows = np.arange(len(c))
         first = np.searchsorted(_NODES, lo)
@@ -408,8 +407,8 @@ def _interpolant_root(
         for _ in range(_NEWTON):
             theta = np.arccos(s)
             k_theta = theta[:, None] * _ORDERS
-            p = (np.cos(k_theta) * c).sum(axis=1)
-            dp = (np.sin(k_theta) * oc).sum(axis=1) / np.sin(theta)
+            p = np.add.reduce(np.cos(k_theta) * c, axis=1)
+            dp = np.add.reduce(np.sin(k_theta) * oc, axis=1) / np.sin(theta)
             step = p / dp
             s = np.minimum(np.maximum(s - step, lo), hi)
     settled = np.isfinite(s) & (np.abs(step) <= 1e-6 * (hi - lo))
@@ -604,8 +603,10 @@ def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
     # frequencies are about evenly spaced), in one sweep; the grid is kept if the bound
     # holds every requested mode (Weyl's estimate nearly always does)
     first_trials = np.concatenate([[upper], _grid(upper, last)])
-    counts = samples.add(first_trials, keep=1)
+    result = samples.count_at(first_trials)
+    counts, rating = result.count, result.rating
     if counts[0] < last:
+        samples.insert(first_trials[:1], counts[:1], None if rating is None else rating[:1])
         found = int(counts[0])
         for _ in range(200):
             upper *= (1.2 * (last + 2) / found) ** 2 if found > 0 else 4.0
@@ -617,8 +618,10 @@ def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
                 f"exact: could not find an omega above mode {last} (reached {upper:g})"
             )
         samples.add(_grid(upper, last))
-    else:
-        samples.insert(first_trials[1:], counts[1:])
+    else:  # the bound and the grid (its ratings taken as 1), in one insert
+        if rating is not None:
+            rating = np.concatenate((rating[:1], np.ones(len(first_trials) - 1)))
+        samples.insert(first_trials, counts, rating)
 
 
 def _refine(
