@@ -29,7 +29,7 @@ import numpy as np
 
 from ...errors import SolverError
 from .shoot import log_det, short_mask
-from .sweep import MemberChain, count_trials
+from .sweep import MemberChain, SweepResult, count_trials
 
 __all__ = ["Roots", "bisect", "bracket_values", "brent", "find_roots", "refine"]
 
@@ -80,33 +80,42 @@ class _Samples:
         self.rating = np.ones(1)  # the count's rating (`.sweep.SweepResult.rating`)
         self.evaluations = 0
         self.sweeps = 0
+        # the last `_ends` (its k, and its result) until the samples change
+        self._last: tuple[np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
 
-    def add(self, x: np.ndarray, keep: int | None = None) -> np.ndarray:
-        """Count at the trials ``x`` (one sweep) and keep the first ``keep`` of them
-        (all by default) as samples; returns the counts at every trial."""
-        result = count_trials(self.chain, x)
-        counts = result.count
+    def add(self, x: np.ndarray) -> np.ndarray:
+        """Count at the trials ``x`` (one sweep) and keep them as samples; returns the
+        counts."""
+        result = self.count_at(x)
+        self.insert(x, result.count, result.rating)
+        return result.count
+
+    def count_at(self, x: np.ndarray) -> SweepResult:
+        """The count at the trials ``x`` (one sweep), not kept as samples."""
         self.evaluations += len(x)
         self.sweeps += 1
-        stop = len(x) if keep is None else keep
-        rating = None if result.rating is None else result.rating[:stop]
-        self.insert(x[:stop], counts[:stop], rating)
-        return counts
+        return count_trials(self.chain, x)
 
     def insert(self, x: np.ndarray, counts: np.ndarray, rating: np.ndarray | None = None) -> None:
         """Keep trials ``x`` already counted (``counts``, ``rating``) as samples."""
-        xs = np.concatenate([self.x, x])
+        xs = np.concatenate((self.x, x))
         order = np.argsort(xs, kind="stable")
         self.x = xs[order]
-        self.count = np.concatenate([self.count, counts])[order]
+        self.count = np.concatenate((self.count, counts))[order]
         rated = np.ones(len(x)) if rating is None else rating
-        self.rating = np.concatenate([self.rating, rated])[order]
+        self.rating = np.concatenate((self.rating, rated))[order]
+        self._last = None
 
     def _ends(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Sample indices of the tightest bracket of each k, and the running max count."""
+        last = self._last
+        if last is not None and last[0] is k:  # the same modes, the same samples
+            return last[1]
         mono = np.maximum.accumulate(self.count)
         hi = np.searchsorted(mono, k, side="left")
-        return hi - 1, hi, mono
+        ends = (hi - 1, hi, mono)
+        self._last = (k, ends)
+        return ends
 
     def brackets(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The tightest bracket [x_lo, x_hi] of each k and the counts at its ends."""
@@ -153,39 +162,56 @@ def bisect(
     brackets isolate their root, or None after `_MAX_ROUNDS` rounds.
     """
     stuck = np.zeros(k.shape, dtype=bool)
-    width = np.full(k.shape, np.inf)
+    width: np.ndarray | float = np.inf
+    below = k - 1
     for _ in range(_MAX_ROUNDS):
         x_lo, x_hi, c_lo, c_hi = brackets()
-        isolated = (c_lo == k - 1) & (c_hi == k) & (x_lo > 0)
-        narrow = (x_hi - x_lo) <= tolerance * x_hi
-        stuck |= (x_hi - x_lo) >= width
-        width = x_hi - x_lo
-        todo = ~narrow & ~stuck & ~(isolated if isolate else np.zeros_like(narrow)) & active()
-        if not todo.any():
+        isolated = (c_lo == below) & (c_hi == k) & (x_lo > 0)
+        span = x_hi - x_lo
+        stuck |= span >= width
+        width = span
+        todo = ~((span <= tolerance * x_hi) | stuck)  # neither narrow nor stuck
+        if isolate:
+            todo &= ~isolated
+        todo &= active()
+        if not np.count_nonzero(todo):
             return np.asarray(isolated)
         add(todo, (0.5 * (np.sqrt(x_lo) + np.sqrt(x_hi))) ** 2)
     return None
 
 
-def _groups(
-    omega: np.ndarray, k: np.ndarray, multiplicity: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For each root: first and last k of its group of equal roots, and the relative gap
-    to the nearest root outside the group (inf if none)."""
-    n = len(omega)
-    same = np.zeros(max(n - 1, 0), dtype=bool)
-    if n > 1:
-        close = omega[1:] <= omega[:-1] * (1.0 + 1e-9)
-        same = close | ((multiplicity[1:] > 1) & (multiplicity[:-1] > 1) & close)
-    group = np.concatenate([[0], np.cumsum(~same)])
-    starts = np.flatnonzero(np.concatenate([[True], ~same]))
-    ends = np.concatenate([starts[1:] - 1, [n - 1]])
-    w = omega[starts]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        below = np.where(starts > 0, 1.0 - omega[np.maximum(starts - 1, 0)] / w, np.inf)
-        above = np.where(ends < n - 1, omega[np.minimum(ends + 1, n - 1)] / w - 1.0, np.inf)
-    gap = np.minimum(np.minimum(np.inf, below), above)
-    return k[starts][group], k[ends][group], gap[group]
+def _groups(omega: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each root: first and last k of its group of equal roots (each within 1e-9
+    relative of the one below it), and the relative gap to the nearest root outside the
+    group (inf if none).
+
+    In Python floats (the same IEEE operations as numpy's, without its per-call cost on
+    a few roots), a division by zero giving numpy's inf or NaN.
+    """
+    w = omega.tolist()
+    n = len(w)
+    starts = [0] + [i for i in range(1, n) if not w[i] <= w[i - 1] * (1.0 + 1e-9)]
+    ends = [s - 1 for s in starts[1:]] + [n - 1]
+    ks = k.tolist()
+    first: list[int] = []
+    last: list[int] = []
+    gap: list[float] = []
+    for s, e in zip(starts, ends, strict=True):
+        below = 1.0 - _quotient(w[s - 1], w[s]) if s > 0 else np.inf
+        above = _quotient(w[e + 1], w[s]) - 1.0 if e < n - 1 else np.inf
+        size = e - s + 1
+        first += [ks[s]] * size
+        last += [ks[e]] * size
+        gap += [below if below != below or below <= above else above] * size  # np.minimum
+    return np.array(first, dtype=k.dtype), np.array(last, dtype=k.dtype), np.array(gap)
+
+
+def _quotient(a: float, b: float) -> float:
+    """a / b, with numpy's inf or NaN where b is zero."""
+    try:
+        return a / b
+    except ZeroDivisionError:
+        return np.nan if a == 0.0 or a != a else np.copysign(np.inf, a) * np.copysign(1.0, b)
 
 
 def _weyl_upper(chain: MemberChain, n: int) -> float:
@@ -197,7 +223,7 @@ def _weyl_upper(chain: MemberChain, n: int) -> float:
         return weyl_load(chain, n)
     m = chain.members
     per_sqrt_omega = float(np.sum(m.length * (m.mass / m.stiffness) ** 0.25))
-    target = np.pi * (n + 2 + int((~chain.free).sum()))
+    target = np.pi * (n + 2 + int(np.count_nonzero(~chain.free)))
     return float((target / per_sqrt_omega) ** 2)
 
 
@@ -352,44 +378,70 @@ _ORDERS = np.arange(DEGREE + 1.0)
 _NEWTON = 3
 
 
+#: the Lobatto points' places in [0, 1]
+_FRACTIONS = (_NODES + 1.0) * 0.5
+
+
 def lobatto_points(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The `DEGREE` + 1 Chebyshev-Lobatto points of every bracket [a, b], (m, DEGREE + 1),
     ends exactly a and b."""
-    x: np.ndarray = a[:, None] + (b - a)[:, None] * ((_NODES + 1.0) * 0.5)
+    x: np.ndarray = a[:, None] + (b - a)[:, None] * _FRACTIONS
     x[:, 0], x[:, -1] = a, b
     return x
 
 
-def _interpolant_root(values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+def _interpolant_root(
+    values: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+    ends: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """The root in [lo, hi] (of s) of every row's Chebyshev interpolant of ``values``
     (at `_NODES`; [lo, hi] two neighbouring nodes where the values change sign): Newton's
     method on the interpolant from the secant of the two nodes' values, kept in [lo, hi];
-    NaN where it does not settle there."""
-    c = (values[:, None, :] * _TO_COEFFICIENTS).sum(axis=2)  # (k, DEGREE + 1), row by row
-    rows = np.arange(len(c))
-    first = np.searchsorted(_NODES, lo)
-    f_lo, f_hi = values[rows, first], values[rows, np.minimum(first + 1, DEGREE)]
-    s = _secant(lo, hi, f_lo, f_hi)
-    step = np.full(len(c), np.inf)
+    NaN where it does not settle there. ``ends``: the values at lo and hi, if known to
+    be finite and of opposite signs."""
+    c = np.add.reduce(values[:, None, :] * _TO_COEFFICIENTS, axis=2)  # (k, DEGREE + 1)
+    if ends is None:
+        rows = np.arange(len(c))
+        first = np.searchsorted(_NODES, lo)
+        f_lo, f_hi = values[rows, first], values[rows, np.minimum(first + 1, DEGREE)]
+        s = _secant(lo, hi, f_lo, f_hi)
+    else:
+        s = _secant(lo, hi, *ends, changes=True)
+    oc = _ORDERS * c
     with np.errstate(invalid="ignore", divide="ignore"):
         for _ in range(_NEWTON):
             theta = np.arccos(s)
             k_theta = theta[:, None] * _ORDERS
-            p = (np.cos(k_theta) * c).sum(axis=1)
-            dp = (np.sin(k_theta) * (_ORDERS * c)).sum(axis=1) / np.sin(theta)
+            p = np.add.reduce(np.cos(k_theta) * c, axis=1)
+            dp = np.add.reduce(np.sin(k_theta) * oc, axis=1) / np.sin(theta)
             step = p / dp
-            s = np.clip(s - step, lo, hi)
+            s = np.minimum(np.maximum(s - step, lo), hi)
     settled = np.isfinite(s) & (np.abs(step) <= 1e-6 * (hi - lo))
     return np.where(settled, s, np.nan)
 
 
 def _secant(
-    lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray
+    lo: np.ndarray, hi: np.ndarray, flo: np.ndarray, fhi: np.ndarray, changes: bool = False
 ) -> np.ndarray:
-    """The secant root of brackets [lo, hi] (their midpoints where it is not inside)."""
-    with np.errstate(invalid="ignore", divide="ignore"):
+    """The secant root of brackets [lo, hi] (their midpoints where it is not inside);
+    ``changes``: the values are known finite and of opposite signs (nothing to divide by
+    zero)."""
+    if changes:
         x = lo - flo * (hi - lo) / (fhi - flo)
+    else:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = lo - flo * (hi - lo) / (fhi - flo)
     return np.asarray(np.where(np.isfinite(x) & (x >= lo) & (x <= hi), x, 0.5 * (lo + hi)))
+
+
+def _every(mask: np.ndarray) -> bool:
+    """``mask.all()``, without its Python wrapper."""
+    return bool(np.count_nonzero(mask) == mask.size)
+
+
+def _clamp(x: np.ndarray, lo: np.ndarray | float, hi: np.ndarray | float) -> np.ndarray:
+    """``np.clip(x, lo, hi)`` (the same values), without its Python wrapper."""
+    return np.asarray(np.minimum(np.maximum(x, lo), hi))
 
 
 def refine(
@@ -402,6 +454,7 @@ def refine(
     tolerance: float,
     evaluate: LogDet,
     known: tuple[np.ndarray, np.ndarray] | None = None,
+    points: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
     """The root of the determinant in every bracket, in three rounds of evaluations.
 
@@ -420,49 +473,64 @@ def refine(
     signs at the first round's inner points, (m, DEGREE - 1), NaN logs where not known
     (e.g. taken with the ends). The rounds take DEGREE - 1 + 3 + 2 trials per bracket
     where Brent takes about 8, in three calls of ``evaluate`` (two with ``known``)
-    instead of about eight.
+    instead of about eight. ``points``: the brackets' `lobatto_points`, if taken.
     """
     root, lower, upper = b.copy(), a.copy(), b.copy()
-    act = np.flatnonzero(changes)
+    act = changes.nonzero()[0]
     if not len(act):
         return root, lower, upper, 0
     evaluations = 0
-    ra = ref[act]
-
-    def values(x: np.ndarray, index: np.ndarray) -> np.ndarray:
-        """Scaled determinant values at trials ``x`` (k, j) of brackets ``act[index]``."""
-        nonlocal evaluations
-        rows = np.repeat(index, x.shape[1])
-        lx, sx = evaluate(x.ravel(), act[rows])
-        evaluations += x.size
-        return np.asarray(sx * np.exp(np.clip(lx - ra[rows], -700.0, 700.0))).reshape(x.shape)
-
-    k = len(act)
-    every = np.arange(k)
-    lo_a, hi_b = a[act], b[act]
-    # round 1: the Chebyshev interpolant of every bracket
-    x = lobatto_points(lo_a, hi_b)
-    if known is None:
-        inner = values(x[:, 1:-1], every)
+    if len(act) == len(changes):  # every bracket (the usual case): no gathers
+        ra, lo_a, hi_b, f_a, f_b = ref, a, b, fa, fb
     else:
-        lx, sx = known[0][act], known[1][act]
-        inner = np.asarray(sx * np.exp(np.clip(lx - ra[:, None], -700.0, 700.0)))
-        missing = np.flatnonzero(np.isnan(lx).any(axis=1))
-        if len(missing):
+        ra, lo_a, hi_b, f_a, f_b = ref[act], a[act], b[act], fa[act], fb[act]
+        if known is not None:
+            known = (known[0][act], known[1][act])
+        if points is not None:
+            points = points[act]
+    ra_rows = ra[:, None]
+
+    def values(x: np.ndarray, index: np.ndarray | None = None) -> np.ndarray:
+        """Scaled determinant values at trials ``x`` (k, j) of brackets ``act[index]``
+        (every bracket by default)."""
+        nonlocal evaluations
+        brackets, ref_rows = (act, ra_rows) if index is None else (act[index], ra[index][:, None])
+        lx, sx = evaluate(x.ravel(), brackets.repeat(x.shape[1]))
+        evaluations += x.size
+        scaled = np.exp(_clamp(lx.reshape(x.shape) - ref_rows, -700.0, 700.0))
+        return np.asarray(sx.reshape(x.shape) * scaled)
+
+    # round 1: the Chebyshev interpolant of every bracket
+    x = lobatto_points(lo_a, hi_b) if points is None else points
+    if known is None:
+        inner = values(x[:, 1:-1])
+    else:
+        lx, sx = known
+        inner = sx * np.exp(_clamp(lx - ra_rows, -700.0, 700.0))
+        unknown = np.isnan(lx)
+        if np.count_nonzero(unknown):
+            missing = np.logical_or.reduce(unknown, axis=1).nonzero()[0]
             inner[missing] = values(x[missing, 1:-1], missing)
-    f = np.concatenate([fa[act, None], inner, fb[act, None]], axis=1)
+    f = np.concatenate((f_a[:, None], inner, f_b[:, None]), axis=1)
     change = f[:, :-1] * f[:, 1:] < 0.0
-    j = np.argmax(change, axis=1)
-    ok = change[every, j] & np.all(np.isfinite(f), axis=1)
-    lo, hi, flo, fhi = x[every, j], x[every, j + 1], f[every, j], f[every, j + 1]
-    s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
+    j = change.argmax(axis=1)
+    # (change[row, j] is its first True, if any)
+    ok = np.logical_or.reduce(change, axis=1) & np.logical_and.reduce(np.isfinite(f), axis=1)
+    at = np.arange(len(act)) * (DEGREE + 1) + j  # (flat index of every row's j)
+    lo, hi, flo, fhi = x.take(at), x.take(at + 1), f.take(at), f.take(at + 1)
+    if _every(ok):
+        s_root = _interpolant_root(f, _NODES[j], _NODES[j + 1], (flo, fhi))
+    else:
+        s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
     x1 = lo_a + (hi_b - lo_a) * (s_root + 1.0) * 0.5
-    x1 = np.where(np.isfinite(x1) & (x1 >= lo) & (x1 <= hi), x1, _secant(lo, hi, flo, fhi))
+    inside = np.isfinite(x1) & (x1 >= lo) & (x1 <= hi)
+    if not _every(inside):
+        x1 = np.where(inside, x1, _secant(lo, hi, flo, fhi))
     # round 2: inverse quadratic interpolation at x1 (1 -+ SPREAD)
     size = np.abs(x1)
     d = np.maximum(SPREAD * size, 4.0 * _EPS * size + 0.5 * tolerance * size)
-    p = np.clip(x1[:, None] + d[:, None] * _AROUND, lo[:, None], hi[:, None])
-    g = values(p, every)
+    p = _clamp(x1[:, None] + d[:, None] * _AROUND, lo[:, None], hi[:, None])
+    g = values(p)
     f0, f1, f2 = g[:, 0], g[:, 1], g[:, 2]
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         x2 = (
@@ -470,24 +538,31 @@ def refine(
             + p[:, 1] * f0 * f2 / ((f1 - f0) * (f1 - f2))
             + p[:, 2] * f0 * f1 / ((f2 - f0) * (f2 - f1))
         )
-    x2 = np.where(np.isfinite(x2) & (x2 >= lo) & (x2 <= hi), x2, x1)
+    inside = np.isfinite(x2) & (x2 >= lo) & (x2 <= hi)
+    if not _every(inside):
+        x2 = np.where(inside, x2, x1)
     # round 3: the final bracket x2 -+ tol1
-    h = 2.0 * _EPS * np.abs(x2) + 0.25 * tolerance * np.abs(x2)
-    q = np.clip(x2[:, None] + h[:, None] * _EITHER_SIDE, lo_a[:, None], hi_b[:, None])
-    e = values(q, every)
-    final = ok & (e[:, 0] * e[:, 1] < 0.0) & np.isfinite(e).all(axis=1)
+    size = np.abs(x2)
+    h = 2.0 * _EPS * size + 0.25 * tolerance * size
+    q = _clamp(x2[:, None] + h[:, None] * _EITHER_SIDE, lo_a[:, None], hi_b[:, None])
+    e = values(q)
+    final = ok & (e[:, 0] * e[:, 1] < 0.0) & np.logical_and.reduce(np.isfinite(e), axis=1)
+    if _every(final):  # (the usual case)
+        root[act] = _secant(q[:, 0], q[:, 1], e[:, 0], e[:, 1], changes=True)
+        lower[act], upper[act] = q[:, 0], q[:, 1]
+        return root, lower, upper, evaluations
     done = act[final]
-    root[done] = _secant(q[final, 0], q[final, 1], e[final, 0], e[final, 1])
+    root[done] = _secant(q[final, 0], q[final, 1], e[final, 0], e[final, 1], changes=True)
     lower[done], upper[done] = q[final, 0], q[final, 1]
     rest = ~final
-    if rest.any():  # Brent from the first round's sub-bracket (or the whole one)
-        use = rest & ok
-        start_lo, start_hi = np.where(use, lo, lo_a), np.where(use, hi, hi_b)
-        start_flo, start_fhi = np.where(use, flo, fa[act]), np.where(use, fhi, fb[act])
-        r, low, high, used = brent(start_lo, start_hi, start_flo, start_fhi, ra, rest,
-                                   tolerance, lambda t, i: evaluate(t, act[i]))
-        evaluations += used
-        root[act[rest]], lower[act[rest]], upper[act[rest]] = r[rest], low[rest], high[rest]
+    # Brent from the first round's sub-bracket (or the whole one)
+    use = rest & ok
+    start_lo, start_hi = np.where(use, lo, lo_a), np.where(use, hi, hi_b)
+    start_flo, start_fhi = np.where(use, flo, f_a), np.where(use, fhi, f_b)
+    r, low, high, used = brent(start_lo, start_hi, start_flo, start_fhi, ra, rest,
+                               tolerance, lambda t, i: evaluate(t, act[i]))
+    evaluations += used
+    root[act[rest]], lower[act[rest]], upper[act[rest]] = r[rest], low[rest], high[rest]
     return root, lower, upper, evaluations
 
 
@@ -533,8 +608,10 @@ def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
     # frequencies are about evenly spaced), in one sweep; the grid is kept if the bound
     # holds every requested mode (Weyl's estimate nearly always does)
     first_trials = np.concatenate([[upper], _grid(upper, last)])
-    counts = samples.add(first_trials, keep=1)
+    result = samples.count_at(first_trials)
+    counts, rating = result.count, result.rating
     if counts[0] < last:
+        samples.insert(first_trials[:1], counts[:1], None if rating is None else rating[:1])
         found = int(counts[0])
         for _ in range(200):
             upper *= (1.2 * (last + 2) / found) ** 2 if found > 0 else 4.0
@@ -546,8 +623,10 @@ def _first_grid(samples: _Samples, chain: MemberChain, last: int) -> None:
                 f"exact: could not find an omega above mode {last} (reached {upper:g})"
             )
         samples.add(_grid(upper, last))
-    else:
-        samples.insert(first_trials[1:], counts[1:])
+    else:  # the bound and the grid (its ratings taken as 1), in one insert
+        if rating is not None:
+            rating = np.concatenate((rating[:1], np.ones(len(first_trials) - 1)))
+        samples.insert(first_trials, counts, rating)
 
 
 def _systems_at_roots(
@@ -594,32 +673,35 @@ def _refine(
     refined = np.zeros(n, dtype=bool)
     determinants = 0
 
-    idx = np.flatnonzero(isolated)
+    idx = isolated.nonzero()[0]
     systems: list[np.ndarray | None] | None = None
     bases: np.ndarray | None = None
-    if len(idx):
-        a, b = x_lo[idx].copy(), x_hi[idx].copy()
+    m = len(idx)
+    if m:
+        # (x_lo, x_hi are fresh arrays, not used below: every bracket isolated, they
+        # serve as a, b themselves)
+        a, b = (x_lo, x_hi) if m == n else (x_lo[idx], x_hi[idx])
         # one basis per mode for the whole refinement, so the determinant is continuous
         short = short_mask(chain, 0.5 * (a + b))
-        m = len(idx)
         rounds = m <= ROUNDS_BRACKETS
         inner: tuple[np.ndarray, np.ndarray] | None = None
         if rounds:  # the ends with the first round's points, in one call
             x = lobatto_points(a, b)
-            lx, sx = log_det(chain, x.ravel(), short[:, np.repeat(np.arange(m), DEGREE + 1)])
+            lx, sx = log_det(chain, x.ravel(), np.repeat(short, DEGREE + 1, axis=1))
             lx, sx = lx.reshape(x.shape), sx.reshape(x.shape)
-            lab, sab = np.concatenate([lx[:, 0], lx[:, -1]]), np.concatenate([sx[:, 0], sx[:, -1]])
+            la, sa, lb, sb = lx[:, 0], sx[:, 0], lx[:, -1], sx[:, -1]
             inner = (lx[:, 1:-1], sx[:, 1:-1])
             determinants += x.size
         else:
-            lab, sab = log_det(chain, np.concatenate([a, b]),
-                               np.concatenate([short, short], axis=1))
+            lab, sab = log_det(chain, np.concatenate((a, b)),
+                               np.concatenate((short, short), axis=1))
+            la, sa, lb, sb = lab[:m], sab[:m], lab[m:], sab[m:]
             determinants += 2 * m
-        ref, fa, fb, changes = bracket_values(lab[:m], sab[:m], lab[m:], sab[m:])
-        widened = np.zeros(m, dtype=bool)
+        ref, fa, fb, changes = bracket_values(la, sa, lb, sb)
+        widened: np.ndarray | None = None
         # rounding can shift the count's step by a hair: widen such brackets a little
         for widen in (1e-9, 1e-8, 1e-7, 1e-6):
-            miss = np.flatnonzero(~changes)
+            miss = (~changes).nonzero()[0]
             if not len(miss):
                 break
             wa, wb = a[miss] * (1.0 - widen), b[miss] * (1.0 + widen)
@@ -631,6 +713,8 @@ def _refine(
             determinants += 2 * len(miss)
             good = ok & (swa * swb < 0) & np.isfinite(lwa) & np.isfinite(lwb)
             sel = miss[good]
+            if widened is None:
+                widened = np.zeros(m, dtype=bool)
             widened[sel] = True
             a[sel], b[sel] = wa[good], wb[good]
             ref[sel] = np.maximum(lwa, lwb)[good]
@@ -645,9 +729,10 @@ def _refine(
 
         if rounds:
             assert inner is not None
-            known = (np.where(widened[:, None], np.nan, inner[0]), inner[1])
+            known = inner if widened is None else (
+                np.where(widened[:, None], np.nan, inner[0]), inner[1])
             root, low, high, used = refine(a, b, fa, fb, ref, changes, tolerance, evaluate,
-                                           known)
+                                           known, x if widened is None else None)
         else:
             root, low, high, used = brent(a, b, fa, fb, ref, changes, tolerance, evaluate)
         determinants += used
@@ -655,27 +740,30 @@ def _refine(
             systems = _systems_at_roots(last, root, low, high, changes, idx, n)
             bases = np.zeros((short.shape[0], n), dtype=bool)
             bases[:, idx] = short
-        done = idx[changes]
-        omega[done] = root[changes]
-        lower[done] = low[changes]
-        upper_b[done] = high[changes]
-        refined[done] = True
-        # no sign change of the determinant (should not happen): bisect on the count
-        rest = idx[~changes]
-        if len(rest):
-            samples.bisect(k[rest], tolerance, isolate=False)
-            x_lo, x_hi, c_lo, c_hi = samples.brackets(k[rest])
-            omega[rest] = 0.5 * (x_lo + x_hi)
-            lower[rest], upper_b[rest] = x_lo, x_hi
+        if m == n and _every(changes):  # (the returns are fresh arrays)
+            omega, lower, upper_b = root, low, high
+            refined[:] = True
+        else:
+            done = idx[changes]
+            omega[done] = root[changes]
+            lower[done] = low[changes]
+            upper_b[done] = high[changes]
+            refined[done] = True
+            # no sign change of the determinant (should not happen): bisect on the count
+            rest = idx[~changes]
+            if len(rest):
+                samples.bisect(k[rest], tolerance, isolate=False)
+                x_lo, x_hi, c_lo, c_hi = samples.brackets(k[rest])
+                omega[rest] = 0.5 * (x_lo + x_hi)
+                lower[rest], upper_b[rest] = x_lo, x_hi
 
     # the numbering: J(lo) < first and J(hi) >= last of each group of equal roots, where
     # [lo, hi] holds the final bracket [lower, upper] (which holds the root, and the
     # result to the tolerance) and omega (1 -+ d), d a quarter of the gap to the next
     # distinct root, from VERIFY (clear of the count's rounding) up to 1e-6
-    k_first, k_last, gap = _groups(omega, k, multiplicity)
-    delta = np.clip(0.25 * gap, VERIFY, 1e-6)
-    ok = np.zeros(n, dtype=bool)
-    ill = np.zeros(n, dtype=bool)
+    k_first, k_last, gap = _groups(omega, k)
+    delta = np.minimum(np.maximum(0.25 * gap, VERIFY), 1e-6)
+    ill: np.ndarray | None = None
     # a refined root whose counted bracket isolates it, with both ends clear of it and
     # counted with a digit to spare, is already numbered: that bracket is the check,
     # further from the root
@@ -685,7 +773,7 @@ def _refine(
         & (s_lo <= omega * (1 - VERIFY)) & (s_hi >= omega * (1 + VERIFY))
         & (samples.end_rating(k) * _EPS <= UNRESOLVED)
     )
-    todo = np.flatnonzero(~ok)
+    todo = (~ok).nonzero()[0]
     checks = 0
     if len(todo):
         m = len(todo)
@@ -695,6 +783,7 @@ def _refine(
         check = checked.count
         if checked.rating is not None:
             worst = np.maximum(checked.rating[:m], checked.rating[m:])
+            ill = np.zeros(n, dtype=bool)
             ill[todo] = worst * _EPS > UNRESOLVED
         ok[todo] = (check[:m] <= k_first[todo] - 1) & (check[m:] >= k_last[todo])
         checks = 1
@@ -705,8 +794,8 @@ def _refine(
     # keeps only a few digits): further out, the count is clear of that rounding, and it
     # confirms the number if exactly the group's roots lie between (J(lo) = first - 1,
     # J(hi) = last), at most a quarter of the gap to the neighbouring roots found
-    for wider in RECHECK:
-        bad = np.flatnonzero(~ok & (np.minimum(wider, 0.25 * gap) > delta))
+    for wider in RECHECK if len(todo) else ():  # (every root confirmed: none to recheck)
+        bad = (~ok & (np.minimum(wider, 0.25 * gap) > delta)).nonzero()[0]
         if not len(bad):
             break
         d = np.minimum(wider, 0.25 * gap[bad])
@@ -718,6 +807,7 @@ def _refine(
         rechecks[1] += 1
         ok[bad] = (again[:m] == k_first[bad] - 1) & (again[m:] == k_last[bad])
         delta[bad] = d
+    failed = ~ok if ill is None else ~ok | ill
     return Roots(
         omega=omega,
         lower=lower,
@@ -727,7 +817,7 @@ def _refine(
         evaluations=samples.evaluations + rechecks[0],
         determinants=determinants,
         sweeps=samples.sweeps + rechecks[1],
-        unverified=[int(m) for m in k[~ok | ill]],
+        unverified=k[failed].tolist(),
         systems=systems,
         bases=bases,
     )
