@@ -165,7 +165,7 @@ def node_of(x: np.ndarray, position: float, length: float, what: str) -> int:
 
     Within the model's one tolerance, `NODE_TOLERANCE` times the beam's ``length``.
     """
-    k = int(np.clip(np.searchsorted(x, position), 1, len(x) - 1)) if len(x) > 1 else 0
+    k = min(max(int(np.searchsorted(x, position)), 1), len(x) - 1) if len(x) > 1 else 0
     if k and abs(x[k - 1] - position) <= abs(x[k] - position):
         k -= 1
     if abs(x[k] - position) > NODE_TOLERANCE * length:
