@@ -75,6 +75,7 @@ class Basis:
         omega: np.ndarray,
         short: np.ndarray,
         ref: np.ndarray | None = None,
+        waves: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
         kinds = chain.kind_members
         omega = np.asarray(omega, dtype=float)
@@ -82,13 +83,14 @@ class Basis:
             e0, el = loaded_states(chain, omega)
         elif kinds.timoshenko:
             e0, el = timoshenko_states(chain, omega, short)
-        else:
-            b4 = kinds.beta4(omega).T  # (n, kinds)
+        else:  # waves: beta^4 and beta of every kind, (kinds, n), if at hand
+            b4, beta = (kinds.beta4(omega), None) if waves is None else waves
             short = short.T
             if ref is None and short.any():
                 ref = reference_length(chain, omega)
-            e0, el = euler_states(kinds.length[None, :], kinds.stiffness[None, :], b4, short,
-                                  None if ref is None else ref.T)
+            e0, el = euler_states(kinds.length[None, :], kinds.stiffness[None, :], b4.T, short,
+                                  None if ref is None else ref.T,
+                                  None if beta is None else beta.T)
         self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
 
 
@@ -98,6 +100,7 @@ def euler_states(
     b4: np.ndarray,
     short: np.ndarray,
     ref: np.ndarray | None,
+    beta: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """SI end states (w, theta, M, V) of Euler-Bernoulli members' basis functions.
 
@@ -111,6 +114,8 @@ def euler_states(
         Which entries use the transfer basis (shape of ``b4``).
     ref : ndarray or None
         Its scale s [m] (`reference_length`), needed where ``short``.
+    beta : ndarray, optional
+        beta [1/m], the 4th root of ``b4``, if at hand.
 
     Returns
     -------
@@ -122,12 +127,12 @@ def euler_states(
         assert ref is not None
         e0, el = _short_states(b4, length, ei, ref)
     elif not short.any():
-        beta = np.sqrt(np.sqrt(b4))
+        beta = np.sqrt(np.sqrt(b4)) if beta is None else beta
         e0, el = _long_states(beta * length, beta, ei)
     else:
         assert ref is not None
         s0, sl = _short_states(np.where(short, b4, 0.0), length, ei, ref)
-        beta = np.sqrt(np.sqrt(b4))
+        beta = np.sqrt(np.sqrt(b4)) if beta is None else beta
         beta_l = np.where(short, 1.0 / length, beta)
         l0, ll = _long_states(beta_l * length, beta_l, ei)
         e0, el = np.where(short, s0, l0), np.where(short, sl, ll)
@@ -358,8 +363,17 @@ def _parts(
 ) -> tuple[np.ndarray, ...]:
     """The arguments of `band` and `dense` for ``chain`` at ``omega``."""
     omega = np.asarray(omega, dtype=float)
-    ref = reference_length(chain, omega)
-    basis = Basis(chain, omega, short, ref)
+    kinds = chain.kind_members
+    waves = None
+    if kinds.loaded or kinds.timoshenko:
+        ref = reference_length(chain, omega)
+    else:  # `reference_length` from the waves the basis needs too
+        b4 = kinds.beta4(omega)
+        beta = np.sqrt(np.sqrt(b4))
+        with np.errstate(divide="ignore"):
+            ref = np.minimum(1.0 / beta, chain.x[-1] - chain.x[0])
+        waves = (b4, beta)
+    basis = Basis(chain, omega, short, ref, waves)
     om2 = np.zeros_like(omega) if chain.members.buckling else omega * omega
     ls, es = node_scales(ref[chain.kinds].T, chain.members.stiffness)
     nt = chain.k_t - chain.mass * om2[:, None]  # (n, N + 1)
@@ -551,17 +565,20 @@ def _entries(
     for `band`)."""
     n = e0.shape[0]
     st, sm, sv = ls, ls**2 / es, ls**3 / es  # (n, N + 1)
-    # rows that a stiff spring or a heavy mass dominates are scaled down to size one
-    sv = sv / (1.0 + np.abs(nt) * sv)
-    sm = sm / (1.0 + np.abs(nr) * sm / st)
+    # rows that a stiff spring or a heavy mass dominates are scaled down to size one (no
+    # spring or mass anywhere: nothing to scale, nor to add)
+    springs = bool(nt.any() or nr.any())
+    if springs:
+        sv = sv / (1.0 + np.abs(nt) * sv)
+        sm = sm / (1.0 + np.abs(nr) * sm / st)
     z = np.concatenate([e0.reshape(n, -1), el.reshape(n, -1), np.zeros((n, 1))], axis=1)
     one = np.ones((n, 1))
-    c = np.concatenate([0.0 * one, nt, nr], axis=1)
     s = np.concatenate([one, st, sm, sv], axis=1)
-    return np.asarray(
-        (layout.sign * z[:, layout.first] + c[:, layout.coef] * z[:, layout.second])
-        * s[:, layout.scale]
-    )
+    entries = layout.sign * z[:, layout.first]
+    if springs:
+        c = np.concatenate([0.0 * one, nt, nr], axis=1)
+        entries = entries + c[:, layout.coef] * z[:, layout.second]
+    return np.asarray(entries * s[:, layout.scale])
 
 
 def log_det(
