@@ -426,7 +426,8 @@ def _secant(
     else:
         with np.errstate(invalid="ignore", divide="ignore"):
             x = lo - flo * (hi - lo) / (fhi - flo)
-    return np.asarray(np.where(np.isfinite(x) & (x >= lo) & (x <= hi), x, 0.5 * (lo + hi)))
+    inside = np.isfinite(x) & (x >= lo) & (x <= hi)
+    return np.asarray(x if _every(inside) else np.where(inside, x, 0.5 * (lo + hi)))
 
 
 def _every(mask: np.ndarray) -> bool:
