@@ -124,12 +124,17 @@ def _described_parameters(doc: str) -> dict[str, str]:
 
 def method_options(method: str) -> dict[str, Any]:
     """The options of ``method`` with their defaults."""
-    solver = _solver(method)
-    return {
-        name: p.default
+    return dict(_keyword_defaults(_solver(method)))
+
+
+@functools.cache
+def _keyword_defaults(solver: Any) -> tuple[tuple[str, Any], ...]:
+    """The keyword-only parameters of ``solver`` and their defaults (read once)."""
+    return tuple(
+        (name, p.default)
         for name, p in inspect.signature(solver).parameters.items()
         if p.kind is inspect.Parameter.KEYWORD_ONLY
-    }
+    )
 
 
 def _solver(method: str) -> Any:
@@ -161,7 +166,7 @@ def checked_call(method: str, n_modes: Any, options: dict[str, Any]) -> tuple[An
     count = int(n_modes)
     if count < 1:
         raise BeamError(f"n_modes must be an integer >= 1, got {n_modes!r}")
-    allowed = method_options(method)
+    allowed = method_options(method) if options else {}
     for name in options:
         if name not in allowed:
             raise BeamError(
