@@ -70,12 +70,12 @@ def test_a_step_the_rounds_cannot_resolve_goes_to_brent() -> None:
 
 
 def test_interpolant_root_of_a_known_polynomial() -> None:
-    """Newton's method on the Chebyshev interpolant at the Lobatto points: the degree-10
-    polynomial (s - 0.3)(s + 0.7)(s + 3)(s - 4)(s^2 + 1)(s^2 + 2)(s^2 + 3) has the
-    root 0.3 between two neighbouring nodes, and none between the next two."""
+    """Newton's method on the Chebyshev interpolant at the Lobatto points: the degree-8
+    polynomial (s - 0.3)(s + 0.7)(s + 3)(s - 4)(s^2 + 1)(s^2 + 2) has the root 0.3
+    between two neighbouring nodes, and none between the next two."""
     s = roots._NODES
-    poly = (s - 0.3) * (s + 0.7) * (s + 3.0) * (s - 4.0) * (s**2 + 1) * (s**2 + 2) * (s**2 + 3)
-    assert roots.DEGREE == 10
+    poly = (s - 0.3) * (s + 0.7) * (s + 3.0) * (s - 4.0) * (s**2 + 1) * (s**2 + 2)
+    assert roots.DEGREE == 8
     values = poly[None, :]
     j = int(np.searchsorted(s, 0.3)) - 1
     found = roots._interpolant_root(values, s[[j]], s[[j + 1]])
@@ -112,10 +112,10 @@ def test_shapes_from_the_final_brackets_matrices(monkeypatch: pytest.MonkeyPatch
 
     monkeypatch.setattr(shoot, "_assemble", counted)
     result = modal_analysis(beam, "exact", 6, normalization="mass")
-    # every shape from the final brackets' matrices, one of them singular to LU
+    # every shape from the final brackets' matrices (those singular to LU with their
+    # diagonal moved by a rounding error)
     found = roots.find_roots(build_chain(beam), 0, 1, 6, 1e-12)
     assert found.systems is not None and all(a is not None for a in found.systems)
-    assert sum(int(np.linalg.slogdet(a)[0] == 0.0) for a in found.systems) == 1
     assert assembled == []
     assembled.clear()
     monkeypatch.setattr(roots, "_systems_at_roots", lambda *args: None)

@@ -541,8 +541,6 @@ class Beam:
     @cached_property
     def _split_at_attachments(self) -> Beam:
         """`split_at_attachments`, computed once per beam (the beam is immutable)."""
-        if not self.masses and not self.springs:
-            return self
         return self.split_at([m.position for m in self.masses] + [s.position for s in self.springs])
 
     def reversed(self) -> Beam:

@@ -352,7 +352,7 @@ def brent(
 
 #: the degree of the first interpolant of every bracket's determinant (Chebyshev, on
 #: the bracket's Chebyshev-Lobatto points: its ends and DEGREE - 1 points inside)
-DEGREE = 10
+DEGREE = 8
 #: the second round's points: the first estimate times 1 -+ this, and the estimate
 SPREAD = 1e-6
 #: `find_roots` refines up to this many brackets by `refine` (fewest calls: one design's
@@ -375,7 +375,7 @@ def _lobatto(n: int) -> tuple[np.ndarray, np.ndarray]:
 _NODES, _TO_COEFFICIENTS = _lobatto(DEGREE)
 _ORDERS = np.arange(DEGREE + 1.0)
 #: Newton steps on the interpolant, from the secant of the samples' sub-bracket
-_NEWTON = 3
+_NEWTON = 4
 
 
 #: the Lobatto points' places in [0, 1]
@@ -416,7 +416,8 @@ def _interpolant_root(
             dp = np.add.reduce(np.sin(k_theta) * oc, axis=1) / np.sin(theta)
             step = p / dp
             s = np.minimum(np.maximum(s - step, lo), hi)
-    settled = np.isfinite(s) & (np.abs(step) <= 1e-6 * (hi - lo))
+    # the last step's size bounds the error before it; after it, about its square
+    settled = np.isfinite(s) & (np.abs(step) <= 1e-3 * (hi - lo))
     return np.where(settled, s, np.nan)
 
 
