@@ -635,6 +635,12 @@ def band_log_det(ab: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return logs, signs
 
 
+#: inverse-iteration steps of `null_vectors`: at a root found to the tolerance the
+#: smallest singular value is about the tolerance times the next one (1e-12 by default),
+#: and each step shrinks the other directions by that ratio squared
+INVERSE_STEPS = 2
+
+
 @lru_cache(maxsize=64)
 def _starts(seed: int, size: int, counts: tuple[int, ...]) -> tuple[np.ndarray, ...]:
     """The random starts of `null_vectors` (read-only; the same draws every call)."""
@@ -699,7 +705,7 @@ def null_vectors(
                     diag = lu[KL + KU]
                     diag[diag == 0.0] = _EPS * max(1.0, float(np.abs(diag).max()))
             x = starts[t]
-            for _ in range(3):
+            for _ in range(INVERSE_STEPS):
                 x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv, trans=1)
                 x, _info = lapack.dgbtrs(lu, KL, KU, x, ipiv)
                 if x.shape[1] == 1:
@@ -717,7 +723,7 @@ def _dense_null_vectors(a: np.ndarray, x: np.ndarray) -> np.ndarray | None:
     where a system is singular to LU (the band path then moves off it)."""
     at = a.transpose(0, 2, 1)
     try:
-        for _ in range(3):
+        for _ in range(INVERSE_STEPS):
             x = np.linalg.solve(a, np.linalg.solve(at, x))
             x /= np.abs(x).max(axis=1, keepdims=True)  # no overflow in the next step
     except np.linalg.LinAlgError:
