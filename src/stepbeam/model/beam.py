@@ -798,10 +798,15 @@ class Beam:
                 rows.append([0.0, 1.0])
         if self.has_axial_force:  # the axial force's work resists (or drives) a rotation
             rows.append([0.0, 1.0])
+        held = np.array(rows).reshape(-1, 2)
+        gram = held.T @ held
+        trace, det = gram[0, 0] + gram[1, 1], gram[0, 0] * gram[1, 1] - gram[0, 1] ** 2
         if not rows:
             basis = np.eye(2)
+        elif det > 1e-6 * trace * trace:  # plainly both motions held (no SVD needed)
+            basis = np.zeros((0, 2))
         else:
-            _, sing, vt = np.linalg.svd(np.array(rows))
+            _, sing, vt = np.linalg.svd(held)
             rank = int(np.sum(sing > 1e-9 * sing[0]))
             basis = vt[rank:]
         return np.asarray(basis * np.array([1.0, 1.0 / length]))
