@@ -228,11 +228,10 @@ _PHI_TRANSFER = np.ascontiguousarray(_PHI_SERIES[:, :TRANSFER_TERMS])
 assert NU_TRANSFER <= 2.8
 
 
-def transfer_phi(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def transfer_phi(u: np.ndarray) -> np.ndarray:
     """Krylov-Duncan series phi_k(u) = k! sum_j u^j / (4j + k)!, k = 0..3, for u <= 61
-    (`TRANSFER_TERMS` terms)."""
-    p0, p1, p2, p3 = _horner(_PHI_TRANSFER, u)
-    return p0, p1, p2, p3
+    (`TRANSFER_TERMS` terms), shape (4, *u.shape)."""
+    return _horner(_PHI_TRANSFER, u)
 
 
 def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:

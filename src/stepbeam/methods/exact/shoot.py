@@ -25,7 +25,7 @@ import numpy as np
 from scipy.linalg import lapack
 
 from .._timoshenko import S_SERIES, long_basis, transfer_matrix
-from .member import NU_TRANSFER, transfer_phi
+from .member import NU_TRANSFER, transfer_phi, transfer_rows
 from .sweep import MemberChain
 
 __all__ = [
@@ -275,7 +275,11 @@ def _short_states(
     nu4 = b4 * length**4
     shape = nu4.shape
     d = _stacked([np.ones_like(nu4), 1.0 / ref, ei / ref**2, ei / ref**3], shape)
-    terms = _stacked(list(_transfer_terms(*transfer_phi(nu4), b4, length, ei)), shape)
+    # the distinct entries (`.member.transfer_rows`: tp, tq, tr, te, tf, tg, th), and
+    # th te, th tf, th tg of T21 = ei^2 beta^4 T12 in place of th
+    terms = np.empty((9, *shape))
+    transfer_rows(length, ei, b4, transfer_phi(nu4), out=terms[:7])
+    terms[6:] = terms[6] * terms[3:6]
     eye = _EYE4.reshape(4, 4, *(1,) * len(shape))
     return eye * d, terms[_TRANSFER_INDEX] * d
 
@@ -307,28 +311,10 @@ def _long_states(
     return at0 * factor, at_l * factor
 
 
-#: entry (i, j) of the transfer matrix as an index into `_transfer_terms`
+#: entry (i, j) of the transfer matrix as an index into the distinct entries of
+#: `_short_states`: T11 = T22 = [[t0, t1], [t2, t0]], T12 = [[t3, t4], [t5, t3]],
+#: T21 = ei^2 beta^4 T12 = [[t6, t7], [t8, t6]]
 _TRANSFER_INDEX = np.array([[0, 1, 3, 4], [2, 0, 5, 3], [6, 7, 0, 1], [8, 6, 2, 0]])
-
-
-def _transfer_terms(
-    p0: np.ndarray,
-    p1: np.ndarray,
-    p2: np.ndarray,
-    p3: np.ndarray,
-    b4: np.ndarray,
-    x: np.ndarray,
-    ei: np.ndarray,
-) -> tuple[np.ndarray, ...]:
-    """The distinct entries of the transfer matrix of (w, theta, M, V) over a length x
-    (Krylov-Duncan series): T11 = T22 = [[t0, t1], [t2, t0]], T12 = [[t3, t4], [t5,
-    t3]], T21 = ei^2 beta^4 T12 = [[t6, t7], [t8, t6]] (`_TRANSFER_INDEX`)."""
-    q = x * p1
-    e = x**2 * p2 / (2.0 * ei)
-    f = x**3 * p3 / (6.0 * ei)
-    g = q / ei
-    h = ei * ei * b4
-    return p0, q, b4 * x**3 * p3 / 6.0, e, f, g, h * e, h * f, h * g
 
 
 def node_scales(s: np.ndarray, ei: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
