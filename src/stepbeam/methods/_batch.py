@@ -41,7 +41,7 @@ import numpy as np
 
 from ..model import Beam, PointMass, Segment, Spring, Support
 from ..model.beam import THEORIES
-from ._common import attachments_on_nodes
+from ._common import attachments_on_nodes, split_at_attachments
 
 __all__ = [
     "Pieces",
@@ -166,7 +166,7 @@ def rigid_count(beam: Beam) -> int:
 def pieces(beam: Beam) -> Pieces:
     """`Pieces` of ``beam`` (any theory; its attachments on the pieces' boundaries)."""
     attachments = bool(beam.masses or beam.springs)
-    split = beam.split_at_attachments() if attachments else beam
+    split = split_at_attachments(beam)
     theory = beam.theory
     bounds = split.boundaries
     segments = split.segments

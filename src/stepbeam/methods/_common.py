@@ -160,6 +160,15 @@ class NodeAttachments:
     held_r: np.ndarray
 
 
+def split_at_attachments(beam: Beam) -> Beam:
+    """`Beam.split_at_attachments`, or ``beam`` itself without attachments.
+
+    A beam with no point mass and no spring has nothing to split: no new beam to build
+    and check.
+    """
+    return beam.split_at_attachments() if beam.masses or beam.springs else beam
+
+
 def node_of(x: np.ndarray, position: float, length: float, what: str) -> int:
     """Index of the node of ``x`` (ascending [m]) at ``position``.
 

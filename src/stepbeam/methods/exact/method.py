@@ -44,6 +44,7 @@ from .._common import (
     require_memory,
     rigid_modes,
     soft_restraints,
+    split_at_attachments,
 )
 from .member import NU_SERIES, NU_TRANSFER
 from .roots import Roots, find_roots
@@ -302,7 +303,7 @@ def _checked(
         raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
 
     _check_scales(beam, n_modes)
-    members = len(beam.split_at_attachments().segments)
+    members = len(split_at_attachments(beam).segments)
     seconds = estimate_seconds(n_modes, members)
     if seconds > MAX_SECONDS:
         raise BeamError(

@@ -39,7 +39,7 @@ from functools import cached_property
 import numpy as np
 
 from ...model import Beam
-from .._common import attachments_on_nodes
+from .._common import attachments_on_nodes, split_at_attachments
 from .._timoshenko import member_grid, member_values
 from .member import _HALF, _ONE, _PI, _TWO, _ZERO, NU_TRANSFER, Member, member_rows, transfer_rows
 
@@ -156,7 +156,7 @@ def chain_arrays(
     rho A), (N, 5) (also kappa G A, inf for Rayleigh, and rho I) or, loaded, (N, 8) (also
     the axial force, the foundation's shear layer and modulus), free (N + 1, 2), and the
     nodes' k_t, k_r, mass and inertia (N + 1,)."""
-    split = beam.split_at_attachments()
+    split = split_at_attachments(beam)
     x = np.array(split.boundaries, dtype=float)
     on = attachments_on_nodes(split, x)
     k_t, k_r, mass, inertia = on.k_t, on.k_r, on.mass, on.inertia
