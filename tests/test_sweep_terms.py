@@ -115,13 +115,28 @@ def test_transfer_terms_are_the_formulas() -> None:
     u = nu**4
     p0, p1, p2, p3 = (_one_series(member._PHI_SERIES[k], u) for k in range(4))
     t = member.transfer_terms(length, ei, b4, u)
+    # the factor form of `member.transfer_rows`, one quantity at a time
+    l2 = length * length
+    nu4 = b4 * (l2 * l2)
     assert _same(t.tp, p0)
-    assert _same(t.tq, length * p1)
-    assert _same(t.tr, b4 * length**3 * p3 / 6.0)
-    assert _same(t.te, length**2 * p2 / (2.0 * ei))
-    assert _same(t.tf, length**3 * p3 / (6.0 * ei))
-    assert _same(t.tg, length * p1 / ei)
-    assert _same(t.th, ei * ei * b4)
+    assert _same(t.tq, p1 * length)
+    assert _same(t.tr, p3 * (1.0 / (6.0 * length)) * nu4)
+    assert _same(t.te, p2 * (l2 / (2.0 * ei)))
+    assert _same(t.tf, p3 * (l2 * length / (6.0 * ei)))
+    assert _same(t.tg, p1 * (length / ei))
+    assert _same(t.th, (ei / l2) * (ei / l2) * nu4)
+    assert _same(t.th_te, p2 * (ei / l2 / 2.0) * nu4)
+    assert _same(t.th_tf, p3 * (ei / (6.0 * length)) * nu4)
+    assert _same(t.th_tg, p1 * (ei / (l2 * length)) * nu4)
+    # ... which are the Krylov-Duncan entries l^k phi_k / (k! EI^..) to rounding
+    close = {"rtol": 8 * np.finfo(float).eps, "atol": 0.0}
+    np.testing.assert_allclose(t.tr, b4 * length**3 * p3 / 6.0, **close)
+    np.testing.assert_allclose(t.te, length**2 * p2 / (2.0 * ei), **close)
+    np.testing.assert_allclose(t.tf, length**3 * p3 / (6.0 * ei), **close)
+    np.testing.assert_allclose(t.tg, length * p1 / ei, **close)
+    np.testing.assert_allclose(t.th, ei * ei * b4, **close)
+    for product, entry in ((t.th_te, t.te), (t.th_tf, t.tf), (t.th_tg, t.tg)):
+        np.testing.assert_allclose(product, t.th * entry, **close)
 
 
 def _newton_distance(nu: np.ndarray) -> np.ndarray:
@@ -196,8 +211,8 @@ def _reference(chain: sw.MemberChain, omega: np.ndarray):  # type: ignore[no-unt
                 pivot = abs(da) + 2.0 * abs(db) * inv_l + abs(dc) * inv_l2
                 bad[i, t] = np.maximum(summands, coupling) * pivot / (abs(det) * inv_l2)
                 if short[i, t]:
-                    p, q, r, e, ff, g, h = (f(x[i, t]) for x in terms)
-                    c0 = np.array([[p, q], [r, p], [h * e, h * ff], [h * g, h * e]])
+                    p, q, r, e, ff, g, _, he, hf, hg = (f(x[i, t]) for x in terms)
+                    c0 = np.array([[p, q], [r, p], [he, hf], [hg, he]])
                     cm = np.array([[-ff, e], [-e, g], [-q, p], [-p, r]])
                     (z00, z01), (z10, z11), (w00, w01), (w10, w11) = c0 + np.matmul(
                         cm, np.array([[sa, sb], [sb, sc]])

@@ -46,7 +46,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from fractions import Fraction
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -62,6 +62,7 @@ __all__ = [
     "member_rows",
     "stiffness_blocks",
     "stiffness_coefficients",
+    "transfer_factors",
     "transfer_phi",
     "transfer_rows",
     "transfer_terms",
@@ -401,7 +402,8 @@ class TransferTerms(NamedTuple):
     """The distinct entries of a short member's transfer matrix of (w, theta, M, V).
 
     ``T11 = T22 = [[tp, tq], [tr, tp]]``, ``T12 = [[te, tf], [tg, te]]``,
-    ``T21 = th T12``.
+    ``T21 = th T12 = [[th_te, th_tf], [th_tg, th_te]]`` (each of these computed in the
+    factor form of `transfer_rows`: th times the T12 entry to rounding).
     """
 
     tp: np.ndarray
@@ -411,6 +413,9 @@ class TransferTerms(NamedTuple):
     tf: np.ndarray
     tg: np.ndarray
     th: np.ndarray
+    th_te: np.ndarray
+    th_tf: np.ndarray
+    th_tg: np.ndarray
 
 
 def transfer_terms(
@@ -425,32 +430,67 @@ def transfer_terms(
     u : ndarray
         nu^4 where the series is wanted (small), 0 elsewhere.
     """
-    return TransferTerms(*transfer_rows(length, ei, b4, _horner(_PHI_SERIES, u)))
+    factors = transfer_factors(length, ei)
+    rows = transfer_rows(factors, b4 * factors[L4_ROW], _horner(_PHI_SERIES, u))
+    return TransferTerms(*rows)
+
+
+#: the rows of `transfer_factors`: the 10 of `transfer_rows`, then l^4
+L4_ROW = 10
+#: `transfer_rows`' rows 0..5 and 7..9: phi_k times its factor, and which phi_k
+_PHI_ROWS = np.array([0, 1, 3, 2, 3, 1])
+_PHI_PRODUCTS = np.array([2, 3, 1])
+
+
+def transfer_factors(length: np.ndarray, ei: np.ndarray) -> np.ndarray:
+    """The member factors of `transfer_rows`, (11, *broadcast shape): 1, l, 1 / (6 l),
+    l^2 / (2 EI), l^3 / (6 EI), l / EI, EI^2 / l^4, EI / (2 l^2), EI / (6 l), EI / l^3,
+    and l^4 (to form u = beta^4 l^4)."""
+    length, ei = np.asarray(length, dtype=float), np.asarray(ei, dtype=float)
+    out = np.empty((11, *np.broadcast_shapes(length.shape, ei.shape)))
+    l2 = length * length
+    out[0] = 1.0
+    out[1] = length
+    np.divide(_ONE, _SIX * length, out=out[2])
+    np.divide(l2, _TWO * ei, out=out[3])
+    np.divide(l2 * length, _SIX * ei, out=out[4])
+    np.divide(length, ei, out=out[5])
+    np.divide(ei, l2, out=out[7])
+    np.multiply(out[7], out[7], out=out[6])
+    out[7] /= _TWO
+    np.divide(ei, _SIX * length, out=out[8])
+    np.divide(ei, l2 * length, out=out[9])
+    np.multiply(l2, l2, out=out[10])
+    return out
 
 
 def transfer_rows(
-    length: np.ndarray,
-    ei: np.ndarray,
-    b4: np.ndarray,
-    phi: np.ndarray,
-    out: np.ndarray | None = None,
+    factors: np.ndarray, u: np.ndarray, phi: np.ndarray, out: np.ndarray | None = None
 ) -> np.ndarray:
-    """`TransferTerms` (tp, tq, tr, te, tf, tg, th) as one array (7, ...) (or into
-    ``out``), from ``phi`` (4, ...): phi_0..phi_3 (`transfer_phi`)."""
+    """`TransferTerms` (tp, tq, tr, te, tf, tg, th) and th te, th tf, th tg (the entries
+    of T21 = th T12) as one array (10, ...) (or into ``out``).
+
+    Parameters
+    ----------
+    factors : ndarray
+        `transfer_factors` of the members, (11, ...).
+    u : ndarray
+        nu^4 = beta^4 l^4.
+    phi : ndarray
+        phi_0..phi_3 (`transfer_phi`), (4, ...).
+
+    Every row is a member factor times phi_k, times u in tr and in the T21 entries:
+    tp = phi_0, tq = l phi_1, tr = u phi_3 / (6 l), te = l^2 phi_2 / (2 EI),
+    tf = l^3 phi_3 / (6 EI), tg = l phi_1 / EI, th = EI^2 beta^4 = u EI^2 / l^4,
+    th te = u EI phi_2 / (2 l^2), th tf = u EI phi_3 / (6 l), th tg = u EI phi_1 / l^3.
+    """
     if out is None:
-        out = np.empty((7, *np.broadcast_shapes(length.shape, ei.shape, b4.shape, phi.shape[1:])))
-    p0, p1, p2, p3 = phi
-    l3 = length**3
-    out[0] = p0
-    np.multiply(length, p1, out=out[1])
-    np.multiply(b4 * l3, p3, out=out[2])
-    out[2] /= _SIX
-    np.multiply(length**2, p2, out=out[3])
-    out[3] /= _TWO * ei
-    np.multiply(l3, p3, out=out[4])
-    out[4] /= _SIX * ei
-    np.divide(out[1], ei, out=out[5])
-    np.multiply(ei * ei, b4, out=out[6])
+        out = np.empty((10, *np.broadcast_shapes(factors.shape[1:], u.shape, phi.shape[1:])))
+    np.multiply(phi[_PHI_ROWS], factors[:6], out=out[:6])
+    np.multiply(phi[_PHI_PRODUCTS], factors[7:10], out=out[7:])
+    np.multiply(factors[6], u, out=out[6])
+    out[2] *= u
+    out[7:] *= u
     return out
 
 
@@ -500,6 +540,11 @@ class Member:
     def loaded(self) -> bool:
         """True for members with axial force and foundation terms (`.loaded`)."""
         return self.axial is not None
+
+    @cached_property
+    def euler_factors(self) -> np.ndarray:
+        """`transfer_factors` of the members, (11, n) (computed once)."""
+        return transfer_factors(self.length, self.stiffness)
 
     def rows(self) -> np.ndarray:
         """(l, E I, rho A[, kappa G A, rho I[, N, k_G, k]]) of every member, (n, 3, 5 or 8)."""

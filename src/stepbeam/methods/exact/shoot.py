@@ -25,7 +25,7 @@ import numpy as np
 from scipy.linalg import lapack
 
 from .._timoshenko import S_SERIES, long_basis, transfer_matrix
-from .member import NU_TRANSFER, transfer_phi, transfer_rows
+from .member import L4_ROW, NU_TRANSFER, transfer_factors, transfer_phi, transfer_rows
 from .sweep import MemberChain
 
 __all__ = [
@@ -90,7 +90,8 @@ class Basis:
                 ref = reference_length(chain, omega)
             e0, el = euler_states(kinds.length[None, :], kinds.stiffness[None, :], b4.T, short,
                                   None if ref is None else ref.T,
-                                  None if beta is None else beta.T)
+                                  None if beta is None else beta.T,
+                                  kinds.euler_factors[:, None, :])
         self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
 
 
@@ -101,6 +102,7 @@ def euler_states(
     short: np.ndarray,
     ref: np.ndarray | None,
     beta: np.ndarray | None = None,
+    factors: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """SI end states (w, theta, M, V) of Euler-Bernoulli members' basis functions.
 
@@ -116,6 +118,8 @@ def euler_states(
         Its scale s [m] (`reference_length`), needed where ``short``.
     beta : ndarray, optional
         beta [1/m], the 4th root of ``b4``, if at hand.
+    factors : ndarray, optional
+        `.member.transfer_factors` of ``length`` and ``ei``, (11, ...), if at hand.
 
     Returns
     -------
@@ -123,15 +127,17 @@ def euler_states(
         At x = 0 and x = l: rows the state, columns the four coefficients (views of
         arrays whose state axes lead).
     """
+    if short.any() and factors is None:
+        factors = transfer_factors(length, ei)
     if short.all():
-        assert ref is not None
-        e0, el = _short_states(b4, length, ei, ref)
+        assert ref is not None and factors is not None
+        e0, el = _short_states(b4, factors, ei, ref)
     elif not short.any():
         beta = np.sqrt(np.sqrt(b4)) if beta is None else beta
         e0, el = _long_states(beta * length, beta, ei)
     else:
-        assert ref is not None
-        s0, sl = _short_states(np.where(short, b4, 0.0), length, ei, ref)
+        assert ref is not None and factors is not None
+        s0, sl = _short_states(np.where(short, b4, 0.0), factors, ei, ref)
         beta = np.sqrt(np.sqrt(b4)) if beta is None else beta
         beta_l = np.where(short, 1.0 / length, beta)
         l0, ll = _long_states(beta_l * length, beta_l, ei)
@@ -266,20 +272,23 @@ def member_states(
 
 
 def _short_states(
-    b4: np.ndarray, length: np.ndarray, ei: np.ndarray, ref: np.ndarray
+    b4: np.ndarray, factors: np.ndarray, ei: np.ndarray, ref: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Transfer basis: coefficients (w0, theta0 s, M0 s^2/EI, V0 s^3/EI), s = ``ref``.
+    """Transfer basis: coefficients (w0, theta0 s, M0 s^2/EI, V0 s^3/EI), s = ``ref``
+    (``factors``: the members' `.member.transfer_factors`).
 
     Returns the states at x = 0 and x = l, each (4, 4, *b4.shape) (state axes first).
     """
-    nu4 = b4 * length**4
+    nu4 = b4 * factors[L4_ROW]
     shape = nu4.shape
-    d = _stacked([np.ones_like(nu4), 1.0 / ref, ei / ref**2, ei / ref**3], shape)
-    # the distinct entries (`.member.transfer_rows`: tp, tq, tr, te, tf, tg, th), and
-    # th te, th tf, th tg of T21 = ei^2 beta^4 T12 in place of th
-    terms = np.empty((9, *shape))
-    transfer_rows(length, ei, b4, transfer_phi(nu4), out=terms[:7])
-    terms[6:] = terms[6] * terms[3:6]
+    d = np.empty((4, *shape))  # 1, 1 / s, EI / s^2, EI / s^3
+    d[0] = 1.0
+    np.divide(1.0, ref, out=d[1])
+    np.multiply(d[1], d[1], out=d[2])
+    d[2] *= ei
+    np.multiply(d[2], d[1], out=d[3])
+    # the distinct entries (`.member.transfer_rows`)
+    terms = transfer_rows(factors, nu4, transfer_phi(nu4))
     eye = _EYE4.reshape(4, 4, *(1,) * len(shape))
     return eye * d, terms[_TRANSFER_INDEX] * d
 
@@ -299,22 +308,31 @@ def _long_states(
 
     Returns the states at x = 0 and x = l, each (4, 4, *nu.shape) (state axes first).
     """
-    e = np.exp(-nu)
-    one = np.ones_like(nu)
     shape = nu.shape
     expand = (slice(None), slice(None), *(None,) * len(shape))
-    values = _stacked([np.cos(nu), np.sin(nu), e, one], shape)
+    values = np.empty((4, *shape))  # cos nu, sin nu, exp(-nu), 1
+    np.cos(nu, out=values[0])
+    np.sin(nu, out=values[1])
+    np.exp(np.negative(nu, out=values[2]), out=values[2])
+    values[3] = 1.0
     # rows (w, theta, M, V) / factor at x = 0 and x = l
-    factor = _stacked([one, beta, ei * beta**2, ei * beta**3], shape)[:, None]
-    at0 = _stacked([one, one, one, e], shape)[None, :] * _LONG_SIGN0[expand]
+    factor = np.empty((4, *shape))  # 1, beta, EI beta^2, EI beta^3
+    factor[0] = 1.0
+    factor[1] = beta
+    np.multiply(beta, beta, out=factor[2])
+    factor[2] *= ei
+    np.multiply(factor[2], beta, out=factor[3])
+    at0 = _LONG_SIGN0[expand] * factor[:, None]
+    at0[:, 3] *= values[2]
     at_l = values[_LONG_INDEX] * _LONG_SIGNL[expand]
-    return at0 * factor, at_l * factor
+    at_l *= factor[:, None]
+    return at0, at_l
 
 
 #: entry (i, j) of the transfer matrix as an index into the distinct entries of
-#: `_short_states`: T11 = T22 = [[t0, t1], [t2, t0]], T12 = [[t3, t4], [t5, t3]],
-#: T21 = ei^2 beta^4 T12 = [[t6, t7], [t8, t6]]
-_TRANSFER_INDEX = np.array([[0, 1, 3, 4], [2, 0, 5, 3], [6, 7, 0, 1], [8, 6, 2, 0]])
+#: `_short_states` (`.member.transfer_rows`): T11 = T22 = [[t0, t1], [t2, t0]],
+#: T12 = [[t3, t4], [t5, t3]], T21 = ei^2 beta^4 T12 = [[t7, t8], [t9, t7]]
+_TRANSFER_INDEX = np.array([[0, 1, 3, 4], [2, 0, 5, 3], [7, 8, 0, 1], [9, 7, 2, 0]])
 
 
 def node_scales(s: np.ndarray, ei: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -41,7 +41,19 @@ import numpy as np
 from ...model import Beam
 from .._common import attachments_on_nodes, split_at_attachments
 from .._timoshenko import member_grid, member_values
-from .member import _HALF, _ONE, _PI, _TWO, _ZERO, NU_TRANSFER, Member, member_rows, transfer_rows
+from .member import (
+    _HALF,
+    _ONE,
+    _PI,
+    _TWO,
+    _ZERO,
+    L4_ROW,
+    NU_TRANSFER,
+    Member,
+    member_rows,
+    transfer_factors,
+    transfer_rows,
+)
 
 __all__ = [
     "MemberChain",
@@ -359,7 +371,8 @@ class _Values:
                 kinds.stiffness, kinds.shear, kinds.mass, kinds.rotary, kinds.length, omega
             ))
             return
-        self._euler(kinds.length[:, None], kinds.stiffness[:, None], kinds.beta4(omega))
+        self._euler(kinds.length[:, None], kinds.stiffness[:, None], kinds.beta4(omega),
+                    kinds.euler_factors[:, :, None])
 
     @classmethod
     def of_members(
@@ -385,8 +398,12 @@ class _Values:
             out._euler(length, ei, rho_a / ei * (omega * omega)[None, :])
         return out
 
-    def _euler(self, length: np.ndarray, ei: np.ndarray, b4: np.ndarray) -> None:
-        """Euler-Bernoulli members (`.member`), transfer terms where nu <= NU_TRANSFER."""
+    def _euler(
+        self, length: np.ndarray, ei: np.ndarray, b4: np.ndarray,
+        factors: np.ndarray | None = None,
+    ) -> None:
+        """Euler-Bernoulli members (`.member`), transfer terms where nu <= NU_TRANSFER
+        (``factors``: the members' `.member.transfer_factors`, if at hand)."""
         rows = member_rows(length, ei, b4)
         self.nu = rows.nu
         self.j0 = rows.j0
@@ -395,9 +412,9 @@ class _Values:
         self._flags()
         if rows.phi is not None:
             # T11 = T22 = [[tp, tq], [tr, tp]], T12 = [[te, tf], [tg, te]], T21 = th T12
-            t = np.empty((10, *rows.nu.shape))
-            transfer_rows(length, ei, b4, rows.phi, out=t[:7])
-            np.multiply(t[6], t[3:6], out=t[7:])
+            if factors is None:
+                factors = transfer_factors(length, ei)
+            t = transfer_rows(factors, b4 * factors[L4_ROW], rows.phi)
             self.t = t
             shape = (*rows.nu.shape, 4, 2)
             self.c = _terms(t, _EULER_C, _EULER_C_SIGNS, (1, 2, 0)).reshape(shape)
