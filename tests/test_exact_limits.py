@@ -45,6 +45,24 @@ def test_absurd_lengths_are_refused_with_the_value(length):
         modal_analysis(Beam([Segment(length, Circle(0.02), STEEL)]), "exact", 2)
 
 
+@pytest.mark.parametrize(
+    ("value", "text"),
+    [
+        (1e-40, "segment length = 1e-40 m (its 4th power)"),
+        (1e-60, "segment length = 1e-60 m (its 4th power)"),
+    ],
+)
+def test_the_methods_own_range_check_names_the_quantity(value, text):
+    # behind the model's limits: a beam forged past them meets the exact method's check,
+    # which names the largest power out of its range (l^4 = 1e-160, 1e-240 < 1e-150)
+    beam = paper_beam()
+    short = Segment(1.0, Circle(0.02), STEEL)
+    object.__setattr__(short, "length", value)
+    object.__setattr__(beam, "segments", (short, *beam.segments[1:]))
+    with pytest.raises(BeamError, match=re.escape(text) + " is outside the range"):
+        exact._check_scales(beam, 3)
+
+
 def test_large_but_representable_lengths_still_scale_exactly():
     # omega L^2 sqrt(rho A / E I) is scale-free: lambda_1 = 1.8751040687... (clamped-free)
     for length in (1e-6, 1e6):

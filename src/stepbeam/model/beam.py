@@ -798,18 +798,18 @@ class Beam:
                 rows.append([0.0, 1.0])
         if self.has_axial_force:  # the axial force's work resists (or drives) a rotation
             rows.append([0.0, 1.0])
-        held = np.array(rows).reshape(-1, 2)
-        gram = held.T @ held
-        trace, det = gram[0, 0] + gram[1, 1], gram[0, 0] * gram[1, 1] - gram[0, 1] ** 2
         if not rows:
-            basis = np.eye(2)
-        elif det > 1e-6 * trace * trace:  # plainly both motions held (no SVD needed)
-            basis = np.zeros((0, 2))
-        else:
-            _, sing, vt = np.linalg.svd(held)
-            rank = int(np.sum(sing > 1e-9 * sing[0]))
-            basis = vt[rank:]
-        return np.asarray(basis * np.array([1.0, 1.0 / length]))
+            return np.asarray(np.eye(2) * np.array([1.0, 1.0 / length]))
+        # the Gram matrix of the held motions, in Python floats (a few rows)
+        g00 = math.fsum(a * a for a, _ in rows)
+        g01 = math.fsum(a * b for a, b in rows)
+        g11 = math.fsum(b * b for _, b in rows)
+        trace, det = g00 + g11, g00 * g11 - g01 * g01
+        if det > 1e-6 * trace * trace:  # plainly both motions held (no SVD needed)
+            return np.zeros((0, 2))
+        _, sing, vt = np.linalg.svd(np.array(rows))
+        rank = int(np.sum(sing > 1e-9 * sing[0]))
+        return np.asarray(vt[rank:] * np.array([1.0, 1.0 / length]))
 
     def _repr_html_(self) -> str:
         """A notebook's view: the beam's drawing and data tables.

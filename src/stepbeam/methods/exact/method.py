@@ -26,16 +26,14 @@ up to three step changes in cross-section, Int. J. Mech. Sci. 44 (2002) 2541-255
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
-from functools import partial
 from typing import Any
 
 import numpy as np
 
 from ...errors import BeamError, SolverError
 from ...model import THEORIES as MODEL_THEORIES
-from ...model import Beam
+from ...model import Beam, Segment
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
 from .._common import (
     check_choice,
@@ -368,10 +366,11 @@ def _sweep_chunk() -> int:
 
 def _check_scales(beam: Beam, n_modes: int) -> None:
     """Refuse magnitudes whose powers the method forms would overflow or underflow."""
-    worst: tuple[float, Callable[[], str]] | None = None
+    worst: tuple[float, int, int] | None = None  # |log10|, segment, which (`_scale_text`)
     length = beam.length
     log_length = math.log10(length) if math.isfinite(length) and length > 0.0 else math.nan
-    for seg in beam.segments:
+    log_modes = 4.0 * math.log10(math.pi * (n_modes + 2))
+    for i, seg in enumerate(beam.segments):
         ei, mu, ell = seg.bending_stiffness, seg.mass_per_length, seg.length
         for name, v in (("segment length", ell), ("beam length", length), ("E I", ei),
                         ("rho A", mu)):
@@ -379,37 +378,53 @@ def _check_scales(beam: Beam, n_modes: int) -> None:
                 unit = {"E I": "N m^2", "rho A": "kg/m"}.get(name, "m")
                 raise BeamError(f"exact: {name} = {v:g} {unit} is not a positive finite number")
         lei, lmu, lell = math.log10(ei), math.log10(mu), math.log10(ell)
-        logs: list[tuple[float, Callable[[], str]]] = [
-            (4.0 * lell, partial("segment length = {:g} m (its 4th power)".format, ell)),
-            (3.0 * log_length, partial("beam length = {:g} m (its cube)".format, length)),
-            (lei - 3.0 * lell, partial("E I / l^3 = {:g} / {:g}^3".format, ei, ell)),
-            (lmu + lell, partial("rho A l = {:g} * {:g}".format, mu, ell)),
+        logs = [
+            4.0 * lell,
+            3.0 * log_length,
+            lei - 3.0 * lell,
+            lmu + lell,
             # omega^2 of mode n_modes ~ (n pi)^4 E I / (rho A L^4)
-            (lei - lmu - 4.0 * log_length + 4.0 * math.log10(math.pi * (n_modes + 2)),
-             partial("omega^2 ~ E I / (rho A L^4) = {:g} / ({:g} * {:g}^4)".format,
-                     ei, mu, length)),
+            lei - lmu - 4.0 * log_length + log_modes,
         ]
         # loads relative to the bending stiffness (0 is none): a foundation or an axial
         # force 1e-200 of it puts a would-be rigid-body mode at omega ~ 1e-100 rad/s
-        for value, name, unit, power in (
-            (seg.foundation, "foundation", "N/m^2", 4.0),
-            (seg.foundation_shear, "foundation_shear", "N", 2.0),
-            (abs(seg.axial_force), "axial_force", "N", 2.0),
-        ):
-            if value > 0.0:
-                logs.append((
-                    math.log10(value) + power * lell - lei,
-                    partial("{0} l^{3:g} / E I = {1:g} {2} * {4:g}^{3:g} / {5:g} (a load meant "
-                            "to be none is 0)".format, name, value, unit, power, ell, ei),
-                ))
-        for v, what in logs:
+        for value, _, _, power in _loads_of(seg):
+            logs.append(math.log10(value) + power * lell - lei if value > 0.0 else 0.0)
+        for j, v in enumerate(logs):
             if abs(v) > _LOG_RANGE and (worst is None or abs(v) > worst[0]):
-                worst = (abs(v), what)
+                worst = (abs(v), i, j)
     if worst is not None:
         raise BeamError(
-            f"exact: {worst[1]()} is outside the range the method computes in "
-            f"(10^-{_LOG_RANGE:g} .. 10^{_LOG_RANGE:g} in SI units); rescale the model"
+            f"exact: {_scale_text(beam, worst[1], worst[2])} is outside the range the method "
+            f"computes in (10^-{_LOG_RANGE:g} .. 10^{_LOG_RANGE:g} in SI units); rescale the "
+            "model"
         )
+
+
+def _loads_of(seg: Segment) -> tuple[tuple[float, str, str, float], ...]:
+    """A segment's loads as (value, name, unit, power of l in value l^power / E I)."""
+    return (
+        (seg.foundation, "foundation", "N/m^2", 4.0),
+        (seg.foundation_shear, "foundation_shear", "N", 2.0),
+        (abs(seg.axial_force), "axial_force", "N", 2.0),
+    )
+
+
+def _scale_text(beam: Beam, i: int, which: int) -> str:
+    """What check ``which`` of `_check_scales` on segment ``i`` looked at, in words."""
+    seg, length = beam.segments[i], beam.length
+    ei, mu, ell = seg.bending_stiffness, seg.mass_per_length, seg.length
+    texts = [
+        f"segment length = {ell:g} m (its 4th power)",
+        f"beam length = {length:g} m (its cube)",
+        f"E I / l^3 = {ei:g} / {ell:g}^3",
+        f"rho A l = {mu:g} * {ell:g}",
+        f"omega^2 ~ E I / (rho A L^4) = {ei:g} / ({mu:g} * {length:g}^4)",
+    ]
+    for value, name, unit, power in _loads_of(seg):
+        texts.append(f"{name} l^{power:g} / E I = {value:g} {unit} * {ell:g}^{power:g} / "
+                     f"{ei:g} (a load meant to be none is 0)")
+    return texts[which]
 
 
 def _groups(roots: Roots) -> list[list[int]]:
