@@ -174,7 +174,10 @@ def node_of(x: np.ndarray, position: float, length: float, what: str) -> int:
 
     Within the model's one tolerance, `NODE_TOLERANCE` times the beam's ``length``.
     """
-    k = min(max(int(np.searchsorted(x, position)), 1), len(x) - 1) if len(x) > 1 else 0
+    last = len(x) - 1
+    if position == x[0] or position == x[last]:  # an end (every support)
+        return 0 if position == x[0] else last
+    k = min(max(int(np.searchsorted(x, position)), 1), last) if last else 0
     if k and abs(x[k - 1] - position) <= abs(x[k] - position):
         k -= 1
     if abs(x[k] - position) > NODE_TOLERANCE * length:

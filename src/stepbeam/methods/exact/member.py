@@ -571,7 +571,12 @@ class Member:
     def beta4(self, omega: np.ndarray) -> np.ndarray:
         """beta^4 = omega^2 rho A / (E I), shape (n_members, n_omega) [1/m^4]."""
         omega = np.asarray(omega, dtype=float)
-        return np.asarray((self.mass / self.stiffness)[:, None] * (omega * omega)[None, :])
+        return np.asarray(self._b4_per_omega2 * (omega * omega)[None, :])
+
+    @cached_property
+    def _b4_per_omega2(self) -> np.ndarray:
+        """rho A / (E I) of every member, (n_members, 1) [s^2/m^4] (computed once)."""
+        return (self.mass / self.stiffness)[:, None]
 
     def nu(self, omega: np.ndarray) -> np.ndarray:
         """nu = beta l, shape (n_members, n_omega)."""

@@ -26,7 +26,7 @@ from scipy.linalg import lapack
 
 from .._timoshenko import S_SERIES, long_basis, transfer_matrix
 from .member import L4_ROW, NU_TRANSFER, transfer_factors, transfer_phi, transfer_rows
-from .sweep import MemberChain
+from .sweep import MemberChain, node_means
 
 __all__ = [
     "KL",
@@ -350,10 +350,7 @@ def node_scales(s: np.ndarray, ei: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ls : ndarray, shape (n, N + 1)
     es : ndarray, shape (N + 1,) or (n, N + 1)
     """
-    ls = np.concatenate([s[:, :1], np.sqrt(s[:, :-1] * s[:, 1:]), s[:, -1:]], axis=1)
-    es = np.concatenate(
-        [ei[..., :1], np.sqrt(ei[..., :-1] * ei[..., 1:]), ei[..., -1:]], axis=-1
-    )
+    ls, es = node_means(s), node_means(ei)
     return ls, es
 
 
@@ -379,7 +376,7 @@ def _parts(
         waves = (b4, beta)
     basis = Basis(chain, omega, short, ref, waves)
     om2 = np.zeros_like(omega) if chain.members.buckling else omega * omega
-    ls, es = node_scales(ref[chain.kinds].T, chain.members.stiffness)
+    ls, es = node_means(ref[chain.kinds].T), chain.node_stiffness
     nt = chain.k_t - chain.mass * om2[:, None]  # (n, N + 1)
     nr = chain.k_r - chain.inertia * om2[:, None]
     return basis.e0, basis.el, ls, es, nt, nr, chain.free

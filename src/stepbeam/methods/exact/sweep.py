@@ -130,6 +130,12 @@ class MemberChain:
         inertia = np.stack([self.mass, self.inertia], axis=1)[:, :, None]
         return members, springs, inertia
 
+    @cached_property
+    def node_stiffness(self) -> np.ndarray:
+        """Each node's E I [N m^2], the geometric mean of its two members' (`node_means`),
+        (N + 1,)."""
+        return node_means(self.members.stiffness)
+
     @property
     def degrees_of_freedom(self) -> int:
         """Unknowns of the assembled dynamic stiffness."""
@@ -149,6 +155,12 @@ class MemberChain:
             kind_members=self.kind_members,
             theory=self.theory,
         )
+
+
+def node_means(v: np.ndarray) -> np.ndarray:
+    """Per node, the geometric mean of the values ``v`` (..., N) of its two members (an end
+    node: its one member's), (..., N + 1)."""
+    return np.concatenate([v[..., :1], np.sqrt(v[..., :-1] * v[..., 1:]), v[..., -1:]], axis=-1)
 
 
 def build_chain(beam: Beam, buckling: bool = False) -> MemberChain:
@@ -172,7 +184,9 @@ def chain_arrays(
     x = np.array(split.boundaries, dtype=float)
     on = attachments_on_nodes(split, x)
     k_t, k_r, mass, inertia = on.k_t, on.k_r, on.mass, on.inertia
-    free = np.column_stack([~on.held_t, ~on.held_r])
+    free = np.empty((len(x), 2), dtype=bool)
+    np.logical_not(on.held_t, out=free[:, 0])
+    np.logical_not(on.held_r, out=free[:, 1])
     # a held DOF's springs and inertia do no work
     k_t[~free[:, 0]] = 0.0
     mass[~free[:, 0]] = 0.0
