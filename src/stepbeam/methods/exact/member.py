@@ -576,7 +576,7 @@ class Member:
     @cached_property
     def _b4_per_omega2(self) -> np.ndarray:
         """rho A / (E I) of every member, (n_members, 1) [s^2/m^4] (computed once)."""
-        return (self.mass / self.stiffness)[:, None]
+        return np.asarray(self.mass / self.stiffness)[:, None]
 
     def nu(self, omega: np.ndarray) -> np.ndarray:
         """nu = beta l, shape (n_members, n_omega)."""

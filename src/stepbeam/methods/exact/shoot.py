@@ -679,14 +679,17 @@ def null_vectors(
     if given:
         assert systems is not None
         matrices = np.stack([a for a in (systems[t] for t in given) if a is not None])
-        singular = np.flatnonzero(np.linalg.slogdet(matrices)[0] == 0.0)
+        start = np.stack([starts[t] for t in given])
+        found = _dense_null_vectors(matrices, start)
+        singular = np.flatnonzero(np.linalg.slogdet(matrices)[0] == 0.0 if found is None
+                                  else np.zeros(0, dtype=bool))
         if len(singular):  # singular to LU at the root: move its diagonal by a rounding
             # error of its largest entry (as the band path moves omega by one), the null
             # vector by that over the second smallest singular value
             diagonal = np.arange(size)
             largest = np.abs(matrices[singular]).max(axis=(1, 2))
             matrices[singular[:, None], diagonal, diagonal] += 4.0 * _EPS * largest[:, None]
-        found = _dense_null_vectors(matrices, np.stack([starts[t] for t in given]))
+            found = _dense_null_vectors(matrices, start)
         if found is not None:
             for t, x in zip(given, found, strict=True):
                 out[t] = x.reshape(1, chain.members.n, 4)
