@@ -288,7 +288,8 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     """The peak search of shapes of one chain, all shapes together.
 
     Per shape: the deflection at 8 samples per half wave (at least 3 per member), then
-    Newton's method on w' = 0 from both sides of its 4 largest sampled extrema, each
+    Newton's method on w' = 0 from its 4 largest sampled extrema (from both sides of one
+    sampled at a member's end), each
     shape stopping when its own steps are below `_CONVERGED` of the member (or after
     `_NEWTON_STEPS`). Every step evaluates the points of all shapes at once; what a
     shape finds does not depend on the others.
@@ -321,11 +322,20 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
         top, owner = top[order], owner[order]
         keep = np.cumsum(per_owner)[owner] - np.arange(len(top)) <= 4
         top, owner = top[keep], owner[keep]
-    # Newton from both sides of each sampled peak (a peak sampled at a node may lie in
+    # Newton from a sampled peak whose neighbours are samples of its member (the extremum
+    # lies between them), else from both sides of it (a peak sampled at a node may lie in
     # either member next to it), still grouped by shape
-    mid = (xs[1:] + xs[:-1]) / 2
-    owner = np.repeat(owner, 2)
-    x, w_x = _newton(points, chain, n_shapes, owner, mid[np.stack([top - 1, top], axis=1).ravel()])
+    member = np.repeat(np.arange(counts.size), counts.ravel())  # of every sample
+    inner = (member[top - 1] == member[top]) & (member[top + 1] == member[top])
+    if np.count_nonzero(inner) == len(inner):
+        starts = xs[top]
+    else:
+        mid = (xs[1:] + xs[:-1]) / 2
+        sides = np.stack([np.where(inner, xs[top], mid[top - 1]), mid[top]], axis=1)
+        keep = np.stack([np.ones(len(top), dtype=bool), ~inner], axis=1).ravel()
+        starts, owner = sides.ravel()[keep], np.repeat(owner, 2)[keep]
+    x, w_x = _newton(points, chain, n_shapes, owner, starts,
+                     (points.length / (counts.ravel() - 1)))
     order = np.lexsort((x, owner))
     return _Found(xs, w, shape_of, x[order], w_x[order], owner[order])
 
@@ -336,9 +346,14 @@ def _newton(
     n_shapes: int,
     owner: np.ndarray,
     x: np.ndarray,
+    spacing: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Newton's method on w' = 0 from ``x`` [m] (points of shapes ``owner``), each point
-    held in the member it starts in.
+    held in the member it starts in; ``spacing`` [m] is every row's sample spacing.
+
+    A start lies within a spacing and a half of the extremum it looks for; a point whose
+    step is longer than twice its member's spacing has none near it and stays where it
+    is (its deflection, a value of the shape, still counts).
 
     A shape's points end at the first step at which none of them moves by more than
     `_CONVERGED` of its member: the points before that step, w there equal to w at the
@@ -348,9 +363,10 @@ def _newton(
     count = len(x)
     if count == 0:
         return x, x
-    at, left, length = points.at(owner * chain.members.n + chain.x[1:-1].searchsorted(
-        x, side="right"), 3)
+    k = owner * chain.members.n + chain.x[1:-1].searchsorted(x, side="right")
+    at, left, length = points.at(k, 3)
     tolerance = _CONVERGED * length
+    reach = 2.0 * spacing[k]
     seen_xi = np.empty((_NEWTON_STEPS + 1, count))  # iterates, from the member's left end
     seen = np.empty((_NEWTON_STEPS + 1, 3, count))  # w, w', w'' there
     np.subtract(x, left, out=seen_xi[0])
@@ -364,7 +380,10 @@ def _newton(
         if np.count_nonzero(curvature) < count:  # no step where w'' = 0
             curvature = np.where(curvature != 0.0, curvature, np.inf)
         moved = seen_xi[t + 1]
-        np.subtract(xi, slope / curvature, out=moved)
+        step = slope / curvature
+        if np.count_nonzero(np.abs(step) > reach):
+            step = np.where(np.abs(step) <= reach, step, 0.0)
+        np.subtract(xi, step, out=moved)
         np.minimum(np.maximum(moved, 0.0, out=moved), length, out=moved)
         if t > 2 and not np.count_nonzero(np.abs(moved - xi) > tolerance):
             steps = t + 1
