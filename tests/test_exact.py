@@ -411,6 +411,44 @@ def test_max_normalization_finds_the_peak_next_to_a_step(method):
         assert 1 - 1e-6 < peak < 1 + 1e-9
 
 
+_PEAK_AT_A_NODE = {
+    # stepped beams whose largest sample of a mode sits on a node, the peak just inside
+    # the member on one side (found among random beams, the digits as drawn: the
+    # rounding of the node's two samples decides which member the search looks into;
+    # mode 1 of the first and mode 4 of the second were normalized to 0.989 and 0.984 of
+    # their peak before the search started from both members next to a node)
+    "pinned-clamped": Beam(
+        [Segment(length, Circle(d), STEEL) for length, d in (
+            (0.42956660275862013, 0.00687108534635002),
+            (0.8088813474079842, 0.01607091383743352),
+            (0.07787209169903632, 0.025991570878564244),
+            (0.7319633902294483, 0.024621430554750145))],
+        left="pinned", right="clamped"),
+    "pinned-free, spring": Beam(
+        [Segment(length, Circle(d), STEEL) for length, d in (
+            (0.29359998233913776, 0.007131468764810045),
+            (0.7554929577402996, 0.019427749288083346),
+            (0.43723266799079624, 0.01998646628567366),
+            (0.11252955023057758, 0.04301787155914529),
+            (0.1777716345483094, 0.017848566846409526),
+            (0.7347812049759238, 0.020676481495276545),
+            (0.5314673413720411, 0.019858559988061852),
+            (0.5821627151036034, 0.01927922987879042))],
+        left="pinned", right="free", springs=[Spring(0.05510040159322456, 34234.7595127796)]),
+}
+
+
+@pytest.mark.parametrize("name", list(_PEAK_AT_A_NODE))
+def test_max_normalization_finds_a_peak_next_to_a_sampled_node(name):
+    """The unit maximum is the largest |w| of the shape: no grid value exceeds it (a grid
+    only samples the shape, so its maximum is at most the peak)."""
+    beam = _PEAK_AT_A_NODE[name]
+    x = np.linspace(0.0, beam.length, 40001)
+    for shape in modal_analysis(beam, "exact", 8).shapes:
+        peak = np.abs(shape.deflection(x)).max()
+        assert 1 - 1e-6 < peak <= 1 + 1e-12, (shape.number, peak)
+
+
 @pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])
 def test_peaks_found_together_equal_one_by_one(theory):
     """The "max" normalization finds the peaks of all of a solve's shapes in one search

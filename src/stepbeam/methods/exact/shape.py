@@ -36,6 +36,8 @@ _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(10)
 _SAMPLES_PER_RADIAN = 4.0 / np.pi  # 8 samples per half wave when looking for the peak
 #: Newton steps on w' = 0 at most, and the step (relative to the member) that ends them
 _NEWTON_STEPS = 5
+#: sampled extrema searched: those at least this fraction of the largest sample
+_CANDIDATE = 0.9
 _CONVERGED = 1e-9
 
 #: Euler-Bernoulli evaluation (`_EulerRows`): powers of beta x kept of the transfer
@@ -288,8 +290,8 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     """The peak search of shapes of one chain, all shapes together.
 
     Per shape: the deflection at 8 samples per half wave (at least 3 per member), then
-    Newton's method on w' = 0 from its 4 largest sampled extrema (from both sides of one
-    sampled at a member's end), each
+    Newton's method on w' = 0 from its sampled extrema within `_CANDIDATE` of the largest
+    (from both sides of one sampled at a member's end), each
     shape stopping when its own steps are below `_CONVERGED` of the member (or after
     `_NEWTON_STEPS`). Every step evaluates the points of all shapes at once; what a
     shape finds does not depend on the others.
@@ -316,11 +318,12 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     peak[ends - 1] = False
     top = np.flatnonzero(peak) + 1  # grouped by shape
     owner = shape_of[top]
-    per_owner = np.bincount(owner)
-    if per_owner.max(initial=0) > 4:  # the 4 largest of each shape
-        order = np.lexsort((size[top], owner))
-        top, owner = top[order], owner[order]
-        keep = np.cumsum(per_owner)[owner] - np.arange(len(top)) <= 4
+    # those within `_CANDIDATE` of the shape's largest (a sample is within a sixteenth
+    # of a wave of its extremum, so at least cos(pi / 16) = 0.98 of it)
+    largest = np.zeros(n_shapes)
+    np.maximum.at(largest, owner, size[top])
+    keep = size[top] >= _CANDIDATE * largest[owner]
+    if np.count_nonzero(keep) < len(keep):
         top, owner = top[keep], owner[keep]
     # Newton from a sampled peak whose neighbours are samples of its member (the extremum
     # lies between them), else from both sides of it (a peak sampled at a node may lie in
@@ -329,9 +332,12 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     inner = (member[top - 1] == member[top]) & (member[top + 1] == member[top])
     if np.count_nonzero(inner) == len(inner):
         starts = xs[top]
-    else:
-        mid = (xs[1:] + xs[:-1]) / 2
-        sides = np.stack([np.where(inner, xs[top], mid[top - 1]), mid[top]], axis=1)
+    else:  # the midpoints to the neighbouring samples at other x (a node's two samples
+        # are one point: the members on either side of it)
+        before = np.where(member[top - 1] == member[top], top - 1, top - 2)
+        after = np.where(member[top + 1] == member[top], top + 1, top + 2)
+        left, right = (xs[before] + xs[top]) / 2, (xs[top] + xs[after]) / 2
+        sides = np.stack([np.where(inner, xs[top], left), right], axis=1)
         keep = np.stack([np.ones(len(top), dtype=bool), ~inner], axis=1).ravel()
         starts, owner = sides.ravel()[keep], np.repeat(owner, 2)[keep]
     x, w_x = _newton(points, chain, n_shapes, owner, starts,
@@ -351,9 +357,10 @@ def _newton(
     """Newton's method on w' = 0 from ``x`` [m] (points of shapes ``owner``), each point
     held in the member it starts in; ``spacing`` [m] is every row's sample spacing.
 
-    A start lies within a spacing and a half of the extremum it looks for; a point whose
-    step is longer than twice its member's spacing has none near it and stays where it
-    is (its deflection, a value of the shape, still counts).
+    A start lies within a spacing of the extremum it looks for (a first Newton step of
+    at most 1.05 spacings at 8 samples per half wave); a point whose step is longer than
+    1.5 spacings has none near it and stays where it is (its deflection, a value of the
+    shape, still counts).
 
     A shape's points end at the first step at which none of them moves by more than
     `_CONVERGED` of its member: the points before that step, w there equal to w at the
@@ -363,10 +370,14 @@ def _newton(
     count = len(x)
     if count == 0:
         return x, x
+    if count == 1:  # as two points: einsum adds up a single one in another order
+        found_x, found_w = _newton(points, chain, n_shapes, np.repeat(owner, 2),
+                                   np.repeat(x, 2), spacing)
+        return found_x[:1], found_w[:1]
     k = owner * chain.members.n + chain.x[1:-1].searchsorted(x, side="right")
     at, left, length = points.at(k, 3)
     tolerance = _CONVERGED * length
-    reach = 2.0 * spacing[k]
+    reach = 1.5 * spacing[k]
     seen_xi = np.empty((_NEWTON_STEPS + 1, count))  # iterates, from the member's left end
     seen = np.empty((_NEWTON_STEPS + 1, 3, count))  # w, w', w'' there
     np.subtract(x, left, out=seen_xi[0])

@@ -397,9 +397,11 @@ class _Values:
         omega: np.ndarray,
         kga: np.ndarray | None = None,
         rho_i: np.ndarray | None = None,
+        factors: np.ndarray | None = None,
     ) -> _Values:
         """The values of members (N, n) [m, N m^2, kg/m, N, kg m], each column at its own
-        ``omega`` (n,) [rad/s]; Euler-Bernoulli members without ``kga`` and ``rho_i``."""
+        ``omega`` (n,) [rad/s]; Euler-Bernoulli members without ``kga`` and ``rho_i``
+        (``factors``: their `.member.transfer_factors`, if at hand)."""
         out = object.__new__(cls)
         out.pole = None
         out.tm = None
@@ -409,7 +411,7 @@ class _Values:
         if kga is not None and rho_i is not None:
             out._timoshenko(*member_values(ei, kga, rho_a, rho_i, length, omega[None, :]))
         else:
-            out._euler(length, ei, rho_a / ei * (omega * omega)[None, :])
+            out._euler(length, ei, rho_a / ei * (omega * omega)[None, :], factors)
         return out
 
     def _euler(
@@ -1102,9 +1104,11 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     members = np.empty((3, m.n, len(omega)))
     members[...] = columns
     length = members[0]
-    column = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
+    kga, rho_i = (None if v is None else v[:, None] for v in (m.shear, m.rotary))
+    factors = None if m.timoshenko else m.euler_factors[:, :, None]
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-        values = _Values.of_members(length, members[1], members[2], omega, *column)
+        values = _Values.of_members(length, members[1], members[2], omega, kga, rho_i,
+                                    factors)
         attach = springs - inertia * om2  # (N + 1, 2, n): k - omega^2 m of every node
         count, j0, rating, near = _left_count(chain.free, length, attach, values)
     twist = np.empty(len(omega), dtype=np.int64)
