@@ -637,9 +637,12 @@ class Beam:
         return replace(self, segments=tuple(segments))
 
     # ------------------------------------------------------------------ loads
-    @property
+    @cached_property
     def loadings(self) -> frozenset[Loading]:
-        """The loadings beyond free bending the beam carries (`LOADINGS`), e.g. none."""
+        """The loadings beyond free bending the beam carries (`LOADINGS`), e.g. none.
+
+        Computed once per beam (the beam is immutable).
+        """
         present = set()
         if self.has_axial_force:
             present.add("axial_force")
