@@ -146,14 +146,6 @@ def euler_states(
     return e0.transpose(axes), el.transpose(axes)
 
 
-def _stacked(values: list[np.ndarray], shape: tuple[int, ...]) -> np.ndarray:
-    """``values`` (each broadcasting to ``shape``) as one array (len(values), *shape)."""
-    out = np.empty((len(values), *shape))
-    for i, v in enumerate(values):
-        out[i] = v
-    return out
-
-
 def reference_length(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     """s = min(1 / beta, L) per member kind and omega, (kinds, n) [m].
 
