@@ -482,3 +482,31 @@ def test_max_normalization_makes_the_rightmost_of_tied_peaks_positive(pieces):
     for n, shape in enumerate(modal_analysis(beam, "exact", 4).shapes, start=1):
         expected = (-1) ** (n + 1) * np.sin(n * np.pi * x / beam.length)
         np.testing.assert_allclose(shape.deflection(x), expected, atol=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [5, 6, 7])
+def test_max_normalization_is_the_peak_of_random_stepped_beams(seed):
+    """200 random stepped beams per seed (1 to 8 segments, every support pair, a spring
+    or a point mass in three of ten, a third Timoshenko), 8 modes each: no value of a
+    "max"-normalized shape on a 40001-point grid exceeds 1 (a grid only samples the
+    shape), and the grid comes within 1e-6 of it."""
+    steel = Material(2.1e11, 7850.0, poisson_ratio=0.3)
+    rng = np.random.default_rng(seed)
+    ends = ["clamped", "pinned", "free", "sliding"]
+    for _ in range(200):
+        segments = [Segment(rng.uniform(0.05, 1), Circle(rng.uniform(0.005, 0.05)), steel)
+                    for _ in range(int(rng.integers(1, 9)))]
+        length = sum(s.length for s in segments)
+        masses = [PointMass(rng.uniform(0, length), rng.uniform(0, 5))] if rng.random() < 0.3 else []
+        springs = ([Spring(rng.uniform(0, length), 10 ** rng.uniform(2, 7))]
+                   if rng.random() < 0.3 else [])
+        theory = rng.choice(["euler-bernoulli", "euler-bernoulli", "timoshenko"])
+        beam = Beam(segments, left=rng.choice(ends), right=rng.choice(ends), masses=masses,
+                    springs=springs, theory=theory)
+        x = np.linspace(0.0, length, 40001)
+        for shape in modal_analysis(beam, "exact", 8).shapes:
+            if shape.rigid:
+                continue
+            peak = np.abs(shape.deflection(x)).max()
+            assert 1 - 1e-6 < peak <= 1 + 1e-12, (beam, shape.number, peak)
