@@ -170,6 +170,7 @@ _ORDER = np.array([0, 3, 2, 5, 4, 1])
 #: ... and where k1..k6 are in it
 _K_AT = np.argsort(_ORDER)
 #: k1..k6 (in that order) and Q, and these and phi_0..phi_3, the tables of `_series_rows`
+#: (and "phi": those of `transfer_phi`)
 _TABLES = {
     "k": np.vstack([_K_SERIES[_ORDER], _Q_SERIES]),
     "k+phi": np.vstack([_K_SERIES[_ORDER], _Q_SERIES, _PHI_SERIES]),
@@ -211,7 +212,7 @@ def _series_rows(name: str, u: np.ndarray) -> np.ndarray:
     return _horner_rows(_TABLES[name].T[:, :, None], u)
 
 
-@lru_cache(maxsize=16)
+@lru_cache(maxsize=32)
 def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
     """The table ``name`` of `_TABLES` as its terms, each (series, size), read-only."""
     table = _TABLES[name].T
@@ -226,13 +227,21 @@ def _expanded(name: str, size: int) -> tuple[np.ndarray, ...]:
 #: and the doubles are those of all `_TERMS` (checked at 2e5 points of [0, 1])
 TRANSFER_TERMS = 7
 _PHI_TRANSFER = np.ascontiguousarray(_PHI_SERIES[:, :TRANSFER_TERMS])
+_TABLES["phi"] = _PHI_TRANSFER
 assert NU_TRANSFER <= 2.8
 
 
 def transfer_phi(u: np.ndarray) -> np.ndarray:
     """Krylov-Duncan series phi_k(u) = k! sum_j u^j / (4j + k)!, k = 0..3, for u <= 61
     (`TRANSFER_TERMS` terms), shape (4, *u.shape)."""
-    return _horner(_PHI_TRANSFER, u)
+    u = np.asarray(u, dtype=float)
+    size = u.size
+    if size > _EXPAND:
+        return _horner(_PHI_TRANSFER, u)
+    # (the same operations on operands of one shape: `_series_rows`)
+    at = np.empty((4, size))
+    at[...] = u.reshape(size)
+    return _horner_rows(_expanded("phi", size), at).reshape(4, *u.shape)
 
 
 def stiffness_coefficients(nu: np.ndarray) -> tuple[np.ndarray, ...]:

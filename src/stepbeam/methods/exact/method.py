@@ -472,8 +472,8 @@ def _shapes(
             raise SolverError(
                 f"exact: no mode shape at omega = {omega[t]:.12g} rad/s (non-finite null vector)"
             )
-        short = short_kinds[chain.kinds, t]
-        reference = references[chain.kinds, t]
+        short = chain.by_member(short_kinds[:, t])
+        reference = chain.by_member(references[:, t])
         raw = [
             ExactModeShape(
                 number=n_rigid + k + 1,

@@ -92,7 +92,7 @@ class Basis:
                                   None if ref is None else ref.T,
                                   None if beta is None else beta.T,
                                   kinds.euler_factors[:, None, :])
-        self.e0, self.el = e0[:, chain.kinds], el[:, chain.kinds]
+        self.e0, self.el = chain.by_member(e0, 1), chain.by_member(el, 1)
 
 
 def euler_states(
@@ -127,12 +127,13 @@ def euler_states(
         At x = 0 and x = l: rows the state, columns the four coefficients (views of
         arrays whose state axes lead).
     """
-    if short.any() and factors is None:
+    n_short = np.count_nonzero(short)
+    if n_short and factors is None:
         factors = transfer_factors(length, ei)
-    if short.all():
+    if n_short == short.size:
         assert ref is not None and factors is not None
         e0, el = _short_states(b4, factors, ei, ref)
-    elif not short.any():
+    elif not n_short:
         beta = np.sqrt(np.sqrt(b4)) if beta is None else beta
         e0, el = _long_states(beta * length, beta, ei)
     else:
@@ -367,8 +368,10 @@ def _parts(
             ref = np.minimum(1.0 / beta, chain.x[-1] - chain.x[0])
         waves = (b4, beta)
     basis = Basis(chain, omega, short, ref, waves)
+    ls, es = node_means(chain.by_member(ref).T), chain.node_stiffness
+    if not chain.attached:  # no spring, mass or inertia: nothing to add (`_entries`)
+        return basis.e0, basis.el, ls, es, None, None, chain.free
     om2 = np.zeros_like(omega) if chain.members.buckling else omega * omega
-    ls, es = node_means(ref[chain.kinds].T), chain.node_stiffness
     nt = chain.k_t - chain.mass * om2[:, None]  # (n, N + 1)
     nr = chain.k_r - chain.inertia * om2[:, None]
     return basis.e0, basis.el, ls, es, nt, nr, chain.free
@@ -379,8 +382,8 @@ def band(
     el: np.ndarray,
     ls: np.ndarray,
     es: np.ndarray,
-    nt: np.ndarray,
-    nr: np.ndarray,
+    nt: np.ndarray | None,
+    nr: np.ndarray | None,
     free: np.ndarray,
 ) -> np.ndarray:
     """The banded system A from the members' basis end states, n systems at once.
@@ -391,8 +394,9 @@ def band(
         Basis end states of every member (`Basis`).
     ls, es : ndarray
         The nodes' `node_scales`, (n, N + 1) and (N + 1,) or (n, N + 1).
-    nt, nr : ndarray, shape (n, N + 1)
-        k_t - omega^2 m and k_r - omega^2 J at every node.
+    nt, nr : ndarray, shape (n, N + 1), or None
+        k_t - omega^2 m and k_r - omega^2 J at every node (None: no node has a spring,
+        a mass or an inertia).
     free : ndarray of bool, shape (N + 1, 2)
         Unknown (not held) w and theta of every node.
 
@@ -413,8 +417,8 @@ def dense(
     el: np.ndarray,
     ls: np.ndarray,
     es: np.ndarray,
-    nt: np.ndarray,
-    nr: np.ndarray,
+    nt: np.ndarray | None,
+    nr: np.ndarray | None,
     free: np.ndarray,
 ) -> np.ndarray:
     """The system A of `band` as full matrices, shape (n, 4 N, 4 N)."""
@@ -429,15 +433,15 @@ def dense(
 class _Layout(NamedTuple):
     """Where every nonzero entry of A comes from and where it goes.
 
-    Entry k is ``(sign[k] z[first[k]] + c[coef[k]] z[second[k]]) s[scale[k]]``, with z
-    the members' end states (e0 then el, flattened, and a zero), c = (0, nt, nr) and
-    s = (1, ls, ls^2/es, ls^3/es) of the nodes (the last two scaled down by the node's
-    springs and masses, see `_entries`); it goes to ``dense[k]`` of the flattened full
-    matrix and ``band[k]`` of the flattened band storage.
+    Entry k is ``(y[signed[k]] + c[coef[k]] z[second[k]]) s[scale[k]]``, with z the
+    members' end states (e0 then el, flattened, and a zero), y = (z, -z) (the entry's
+    sign: +-1, exact), c = (0, nt, nr) and s = (1, ls, ls^2/es, ls^3/es) of the nodes
+    (the last two scaled down by the node's springs and masses, see `_entries`); it goes
+    to ``dense[k]`` of the flattened full matrix and ``band[k]`` of the flattened band
+    storage.
     """
 
-    sign: np.ndarray
-    first: np.ndarray
+    signed: np.ndarray
     second: np.ndarray
     coef: np.ndarray
     scale: np.ndarray
@@ -506,8 +510,7 @@ def _layout(n_members: int, free_bytes: bytes) -> _Layout:
         put(size - 1, size - 4, last, 1, 1.0, TH, scale=ST + end)
     row, col, sign, first, second, coef, scale = (np.array(v) for v in zip(*rows, strict=True))
     return _Layout(
-        sign=sign.astype(float),
-        first=first,
+        signed=np.where(sign < 0.0, first + zero + 1, first),
         second=second,
         coef=coef,
         scale=scale,
@@ -529,19 +532,20 @@ def _fill(
     el: np.ndarray,
     ls: np.ndarray,
     es: np.ndarray,
-    nt: np.ndarray,
-    nr: np.ndarray,
+    nt: np.ndarray | None,
+    nr: np.ndarray | None,
 ) -> None:
     """Put the `_entries` of every system at ``out[t, where]``, a few rows at a time."""
     n = e0.shape[0]
-    rows = max(1, _ENTRIES_AT_ONCE // len(layout.first))
+    rows = max(1, _ENTRIES_AT_ONCE // len(layout.signed))
     if n <= rows:
         out[:, where] = _entries(layout, e0, el, ls, es, nt, nr)
         return
     for start in range(0, n, rows):
         sl = slice(start, start + rows)
         out[sl, where] = _entries(
-            layout, e0[sl], el[sl], ls[sl], es if es.ndim == 1 else es[sl], nt[sl], nr[sl]
+            layout, e0[sl], el[sl], ls[sl], es if es.ndim == 1 else es[sl],
+            None if nt is None else nt[sl], None if nr is None else nr[sl],
         )
 
 
@@ -551,27 +555,42 @@ def _entries(
     el: np.ndarray,
     ls: np.ndarray,
     es: np.ndarray,
-    nt: np.ndarray,
-    nr: np.ndarray,
+    nt: np.ndarray | None,
+    nr: np.ndarray | None,
 ) -> np.ndarray:
     """The nonzero entries of A (n, entries) in the order of ``layout`` (arguments as
     for `band`)."""
-    n = e0.shape[0]
-    st, sm, sv = ls, ls**2 / es, ls**3 / es  # (n, N + 1)
+    n, nodes = ls.shape
+    # s = (1, st, sm, sv) with st, sm, sv = ls, ls^2 / es, ls^3 / es, (n, N + 1) each
+    s = np.empty((n, 1 + 3 * nodes))
+    s[:, 0] = 1.0
+    st, sm, sv = s[:, 1 : 1 + nodes], s[:, 1 + nodes : 1 + 2 * nodes], s[:, 1 + 2 * nodes :]
+    st[...] = ls
+    np.multiply(ls, ls, out=sm)
+    sm /= es
+    np.power(ls, 3.0, out=sv)
+    sv /= es
     # rows that a stiff spring or a heavy mass dominates are scaled down to size one (no
     # spring or mass anywhere: nothing to scale, nor to add)
-    springs = bool(nt.any() or nr.any())
+    springs = (nt is not None and nr is not None
+               and bool(np.count_nonzero(nt) or np.count_nonzero(nr)))
     if springs:
-        sv = sv / (1.0 + np.abs(nt) * sv)
-        sm = sm / (1.0 + np.abs(nr) * sm / st)
-    z = np.concatenate([e0.reshape(n, -1), el.reshape(n, -1), np.zeros((n, 1))], axis=1)
-    one = np.ones((n, 1))
-    s = np.concatenate([one, st, sm, sv], axis=1)
-    entries = layout.sign * z[:, layout.first]
+        sv[...] = sv / (1.0 + np.abs(nt) * sv)
+        sm[...] = sm / (1.0 + np.abs(nr) * sm / st)
+    # y = (z, -z) of `_Layout`
+    half = e0[0].size + el[0].size + 1
+    z = np.empty((n, 2 * half))
+    z[:, : e0[0].size] = e0.reshape(n, -1)
+    z[:, e0[0].size : half - 1] = el.reshape(n, -1)
+    z[:, half - 1] = 0.0
+    np.negative(z[:, :half], out=z[:, half:])
+    entries = z.take(layout.signed, axis=1)  # (the entries' signs)
     if springs:
-        c = np.concatenate([0.0 * one, nt, nr], axis=1)
-        entries = entries + c[:, layout.coef] * z[:, layout.second]
-    return np.asarray(entries * s[:, layout.scale])
+        assert nt is not None and nr is not None
+        c = np.concatenate([np.zeros((n, 1)), nt, nr], axis=1)
+        entries = entries + c.take(layout.coef, axis=1) * z.take(layout.second, axis=1)
+    entries *= s.take(layout.scale, axis=1)
+    return entries
 
 
 def log_det(
@@ -589,8 +608,13 @@ def log_det(
     omega = np.asarray(omega, dtype=float)
     n = len(omega)
     chunk = max(1, _CHUNK // (_ROWS * 4 * chain.members.n))
-    logs, signs = np.empty(n), np.empty(n)
     small = chain.members.n <= DENSE_MEMBERS
+    if small and n <= chunk:  # (the usual case: one chunk)
+        a = dense(*_parts(chain, omega, short))
+        if keep is not None:
+            keep.append(a)
+        return dense_log_det(a)
+    logs, signs = np.empty(n), np.empty(n)
     for start in range(0, n, chunk):
         stop = min(n, start + chunk)
         parts = _parts(chain, omega[start:stop], short[:, start:stop])

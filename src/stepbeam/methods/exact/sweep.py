@@ -131,6 +131,26 @@ class MemberChain:
         return members, springs, inertia
 
     @cached_property
+    def _kinds_in_order(self) -> bool:
+        """Whether member m is kind m (members all distinct)."""
+        return bool(len(self.kinds) == self.kind_members.n
+                    and np.array_equal(self.kinds, np.arange(len(self.kinds))))
+
+    def by_member(self, values: np.ndarray, axis: int = 0) -> np.ndarray:
+        """Per-kind ``values`` (kinds along ``axis``) as per-member values (kinds along
+        that axis taken by ``kinds``; the array itself when member m is kind m)."""
+        return values if self._kinds_in_order else values.take(self.kinds, axis=axis)
+
+    @cached_property
+    def attached(self) -> bool:
+        """Whether a node has a spring, a mass or a rotary inertia (supports' springs
+        included)."""
+        return bool(
+            np.count_nonzero(self.k_t) or np.count_nonzero(self.k_r)
+            or np.count_nonzero(self.mass) or np.count_nonzero(self.inertia)
+        )
+
+    @cached_property
     def node_stiffness(self) -> np.ndarray:
         """Each node's E I [N m^2], the geometric mean of its two members' (`node_means`),
         (N + 1,)."""
@@ -254,16 +274,21 @@ def _chain(
 
 
 def _unique_rows(props: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``np.unique(props, axis=0, return_inverse=True)``: the distinct rows in ascending
-    (lexicographic) order and each row's index among them; a few rows by a set of tuples
-    (the same rows and indices, without numpy's structured sort)."""
+    """The distinct rows of ``props`` in the order they first appear, and each row's
+    index among them (members all distinct: the rows themselves, indices 0, 1, ...)."""
     if len(props) > 64:
-        unique, kinds = np.unique(props, axis=0, return_inverse=True)
-        return unique, np.asarray(kinds).reshape(-1)
+        unique, first, kinds = np.unique(props, axis=0, return_index=True,
+                                         return_inverse=True)
+        order = np.argsort(first)
+        rank = np.empty(len(order), dtype=np.intp)
+        rank[order] = np.arange(len(order))
+        return unique[order], rank[np.asarray(kinds).reshape(-1)]
     rows = [tuple(r) for r in props.tolist()]
-    distinct = sorted(set(rows))
-    index = {r: i for i, r in enumerate(distinct)}
+    index: dict[tuple[float, ...], int] = {}
+    for r in rows:
+        index.setdefault(r, len(index))
     kinds = np.array([index[r] for r in rows], dtype=np.intp)
+    distinct = list(index)
     return np.array(distinct, dtype=float).reshape(len(distinct), props.shape[1]), kinds
 
 
