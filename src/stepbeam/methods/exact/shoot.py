@@ -354,7 +354,8 @@ def _assemble(chain: MemberChain, omega: np.ndarray, short: np.ndarray) -> np.nd
 
 def _parts(
     chain: MemberChain, omega: np.ndarray, short: np.ndarray
-) -> tuple[np.ndarray, ...]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray | None,
+           np.ndarray | None, np.ndarray]:
     """The arguments of `band` and `dense` for ``chain`` at ``omega``."""
     omega = np.asarray(omega, dtype=float)
     kinds = chain.kind_members
@@ -572,11 +573,11 @@ def _entries(
     sv /= es
     # rows that a stiff spring or a heavy mass dominates are scaled down to size one (no
     # spring or mass anywhere: nothing to scale, nor to add)
-    springs = (nt is not None and nr is not None
-               and bool(np.count_nonzero(nt) or np.count_nonzero(nr)))
-    if springs:
+    if nt is not None and nr is not None and (np.count_nonzero(nt) or np.count_nonzero(nr)):
         sv[...] = sv / (1.0 + np.abs(nt) * sv)
         sm[...] = sm / (1.0 + np.abs(nr) * sm / st)
+    else:
+        nt = nr = None
     # y = (z, -z) of `_Layout`
     half = e0[0].size + el[0].size + 1
     z = np.empty((n, 2 * half))
@@ -585,8 +586,7 @@ def _entries(
     z[:, half - 1] = 0.0
     np.negative(z[:, :half], out=z[:, half:])
     entries = z.take(layout.signed, axis=1)  # (the entries' signs)
-    if springs:
-        assert nt is not None and nr is not None
+    if nt is not None and nr is not None:
         c = np.concatenate([np.zeros((n, 1)), nt, nr], axis=1)
         entries = entries + c.take(layout.coef, axis=1) * z.take(layout.second, axis=1)
     entries *= s.take(layout.scale, axis=1)
