@@ -451,12 +451,26 @@ _PHI_ROWS = np.array([0, 1, 3, 2, 3, 1])
 _PHI_PRODUCTS = np.array([2, 3, 1])
 
 
+def _broadcast(*shapes: tuple[int, ...]) -> tuple[int, ...]:
+    """`numpy.broadcast_shapes` of a few short shapes, in Python (numpy's raises where
+    they do not broadcast)."""
+    ndim = max(len(s) for s in shapes)
+    out = [1] * ndim
+    for shape in shapes:
+        for i, d in enumerate(shape, start=ndim - len(shape)):
+            if d != 1 and out[i] != d:
+                if out[i] != 1:
+                    return tuple(np.broadcast_shapes(*shapes))
+                out[i] = d
+    return tuple(out)
+
+
 def transfer_factors(length: np.ndarray, ei: np.ndarray) -> np.ndarray:
     """The member factors of `transfer_rows`, (11, *broadcast shape): 1, l, 1 / (6 l),
     l^2 / (2 EI), l^3 / (6 EI), l / EI, EI^2 / l^4, EI / (2 l^2), EI / (6 l), EI / l^3,
     and l^4 (to form u = beta^4 l^4)."""
     length, ei = np.asarray(length, dtype=float), np.asarray(ei, dtype=float)
-    out = np.empty((11, *np.broadcast_shapes(length.shape, ei.shape)))
+    out = np.empty((11, *_broadcast(length.shape, ei.shape)))
     l2 = length * length
     out[0] = 1.0
     out[1] = length
@@ -494,7 +508,7 @@ def transfer_rows(
     th te = u EI phi_2 / (2 l^2), th tf = u EI phi_3 / (6 l), th tg = u EI phi_1 / l^3.
     """
     if out is None:
-        out = np.empty((10, *np.broadcast_shapes(factors.shape[1:], u.shape, phi.shape[1:])))
+        out = np.empty((10, *_broadcast(factors.shape[1:], u.shape, phi.shape[1:])))
     np.multiply(phi[_PHI_ROWS], factors[:6], out=out[:6])
     np.multiply(phi[_PHI_PRODUCTS], factors[7:10], out=out[7:])
     np.multiply(factors[6], u, out=out[6])

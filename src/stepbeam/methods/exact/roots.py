@@ -651,8 +651,19 @@ def _systems_at_roots(
     x, a = last
     if a.shape[0] != len(x) or len(x) % 2:
         return None
-    pairs = {(float(p), float(q)): j for j, (p, q) in enumerate(x.reshape(-1, 2))}
     out: list[np.ndarray | None] = [None] * n
+    done = np.flatnonzero(changes)
+    if len(x) == 2 * len(done):  # (the usual case: the final brackets, in order)
+        lo, hi = lower[done], upper[done]
+        if (not np.count_nonzero(x[0::2] != lo) and not np.count_nonzero(x[1::2] != hi)
+                and np.count_nonzero(hi > lo) == len(done)):
+            t = (root[done] - lo) / (hi - lo)
+            at_lo = a[0::2]
+            found = at_lo + t[:, None, None] * (a[1::2] - at_lo)
+            for i, system in zip(idx[done].tolist(), found, strict=True):
+                out[i] = system
+            return out
+    pairs = {(float(p), float(q)): j for j, (p, q) in enumerate(x.reshape(-1, 2))}
     for i in np.flatnonzero(changes):
         j = pairs.get((float(lower[i]), float(upper[i])))
         if j is None or upper[i] <= lower[i]:

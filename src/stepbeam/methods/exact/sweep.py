@@ -133,8 +133,8 @@ class MemberChain:
     @cached_property
     def _kinds_in_order(self) -> bool:
         """Whether member m is kind m (members all distinct)."""
-        return bool(len(self.kinds) == self.kind_members.n
-                    and np.array_equal(self.kinds, np.arange(len(self.kinds))))
+        n = len(self.kinds)
+        return n == self.kind_members.n and self.kinds.tolist() == list(range(n))
 
     def by_member(self, values: np.ndarray, axis: int = 0) -> np.ndarray:
         """Per-kind ``values`` (kinds along ``axis``) as per-member values (kinds along
@@ -259,16 +259,18 @@ def _chain(
     buckling: bool = False,
 ) -> MemberChain:
     unique, kinds = _unique_rows(props)
+    members = Member.from_rows(props, buckling)
     return MemberChain(
         x=x,
-        members=Member.from_rows(props, buckling),
+        members=members,
         free=free,
         k_t=k_t,
         k_r=k_r,
         mass=mass,
         inertia=inertia,
         kinds=kinds,
-        kind_members=Member.from_rows(unique, buckling),
+        # members all distinct: the kinds are the members (what they compute once, once)
+        kind_members=members if len(unique) == len(props) else Member.from_rows(unique, buckling),
         theory=theory,
     )
 
