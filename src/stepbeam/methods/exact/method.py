@@ -388,8 +388,11 @@ def _check_scales(beam: Beam, n_modes: int) -> None:
         ]
         # loads relative to the bending stiffness (0 is none): a foundation or an axial
         # force 1e-200 of it puts a would-be rigid-body mode at omega ~ 1e-100 rad/s
-        for value, _, _, power in _loads_of(seg):
-            logs.append(math.log10(value) + power * lell - lei if value > 0.0 else 0.0)
+        if seg.foundation or seg.foundation_shear or seg.axial_force:
+            for value, _, _, power in _loads_of(seg):
+                logs.append(math.log10(value) + power * lell - lei if value > 0.0 else 0.0)
+        if max(logs) <= _LOG_RANGE and min(logs) >= -_LOG_RANGE:  # (the usual case)
+            continue
         for j, v in enumerate(logs):
             if abs(v) > _LOG_RANGE and (worst is None or abs(v) > worst[0]):
                 worst = (abs(v), i, j)

@@ -741,12 +741,13 @@ def _dense_null_vectors(a: np.ndarray, x: np.ndarray) -> np.ndarray | None:
     """The inverse iteration of `null_vectors` for single vectors of full systems ``a``
     (n, size, size) from starts ``x`` (n, size, 1), all in each solve: (n, size); None
     where a system is singular to LU (the band path then moves off it)."""
-    at = a.transpose(0, 2, 1)
     try:
-        for _ in range(INVERSE_STEPS):
-            x = np.linalg.solve(a, np.linalg.solve(at, x))
-            x /= np.abs(x).max(axis=1, keepdims=True)  # no overflow in the next step
+        inverse = np.linalg.inv(a)
     except np.linalg.LinAlgError:
         return None
+    inverse_t = inverse.transpose(0, 2, 1)
+    for _ in range(INVERSE_STEPS):
+        x = inverse @ (inverse_t @ x)
+        x /= np.abs(x).max(axis=1, keepdims=True)  # no overflow in the next step
     x = x[:, :, 0] / np.sqrt((x[:, :, 0] ** 2).sum(axis=1, keepdims=True))
     return x if np.all(np.isfinite(x)) else None
