@@ -610,6 +610,7 @@ def _left_side(
     history[0, 2] = 0.0
     kind_of = kinds.tolist()
     stiff, transfer, k, c, c0 = values.stiff, values.transfer, values.k, values.c, values.c0
+    attached = np.count_nonzero(attach[1:]) > 0  # (none: nothing to add at the nodes)
     full = []
     for i, (fw, ft) in enumerate(free[:-1].tolist()):
         s, new, kd = history[i], history[i + 1], kind_of[i]
@@ -625,7 +626,8 @@ def _left_side(
             if transfer[kd]:
                 assert c is not None and c0 is not None
                 _transfer_step(c[kd], c0[kd], s, new, values.short[kd])
-        new[0:2] += attach[i + 1]
+        if attached:
+            new[0:2] += attach[i + 1]
     _full_pivots(kinds, lengths, values, history, neg, bad, np.array(full, dtype=np.intp))
     return history, neg, bad
 
@@ -1136,7 +1138,9 @@ def count_trials(chain: MemberChain, omega: np.ndarray) -> SweepResult:
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
         values = _Values.of_members(length, members[1], members[2], omega, kga, rho_i,
                                     factors)
-        attach = springs - inertia * om2  # (N + 1, 2, n): k - omega^2 m of every node
+        # (N + 1, 2, n): k - omega^2 m of every node (0 - 0 omega^2 = 0 without any)
+        attach = springs - inertia * om2 if chain.attached else np.zeros((len(chain.x), 2,
+                                                                           len(omega)))
         count, j0, rating, near = _left_count(chain.free, length, attach, values)
     twist = np.empty(len(omega), dtype=np.int64)
     twist.fill(len(chain.x) - 1)
