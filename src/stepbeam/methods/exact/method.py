@@ -459,15 +459,20 @@ def _shapes(
         omega = np.array(roots.omega, dtype=float)
     else:
         omega = np.array([np.mean(roots.omega[g]) for g in groups])
-    short_kinds = short_mask(chain, omega)
     references = reference_length(chain, omega)
     at_hand = roots.systems
     systems = None if at_hand is None else [at_hand[g[0]] if len(g) == 1 else None
                                             for g in groups]
     if systems is not None and roots.bases is not None:  # in their refinement's basis
-        for t, group in enumerate(groups):
-            if systems[t] is not None:
-                short_kinds[:, t] = roots.bases[:, group[0]]
+        if all(a is not None for a in systems):  # (every mode's: no basis to choose)
+            short_kinds = roots.bases.take([g[0] for g in groups], axis=1)
+        else:
+            short_kinds = short_mask(chain, omega)
+            for t, group in enumerate(groups):
+                if systems[t] is not None:
+                    short_kinds[:, t] = roots.bases[:, group[0]]
+    else:
+        short_kinds = short_mask(chain, omega)
     null = null_vectors(chain, omega, short_kinds, [len(g) for g in groups], systems=systems)
     for t, group in enumerate(groups):
         vectors = null[t]

@@ -413,7 +413,8 @@ def _interpolant_root(
             theta = np.arccos(s)
             k_theta = theta[:, None] * _ORDERS
             p = np.add.reduce(np.cos(k_theta) * c, axis=1)
-            dp = np.add.reduce(np.sin(k_theta) * oc, axis=1) / np.sin(theta)
+            sines = np.sin(k_theta)  # (column 1: sin theta itself, order 1)
+            dp = np.add.reduce(sines * oc, axis=1) / sines[:, 1]
             step = p / dp
             s = np.minimum(np.maximum(s - step, lo), hi)
     # the last step's size bounds the error before it; after it, about its square
