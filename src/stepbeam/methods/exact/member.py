@@ -509,8 +509,8 @@ def transfer_rows(
     """
     if out is None:
         out = np.empty((10, *_broadcast(factors.shape[1:], u.shape, phi.shape[1:])))
-    np.multiply(phi[_PHI_ROWS], factors[:6], out=out[:6])
-    np.multiply(phi[_PHI_PRODUCTS], factors[7:10], out=out[7:])
+    np.multiply(phi.take(_PHI_ROWS, axis=0), factors[:6], out=out[:6])
+    np.multiply(phi.take(_PHI_PRODUCTS, axis=0), factors[7:10], out=out[7:])
     np.multiply(factors[6], u, out=out[6])
     out[2] *= u
     out[7:] *= u

@@ -442,6 +442,10 @@ def _every(mask: np.ndarray) -> bool:
     return bool(np.count_nonzero(mask) == mask.size)
 
 
+#: the range of scaled log |det| taken to exp (0-d arrays: no Python float to convert)
+_EXP_LOW, _EXP_HIGH = np.array(-700.0), np.array(700.0)
+
+
 def _clamp(x: np.ndarray, lo: np.ndarray | float, hi: np.ndarray | float) -> np.ndarray:
     """``np.clip(x, lo, hi)`` (the same values), without its Python wrapper."""
     return np.asarray(np.minimum(np.maximum(x, lo), hi))
@@ -500,7 +504,7 @@ def refine(
         brackets, ref_rows = (act, ra_rows) if index is None else (act[index], ra[index][:, None])
         lx, sx = evaluate(x.ravel(), brackets.repeat(x.shape[1]))
         evaluations += x.size
-        scaled = np.exp(_clamp(lx.reshape(x.shape) - ref_rows, -700.0, 700.0))
+        scaled = np.exp(_clamp(lx.reshape(x.shape) - ref_rows, _EXP_LOW, _EXP_HIGH))
         return np.asarray(sx.reshape(x.shape) * scaled)
 
     # round 1: the Chebyshev interpolant of every bracket
@@ -509,7 +513,7 @@ def refine(
         inner = values(x[:, 1:-1])
     else:
         lx, sx = known
-        inner = sx * np.exp(_clamp(lx - ra_rows, -700.0, 700.0))
+        inner = sx * np.exp(_clamp(lx - ra_rows, _EXP_LOW, _EXP_HIGH))
         unknown = np.isnan(lx)
         if np.count_nonzero(unknown):
             missing = np.logical_or.reduce(unknown, axis=1).nonzero()[0]
@@ -522,7 +526,7 @@ def refine(
     at = np.arange(len(act)) * (DEGREE + 1) + j  # (flat index of every row's j)
     lo, hi, flo, fhi = x.take(at), x.take(at + 1), f.take(at), f.take(at + 1)
     if _every(ok):
-        s_root = _interpolant_root(f, _NODES[j], _NODES[j + 1], (flo, fhi))
+        s_root = _interpolant_root(f, _NODES.take(j), _NODES.take(j + 1), (flo, fhi))
     else:
         s_root = _interpolant_root(np.where(ok[:, None], f, 0.0), _NODES[j], _NODES[j + 1])
     x1 = lo_a + (hi_b - lo_a) * (s_root + 1.0) * 0.5
@@ -739,7 +743,7 @@ def _refine(
 
         def evaluate(x: np.ndarray, act: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             last[:] = [x]
-            return log_det(chain, x, short[:, act], keep=last)
+            return log_det(chain, x, short.take(act, axis=1), keep=last)
 
         if rounds:
             assert inner is not None

@@ -283,7 +283,7 @@ def _short_states(
     # the distinct entries (`.member.transfer_rows`)
     terms = transfer_rows(factors, nu4, transfer_phi(nu4))
     eye = _EYE4.reshape(4, 4, *(1,) * len(shape))
-    return eye * d, terms[_TRANSFER_INDEX] * d
+    return eye * d, terms.take(_TRANSFER_INDEX, axis=0) * d
 
 
 _EYE4 = np.eye(4)
@@ -317,7 +317,7 @@ def _long_states(
     np.multiply(factor[2], beta, out=factor[3])
     at0 = _LONG_SIGN0[expand] * factor[:, None]
     at0[:, 3] *= values[2]
-    at_l = values[_LONG_INDEX] * _LONG_SIGNL[expand]
+    at_l = values.take(_LONG_INDEX, axis=0) * _LONG_SIGNL[expand]
     at_l *= factor[:, None]
     return at0, at_l
 
