@@ -58,9 +58,30 @@ _SOURCE = np.hstack([(np.arange(_POWERS) + _DERIVATIVE) % 4, 4 + _WAVE_COEFFICIE
 _FACTOR = np.hstack([
     np.broadcast_to([1.0 / math.factorial(j) for j in range(_POWERS)], (4, _POWERS)),
     _WAVE_SIGN,
-])[..., None, None]
-_ORDER = _DERIVATIVE[..., None, None]  # q, as (4, 1, 1, 1)
-_K = np.arange(4.0)[:, None, None]  # k, as (4, 1, 1)
+])[..., None]
+_K = np.arange(4.0)[:, None, None]  # k (also q), as (4, 1, 1)
+#: entry _SOURCE[q, j] of (d, c) times beta^q, as entry q * 8 + _SOURCE[q, j] of those
+#: products (`_EulerRows`)
+_PRODUCT = _DERIVATIVE * 8 + _SOURCE
+#: `_EulerRows.rows`: left end, length, E I, -nu, then the factors of x' of basis
+#: functions 1 .. _POWERS + 2 (beta on rows of the transfer basis, else 0: for the powers,
+#: and for the slots of cos and -sin, overwritten), then of exp(-beta x') (-beta)
+_MINUS_NU, _BETA, _MINUS_BETA = 3, slice(4, 5 + _POWERS), 5 + _POWERS
+_ROWS = _MINUS_BETA + 1
+#: the rows of those factors, and the basis functions they make (beta x', -beta x'), by
+#: whether the basis has the powers, the four other functions
+_SCALED = {(True, False): (slice(4, 3 + _POWERS), slice(1, _POWERS)),
+           (False, True): (slice(_MINUS_BETA, _ROWS), slice(2, 3)),
+           (True, True): (slice(4, _ROWS), slice(1, _POWERS + 3))}
+#: the peaks (`_search`: index of the sample - 1) of a shape's last sample, the next
+#: shape's first, from the shape's last sample
+_SHAPE_ENDS = np.array([[1], [0]])
+#: by where a sample is in its member (`_evenly`: 0 inside, 1 first, 2 last), for a sampled
+#: peak (`_search`): the offsets of the samples whose midpoints with it start Newton, at
+#: other x (inside a member: itself), the starts kept (inside: the first), their number
+_NEIGHBOURS = np.array([[0, -2, -1], [1, 1, 2]])
+_KEPT = np.array([[True, True, True], [False, True, True]])
+_STARTS = np.array([1, 2, 2])
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -298,69 +319,66 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     """
     chain = shapes[0].chain
     n_shapes, n = len(shapes), chain.members.n
+    nodes = chain.x[1:-1]  # member m of x: nodes.searchsorted(x)
     points: _EulerRows | _OneByOne
     if chain.kind_members.timoshenko:
         points = _OneByOne(shapes)
     else:
         points = shapes[0]._rows if n_shapes == 1 else _EulerRows.of(shapes)
     counts = np.maximum(3, np.ceil(points.waves * _SAMPLES_PER_RADIAN).astype(int) + 2)
-    per_shape = counts.sum(axis=1)
-    xs = _evenly(points.left, points.length, counts.ravel())
-    shape_of = np.repeat(np.arange(n_shapes), per_shape)
-    w = points.deflection(shape_of * n + chain.x[1:-1].searchsorted(xs), xs)
+    xs, index, last, pieces, place = _evenly(points.left, points.length, counts.ravel())
+    shape_of = last[n - 1 :: n].searchsorted(index)
+    w = points.deflection(shape_of * n + nodes.searchsorted(xs), xs)
     size = np.abs(w)
     # sampled extrema: samples at least as large as both neighbours, not the first or
-    # last of a shape
+    # last of a shape (peak i is sample i + 1)
     middle = size[1:-1]
     peak = (middle >= size[:-2]) & (middle >= size[2:])
-    ends = np.cumsum(per_shape)[:-1]
-    peak[ends - 2] = False
-    peak[ends - 1] = False
-    top = np.flatnonzero(peak) + 1  # grouped by shape
+    peak[last[n - 1 : -1 : n] - _SHAPE_ENDS] = False
+    top = peak.nonzero()[0] + 1  # grouped by shape
     owner = shape_of[top]
     # those within `_CANDIDATE` of the shape's largest (a sample is within a sixteenth
     # of a wave of its extremum, so at least cos(pi / 16) = 0.98 of it)
     largest = np.zeros(n_shapes)
-    np.maximum.at(largest, owner, size[top])
-    keep = size[top] >= _CANDIDATE * largest[owner]
+    at_top = size[top]
+    np.maximum.at(largest, owner, at_top)
+    keep = at_top >= _CANDIDATE * largest[owner]
     if np.count_nonzero(keep) < len(keep):
         top, owner = top[keep], owner[keep]
-    # Newton from a sampled peak whose neighbours are samples of its member (the extremum
-    # lies between them), else from both sides of it (a peak sampled at a node may lie in
-    # either member next to it), still grouped by shape
-    member = np.repeat(np.arange(counts.size), counts.ravel())  # of every sample
-    inner = (member[top - 1] == member[top]) & (member[top + 1] == member[top])
-    if np.count_nonzero(inner) == len(inner):
+    # Newton from a sampled peak inside its member (the extremum lies between its
+    # neighbours), else from both sides of it (a peak sampled at a node may lie in either
+    # member next to it), still grouped by shape
+    where = place[top]
+    if not np.count_nonzero(where):
         starts = xs[top]
     else:  # the midpoints to the neighbouring samples at other x (a node's two samples
-        # are one point: the members on either side of it)
-        before = np.where(member[top - 1] == member[top], top - 1, top - 2)
-        after = np.where(member[top + 1] == member[top], top + 1, top + 2)
-        left, right = (xs[before] + xs[top]) / 2, (xs[top] + xs[after]) / 2
-        sides = np.stack([np.where(inner, xs[top], left), right], axis=1)
-        keep = np.stack([np.ones(len(top), dtype=bool), ~inner], axis=1).ravel()
-        starts, owner = sides.ravel()[keep], np.repeat(owner, 2)[keep]
-    x, w_x = _newton(points, chain, n_shapes, owner, starts,
-                     (points.length / (counts.ravel() - 1)))
-    order = np.lexsort((x, owner))
-    return _Found(xs, w, shape_of, x[order], w_x[order], owner[order])
+        # are one point: the members on either side of it); inside a member, the
+        # sample, as the midpoint of it and itself
+        near = xs[top + _NEIGHBOURS[:, where]]
+        sides = (near + xs[top]) / 2
+        starts, owner = sides.T[_KEPT[:, where].T], owner.repeat(_STARTS[where])
+    x, w_x = _newton(points, nodes, n, n_shapes, owner, starts, pieces)
+    order = np.lexsort((x, owner))  # (owner stays sorted)
+    return _Found(xs, w, shape_of, x[order], w_x[order], owner)
 
 
 def _newton(
     points: _EulerRows | _OneByOne,
-    chain: MemberChain,
+    nodes: np.ndarray,
+    n: int,
     n_shapes: int,
     owner: np.ndarray,
     x: np.ndarray,
-    spacing: np.ndarray,
+    pieces: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Newton's method on w' = 0 from ``x`` [m] (points of shapes ``owner``), each point
-    held in the member it starts in; ``spacing`` [m] is every row's sample spacing.
+    """Newton's method on w' = 0 from ``x`` [m] (points of shapes ``owner``, on a chain
+    of ``n`` members with inner ``nodes`` [m]), each point held in the member it starts
+    in; every row's sample spacing is its length over ``pieces``.
 
     A start lies within a spacing of the extremum it looks for (a first Newton step of
     at most 1.05 spacings at 8 samples per half wave); a point whose step is longer than
-    1.5 spacings has none near it and stays where it is (its deflection, a value of the
-    shape, still counts).
+    1.5 spacings (or infinite: w'' = 0) has none near it and stays where it is (its
+    deflection, a value of the shape, still counts).
 
     A shape's points end at the first step at which none of them moves by more than
     `_CONVERGED` of its member: the points before that step, w there equal to w at the
@@ -371,41 +389,37 @@ def _newton(
     if count == 0:
         return x, x
     if count == 1:  # as two points: einsum adds up a single one in another order
-        found_x, found_w = _newton(points, chain, n_shapes, np.repeat(owner, 2),
-                                   np.repeat(x, 2), spacing)
+        found_x, found_w = _newton(points, nodes, n, n_shapes, owner.repeat(2), x.repeat(2),
+                                   pieces)
         return found_x[:1], found_w[:1]
-    k = owner * chain.members.n + chain.x[1:-1].searchsorted(x, side="right")
+    k = owner * n + nodes.searchsorted(x, side="right")
     at, left, length = points.at(k, 3)
     tolerance = _CONVERGED * length
-    reach = 1.5 * spacing[k]
-    seen_xi = np.empty((_NEWTON_STEPS + 1, count))  # iterates, from the member's left end
+    reach = 1.5 * (length / pieces[k])
+    zero = np.zeros(count)
+    xis = np.empty((_NEWTON_STEPS + 1, count))  # iterates, from the member's left end
     seen = np.empty((_NEWTON_STEPS + 1, 3, count))  # w, w', w'' there
-    np.subtract(x, left, out=seen_xi[0])
+    xi = np.subtract(x, left, out=xis[0])
     steps = _NEWTON_STEPS
-    for t in range(_NEWTON_STEPS + 1):
-        xi = seen_xi[t]
-        at(xi, seen[t])
-        if t == _NEWTON_STEPS:  # (w at the last iterate)
-            break
-        slope, curvature = seen[t, 1], seen[t, 2]
-        if np.count_nonzero(curvature) < count:  # no step where w'' = 0
-            curvature = np.where(curvature != 0.0, curvature, np.inf)
-        moved = seen_xi[t + 1]
-        step = slope / curvature
-        if np.count_nonzero(np.abs(step) > reach):
-            step = np.where(np.abs(step) <= reach, step, 0.0)
-        np.subtract(xi, step, out=moved)
-        np.minimum(np.maximum(moved, 0.0, out=moved), length, out=moved)
-        if t > 2 and not np.count_nonzero(np.abs(moved - xi) > tolerance):
-            steps = t + 1
-            break
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for t in range(_NEWTON_STEPS):
+            state, moved = seen[t], xis[t + 1]
+            at(xi, state)
+            step = state[1] / state[2]
+            np.subtract(xi, np.where(np.abs(step) <= reach, step, zero), out=moved)
+            np.minimum(np.maximum(moved, zero, out=moved), length, out=moved)
+            if t > 2 and not np.count_nonzero(np.abs(moved - xi) > tolerance):
+                steps = t + 1
+                break
+            xi = moved
+        else:  # (w at the last iterate)
+            at(xi, seen[_NEWTON_STEPS])
     # the first step at which none of a shape's points moves (else the last iterate)
-    moving = np.abs(seen_xi[1 : steps + 1] - seen_xi[:steps]) > tolerance
-    settled = np.ones((steps + 1, n_shapes), dtype=bool)
-    np.logical_not(moving @ (owner[:, None] == np.arange(n_shapes)), out=settled[:steps])
-    last = settled.argmax(axis=0)[owner]
-    index = np.arange(count)
-    return left + seen_xi[last, index], seen[last, 0, index]
+    moving = np.zeros((steps + 1, n_shapes), dtype=bool)  # any of the shape's points
+    np.matmul(np.abs(xis[1 : steps + 1] - xis[:steps]) > tolerance,
+              owner[:, None] == np.arange(n_shapes), out=moving[:steps])
+    last, index = moving.argmin(axis=0)[owner], np.arange(count)
+    return left + xis[last, index], seen[last, 0, index]
 
 
 #: the derivatives of w at points x' [m] from their members' left ends, written into
@@ -435,62 +449,78 @@ class _EulerRows:
         short: np.ndarray,
         reference: np.ndarray,
     ) -> None:
+        """Rows of shapes of frequencies ``omega`` [rad/s] (shapes,), their members'
+        ``coefficients`` (shapes, N, 4), basis (``short``: 1.0 where the transfer basis,
+        else 0.0) and scales s [m] (``reference``), each (shapes, N)."""
         members = chain.members
         n_shapes, n = short.shape
+        size = n_shapes * n
         b4 = (members.mass / members.stiffness) * (omega * omega)[:, None]  # (shapes, N)
         beta = np.sqrt(np.sqrt(b4))
         self.nodes = chain.x[1:-1]  # member m of x: nodes.searchsorted(x)
         #: nu of every (shape, member)
         self.waves = members.length * beta
-        n_short = np.count_nonzero(short)
+        n_short = int(np.count_nonzero(short))  # (a Python int: fast to compare)
         self.series, self.exponential = n_short > 0, n_short < short.size
         columns = slice(0 if self.series else _POWERS, None if self.exponential else _POWERS)
-        c = coefficients.transpose(2, 0, 1)  # (4, shapes, N)
-        # d where short, c where not (and 0 for the other basis), times beta^q
-        d = c * ((1.0 / (beta * reference)) ** _K * short)
-        source = np.concatenate([d, c * ~short]) * beta**_ORDER  # (q, 8, shapes, N)
-        table = source[_DERIVATIVE, _SOURCE[:, columns]] * _FACTOR[:, columns]
-        #: (derivative q, basis function, row) coefficients
-        self.table = table.reshape(4, -1, n_shapes * n)
-        #: per row: left end [m], length [m], E I [N m^2], beta [1/m] on members of the
-        #: transfer basis (else 0), -beta [1/m], -nu
-        rows = np.empty((6, n_shapes, n))
-        rows[:3] = np.array([chain.x[:-1], members.length, members.stiffness])[:, None]
-        np.multiply(beta, short, out=rows[3])
-        np.negative(beta, out=rows[4])
-        np.negative(self.waves, out=rows[5])
-        self.rows = rows.reshape(6, n_shapes * n)
+        #: per row: left end [m], length [m], E I [N m^2], -nu, then the factors of x'
+        #: of the basis functions that need them (`_BETA`, `_MINUS_BETA`) [1/m]
+        rows = np.empty((_ROWS, n_shapes, n))
+        rows[0] = chain.x[:-1]
+        rows[1] = members.length
+        rows[2] = members.stiffness
+        np.negative(self.waves, out=rows[_MINUS_NU])
+        np.multiply(beta, short, out=rows[_BETA])
+        np.negative(beta, out=rows[_MINUS_BETA])
+        self.rows = rows.reshape(_ROWS, size)
         self.left, self.length = self.rows[0], self.rows[1]
+        self._factors, self._scaled = _SCALED[self.series, self.exponential]
+        # d where short, c where not (and 0 for the other basis), (basis, shape, member)
+        source = np.empty((2, 4, n_shapes, n))
+        np.power(1.0 / (beta * reference), _K, out=source[0])
+        np.multiply(source[0], short, out=source[0])
+        np.subtract(1.0, short, out=source[1])
+        np.multiply(source, coefficients.transpose(2, 0, 1), out=source)
+        #: (derivative q, basis function, row) coefficients: times beta^q, the factor
+        product = source.reshape(1, 8, size) * beta.reshape(size) ** _K
+        table = product.reshape(32, size).take(_PRODUCT[:, columns], axis=0)
+        np.multiply(table, _FACTOR[:, columns], out=table)
+        self.table = table
 
     @classmethod
     def of(cls, shapes: list[ExactModeShape]) -> _EulerRows:
         """The rows of Euler-Bernoulli ``shapes`` of one chain."""
+        # the scales s, then 1.0 where the transfer basis, 0.0 where not
+        scales = np.array([*(s.reference for s in shapes), *(s.short for s in shapes)])
+        n_shapes = len(shapes)
         return cls(shapes[0].chain, np.array([s.omega for s in shapes]),
-                   np.array([s.coefficients for s in shapes]),
-                   np.array([s.short for s in shapes]), np.array([s.reference for s in shapes]))
+                   np.array([s.coefficients for s in shapes]), scales[n_shapes:],
+                   scales[:n_shapes])
 
     def at(self, k: np.ndarray, derivatives: int) -> tuple[_Values, np.ndarray, np.ndarray]:
         """The first ``derivatives`` derivatives of w on rows ``k`` (one point per row) as
         a function of x' [m], and the rows' left ends [m] and lengths [m]."""
-        left, length, _, series_beta, minus_beta, minus_nu = self.rows.take(k, axis=1)
+        rows = self.rows.take(k, axis=1)
+        left, length, minus_nu = rows[0], rows[1], rows[_MINUS_NU]
+        factors = rows[self._factors]
         coefficients = self.table[:derivatives].take(k, axis=2)
         basis = np.empty(coefficients.shape[1:])
+        scaled = basis[self._scaled]  # beta x', -beta x' in the slots that need them
+        basis[0] = 1.0  # (beta x')^0; without powers, the slot of cos
+        powers = basis[1:_POWERS]
+        cos, minus_sin, decay, growth = basis[-4], basis[-3], basis[-2], basis[-1]
+        exponentials = basis[-2:]
         series, exponential = self.series, self.exponential
-        powers = basis[:_POWERS]
-        powers[0] = 1.0
-        waves = basis[-4:]
 
         def values(xi: np.ndarray, out: np.ndarray) -> object:
-            if series:  # beta x' in every row, then its powers
-                np.multiply(xi, series_beta, out=powers[1])
-                powers[2:] = powers[1]
-                np.multiply.accumulate(powers[1:], axis=0, out=powers[1:])
-            if exponential:  # -beta x', then cos, -sin, exp(-beta x'), exp(-beta (l - x'))
-                np.multiply(xi, minus_beta, out=waves[2])
-                np.cos(waves[2], out=waves[0])
-                np.sin(waves[2], out=waves[1])
-                np.subtract(minus_nu, waves[2], out=waves[3])
-                np.exp(waves[2:], out=waves[2:])
+            np.multiply(xi, factors, out=scaled)
+            if series:  # (beta x')^j
+                np.multiply.accumulate(powers, axis=0, out=powers)
+            if exponential:  # cos, -sin, exp(-beta x'), exp(-beta (l - x')) from -beta x'
+                np.cos(decay, out=cos)
+                np.sin(decay, out=minus_sin)
+                np.subtract(minus_nu, decay, out=growth)
+                np.exp(exponentials, out=exponentials)
             # (with two points or more, each point's sum in the order of the basis)
             return np.einsum("qjp,jp->qp", coefficients, basis, out=out)
 
@@ -570,12 +600,25 @@ class _OneByOne:
         return values, left, self.length[k]
 
 
-def _evenly(start: np.ndarray, length: np.ndarray, counts: np.ndarray) -> np.ndarray:
-    """``counts[m]`` evenly spaced points on member m, both ends included."""
-    first = np.cumsum(counts) - counts
-    left, size, pieces, offset = np.array([start, length, counts - 1, first]).repeat(counts, axis=1)
-    out: np.ndarray = left + size * (np.arange(len(left)) - offset) / pieces
-    return out
+def _evenly(
+    start: np.ndarray, length: np.ndarray, counts: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``counts[m]`` (at least 2) evenly spaced points on member m, both ends included.
+
+    Returns the points, their index, the index of every member's last point, every
+    member's ``counts - 1``, and where each point is in its member: 0 inside, 1 first,
+    2 last.
+    """
+    last = np.add.accumulate(counts) - 1
+    pieces = counts - 1
+    first = last - pieces
+    rows = np.array([start, length, pieces, first]).repeat(counts, axis=1)
+    index = np.arange(rows.shape[1])
+    out = rows[0] + rows[1] * (index - rows[3]) / rows[2]
+    place = np.zeros(len(index), dtype=int)
+    place[first] = 1
+    place[last] = 2
+    return out, index, last, pieces, place
 
 
 def _spread(
