@@ -400,7 +400,6 @@ def _newton(
     xis = np.empty((_NEWTON_STEPS + 1, count))  # iterates, from the member's left end
     seen = np.empty((_NEWTON_STEPS + 1, 3, count))  # w, w', w'' there
     xi = np.subtract(x, left, out=xis[0])
-    steps = _NEWTON_STEPS
     with np.errstate(divide="ignore", invalid="ignore"):
         for t in range(_NEWTON_STEPS):
             state, moved = seen[t], xis[t + 1]
@@ -408,17 +407,18 @@ def _newton(
             step = state[1] / state[2]
             np.subtract(xi, np.where(np.abs(step) <= reach, step, zero), out=moved)
             np.minimum(np.maximum(moved, zero, out=moved), length, out=moved)
-            if t > 2 and not np.count_nonzero(np.abs(moved - xi) > tolerance):
-                steps = t + 1
-                break
+            if t > 2 or t == _NEWTON_STEPS - 1:  # which points moved, at every step yet
+                moving = np.abs(xis[1 : t + 2] - xis[: t + 1]) > tolerance
+                if not np.count_nonzero(moving[t]):
+                    break
             xi = moved
         else:  # (w at the last iterate)
             at(xi, seen[_NEWTON_STEPS])
     # the first step at which none of a shape's points moves (else the last iterate)
-    moving = np.zeros((steps + 1, n_shapes), dtype=bool)  # any of the shape's points
-    np.matmul(np.abs(xis[1 : steps + 1] - xis[:steps]) > tolerance,
-              owner[:, None] == np.arange(n_shapes), out=moving[:steps])
-    last, index = moving.argmin(axis=0)[owner], np.arange(count)
+    steps = len(moving)
+    still = np.zeros((steps + 1, n_shapes), dtype=bool)  # any of the shape's points
+    np.matmul(moving, owner[:, None] == np.arange(n_shapes), out=still[:steps])
+    last, index = still.argmin(axis=0)[owner], np.arange(count)
     return left + xis[last, index], seen[last, 0, index]
 
 
