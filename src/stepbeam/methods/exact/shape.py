@@ -63,16 +63,6 @@ _K = np.arange(4.0)[:, None, None]  # k (also q), as (4, 1, 1)
 #: entry _SOURCE[q, j] of (d, c) times beta^q, as entry q * 8 + _SOURCE[q, j] of those
 #: products (`_EulerRows`)
 _PRODUCT = _DERIVATIVE * 8 + _SOURCE
-#: `_EulerRows.rows`: left end, length, E I, -nu, then the factors of x' of basis
-#: functions 1 .. _POWERS + 2 (beta on rows of the transfer basis, else 0: for the powers,
-#: and for the slots of cos and -sin, overwritten), then of exp(-beta x') (-beta)
-_MINUS_NU, _BETA, _MINUS_BETA = 3, slice(4, 5 + _POWERS), 5 + _POWERS
-_ROWS = _MINUS_BETA + 1
-#: the rows of those factors, and the basis functions they make (beta x', -beta x'), by
-#: whether the basis has the powers, the four other functions
-_SCALED = {(True, False): (slice(4, 3 + _POWERS), slice(1, _POWERS)),
-           (False, True): (slice(_MINUS_BETA, _ROWS), slice(2, 3)),
-           (True, True): (slice(4, _ROWS), slice(1, _POWERS + 3))}
 #: the peaks (`_search`: index of the sample - 1) of a shape's last sample, the next
 #: shape's first, from the shape's last sample
 _SHAPE_ENDS = np.array([[1], [0]])
@@ -270,12 +260,13 @@ def find_peaks(shapes: list[ExactModeShape]) -> list[tuple[np.ndarray, np.ndarra
     found = _search(shapes)
     samples = np.cumsum(np.bincount(found.sample_shape, minlength=len(shapes)))
     extrema = np.cumsum(np.bincount(found.shape, minlength=len(shapes)))
+    x, w = found.x[found.order], found.w[found.order]
     out = []
     for j in range(len(shapes)):
         a, b = (0 if j == 0 else samples[j - 1]), samples[j]
         c, d = (0 if j == 0 else extrema[j - 1]), extrema[j]
-        out.append((np.concatenate([found.sample_x[a:b], found.x[c:d]]),
-                    np.concatenate([found.sample_w[a:b], found.w[c:d]])))
+        out.append((np.concatenate([found.sample_x[a:b], x[c:d]]),
+                    np.concatenate([found.sample_w[a:b], w[c:d]])))
     return out
 
 
@@ -289,7 +280,7 @@ def prime_peaks(shapes: list[ExactModeShape]) -> None:
         return
     found = _search(shapes)
     # the values of `find_peaks`, grouped otherwise but each shape's in the same order
-    largest = largest_excursions(np.concatenate([found.sample_w, found.w]),
+    largest = largest_excursions(np.concatenate([found.sample_w, found.w[found.order]]),
                                  np.concatenate([found.sample_shape, found.shape]), len(shapes))
     for shape, peak in zip(shapes, largest.tolist(), strict=True):
         shape.__dict__["_largest"] = peak
@@ -297,7 +288,8 @@ def prime_peaks(shapes: list[ExactModeShape]) -> None:
 
 class _Found(NamedTuple):
     """What `_search` finds: the samples of all shapes (grouped by shape, ascending x),
-    then the extrema (grouped by shape, ascending x): points [m], raw w, shape."""
+    then the extrema (grouped by shape; ``order`` puts them in ascending x as well):
+    points [m], raw w, shape."""
 
     sample_x: np.ndarray
     sample_w: np.ndarray
@@ -305,6 +297,7 @@ class _Found(NamedTuple):
     x: np.ndarray
     w: np.ndarray
     shape: np.ndarray
+    order: np.ndarray
 
 
 def _search(shapes: list[ExactModeShape]) -> _Found:
@@ -324,7 +317,7 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     if chain.kind_members.timoshenko:
         points = _OneByOne(shapes)
     else:
-        points = shapes[0]._rows if n_shapes == 1 else _EulerRows.of(shapes)
+        points = shapes[0]._rows if n_shapes == 1 else _EulerRows.of(shapes, 3)
     counts = np.maximum(3, np.ceil(points.waves * _SAMPLES_PER_RADIAN).astype(int) + 2)
     xs, index, last, pieces, place = _evenly(points.left, points.length, counts.ravel())
     shape_of = last[n - 1 :: n].searchsorted(index)
@@ -332,8 +325,7 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
     size = np.abs(w)
     # sampled extrema: samples at least as large as both neighbours, not the first or
     # last of a shape (peak i is sample i + 1)
-    middle = size[1:-1]
-    peak = (middle >= size[:-2]) & (middle >= size[2:])
+    peak = size[1:-1] >= np.maximum(size[:-2], size[2:])
     peak[last[n - 1 : -1 : n] - _SHAPE_ENDS] = False
     top = peak.nonzero()[0] + 1  # grouped by shape
     owner = shape_of[top]
@@ -359,7 +351,7 @@ def _search(shapes: list[ExactModeShape]) -> _Found:
         starts, owner = sides.T[_KEPT[:, where].T], owner.repeat(_STARTS[where])
     x, w_x = _newton(points, nodes, n, n_shapes, owner, starts, pieces)
     order = np.lexsort((x, owner))  # (owner stays sorted)
-    return _Found(xs, w, shape_of, x[order], w_x[order], owner)
+    return _Found(xs, w, shape_of, x, w_x, owner, order)
 
 
 def _newton(
@@ -448,33 +440,34 @@ class _EulerRows:
         coefficients: np.ndarray,
         short: np.ndarray,
         reference: np.ndarray,
+        derivatives: int = 4,
     ) -> None:
         """Rows of shapes of frequencies ``omega`` [rad/s] (shapes,), their members'
         ``coefficients`` (shapes, N, 4), basis (``short``: 1.0 where the transfer basis,
-        else 0.0) and scales s [m] (``reference``), each (shapes, N)."""
+        else 0.0) and scales s [m] (``reference``), each (shapes, N); the table of the
+        first ``derivatives`` derivatives of w."""
         members = chain.members
         n_shapes, n = short.shape
         size = n_shapes * n
         b4 = (members.mass / members.stiffness) * (omega * omega)[:, None]  # (shapes, N)
         beta = np.sqrt(np.sqrt(b4))
-        self.nodes = chain.x[1:-1]  # member m of x: nodes.searchsorted(x)
+        self.chain = chain
         #: nu of every (shape, member)
         self.waves = members.length * beta
         n_short = int(np.count_nonzero(short))  # (a Python int: fast to compare)
         self.series, self.exponential = n_short > 0, n_short < short.size
         columns = slice(0 if self.series else _POWERS, None if self.exponential else _POWERS)
-        #: per row: left end [m], length [m], E I [N m^2], -nu, then the factors of x'
-        #: of the basis functions that need them (`_BETA`, `_MINUS_BETA`) [1/m]
-        rows = np.empty((_ROWS, n_shapes, n))
+        #: per row: left end [m], length [m], E I [N m^2], -nu, beta [1/m] on members of
+        #: the transfer basis (else 0), -beta [1/m]
+        rows = np.empty((6, n_shapes, n))
         rows[0] = chain.x[:-1]
         rows[1] = members.length
         rows[2] = members.stiffness
-        np.negative(self.waves, out=rows[_MINUS_NU])
-        np.multiply(beta, short, out=rows[_BETA])
-        np.negative(beta, out=rows[_MINUS_BETA])
-        self.rows = rows.reshape(_ROWS, size)
+        np.negative(self.waves, out=rows[3])
+        np.multiply(beta, short, out=rows[4])
+        np.negative(beta, out=rows[5])
+        self.rows = rows.reshape(6, size)
         self.left, self.length = self.rows[0], self.rows[1]
-        self._factors, self._scaled = _SCALED[self.series, self.exponential]
         # d where short, c where not (and 0 for the other basis), (basis, shape, member)
         source = np.empty((2, 4, n_shapes, n))
         np.power(1.0 / (beta * reference), _K, out=source[0])
@@ -482,41 +475,45 @@ class _EulerRows:
         np.subtract(1.0, short, out=source[1])
         np.multiply(source, coefficients.transpose(2, 0, 1), out=source)
         #: (derivative q, basis function, row) coefficients: times beta^q, the factor
-        product = source.reshape(1, 8, size) * beta.reshape(size) ** _K
-        table = product.reshape(32, size).take(_PRODUCT[:, columns], axis=0)
-        np.multiply(table, _FACTOR[:, columns], out=table)
+        product = source.reshape(1, 8, size) * beta.reshape(size) ** _K[:derivatives]
+        table = product.reshape(-1, size).take(_PRODUCT[:derivatives, columns], axis=0)
+        np.multiply(table, _FACTOR[:derivatives, columns], out=table)
         self.table = table
 
     @classmethod
-    def of(cls, shapes: list[ExactModeShape]) -> _EulerRows:
-        """The rows of Euler-Bernoulli ``shapes`` of one chain."""
+    def of(cls, shapes: list[ExactModeShape], derivatives: int = 4) -> _EulerRows:
+        """The rows of Euler-Bernoulli ``shapes`` of one chain, with the first
+        ``derivatives`` derivatives of w."""
         # the scales s, then 1.0 where the transfer basis, 0.0 where not
         scales = np.array([*(s.reference for s in shapes), *(s.short for s in shapes)])
         n_shapes = len(shapes)
         return cls(shapes[0].chain, np.array([s.omega for s in shapes]),
                    np.array([s.coefficients for s in shapes]), scales[n_shapes:],
-                   scales[:n_shapes])
+                   scales[:n_shapes], derivatives)
 
     def at(self, k: np.ndarray, derivatives: int) -> tuple[_Values, np.ndarray, np.ndarray]:
         """The first ``derivatives`` derivatives of w on rows ``k`` (one point per row) as
-        a function of x' [m], and the rows' left ends [m] and lengths [m]."""
+        a function of x' [m], and the rows' left ends [m] and lengths [m] (``derivatives``
+        at most those of the `table`)."""
         rows = self.rows.take(k, axis=1)
-        left, length, minus_nu = rows[0], rows[1], rows[_MINUS_NU]
-        factors = rows[self._factors]
+        left, length, minus_nu = rows[0], rows[1], rows[3]
+        series_beta, minus_beta = rows[4], rows[5]
         coefficients = self.table[:derivatives].take(k, axis=2)
         basis = np.empty(coefficients.shape[1:])
-        scaled = basis[self._scaled]  # beta x', -beta x' in the slots that need them
         basis[0] = 1.0  # (beta x')^0; without powers, the slot of cos
         powers = basis[1:_POWERS]
+        scaled = np.empty(len(k))  # beta x', then `spread`: it as every row, for the powers
+        spread = np.ndarray((_POWERS - 1, len(k)), buffer=scaled, strides=(0, scaled.itemsize))
         cos, minus_sin, decay, growth = basis[-4], basis[-3], basis[-2], basis[-1]
         exponentials = basis[-2:]
         series, exponential = self.series, self.exponential
 
         def values(xi: np.ndarray, out: np.ndarray) -> object:
-            np.multiply(xi, factors, out=scaled)
             if series:  # (beta x')^j
-                np.multiply.accumulate(powers, axis=0, out=powers)
+                np.multiply(xi, series_beta, out=scaled)
+                np.multiply.accumulate(spread, axis=0, out=powers)
             if exponential:  # cos, -sin, exp(-beta x'), exp(-beta (l - x')) from -beta x'
+                np.multiply(xi, minus_beta, out=decay)
                 np.cos(decay, out=cos)
                 np.sin(decay, out=minus_sin)
                 np.subtract(minus_nu, decay, out=growth)
@@ -531,7 +528,7 @@ class _EulerRows:
         flat = x.ravel()
         if flat.size == 1:  # as two points: einsum adds up a single one in another order
             flat = np.repeat(flat, 2)
-        k = self.nodes.searchsorted(flat)
+        k = self.chain.x[1:-1].searchsorted(flat)
         values, left, length = self.at(k, 4)
         xi = np.minimum(np.maximum(flat - left, 0.0), length)
         out = np.empty((4, len(flat)))
