@@ -397,7 +397,8 @@ def _newton(
             state, moved = seen[t], xis[t + 1]
             at(xi, state)
             step = state[1] / state[2]
-            np.subtract(xi, np.where(np.abs(step) <= reach, step, zero), out=moved)
+            moved[...] = xi
+            np.subtract(xi, step, out=moved, where=np.abs(step) <= reach)
             np.minimum(np.maximum(moved, zero, out=moved), length, out=moved)
             if t > 2 or t == _NEWTON_STEPS - 1:  # which points moved, at every step yet
                 moving = np.abs(xis[1 : t + 2] - xis[: t + 1]) > tolerance
@@ -436,20 +437,20 @@ class _EulerRows:
     def __init__(
         self,
         chain: MemberChain,
-        omega: np.ndarray,
+        squared: np.ndarray,
         coefficients: np.ndarray,
         short: np.ndarray,
         reference: np.ndarray,
         derivatives: int = 4,
     ) -> None:
-        """Rows of shapes of frequencies ``omega`` [rad/s] (shapes,), their members'
-        ``coefficients`` (shapes, N, 4), basis (``short``: 1.0 where the transfer basis,
-        else 0.0) and scales s [m] (``reference``), each (shapes, N); the table of the
-        first ``derivatives`` derivatives of w."""
+        """Rows of shapes of squared frequencies omega^2 [rad^2/s^2] (shapes,), their
+        members' ``coefficients`` (shapes, N, 4), basis (``short``: 1.0 where the transfer
+        basis, else 0.0) and scales s [m] (``reference``), each (shapes, N); the table of
+        the first ``derivatives`` derivatives of w."""
         members = chain.members
         n_shapes, n = short.shape
         size = n_shapes * n
-        b4 = (members.mass / members.stiffness) * (omega * omega)[:, None]  # (shapes, N)
+        b4 = (members.mass / members.stiffness) * squared[:, None]  # (shapes, N)
         beta = np.sqrt(np.sqrt(b4))
         self.chain = chain
         #: nu of every (shape, member)
@@ -457,16 +458,17 @@ class _EulerRows:
         n_short = int(np.count_nonzero(short))  # (a Python int: fast to compare)
         self.series, self.exponential = n_short > 0, n_short < short.size
         columns = slice(0 if self.series else _POWERS, None if self.exponential else _POWERS)
-        #: per row: left end [m], length [m], E I [N m^2], -nu, beta [1/m] on members of
-        #: the transfer basis (else 0), -beta [1/m]
-        rows = np.empty((6, n_shapes, n))
+        #: per row: left end [m], length [m], -nu, beta [1/m] on members of the transfer
+        #: basis (else 0), -beta [1/m], and with 4 derivatives E I [N m^2]
+        rows = np.empty((5 + (derivatives == 4), n_shapes, n))
         rows[0] = chain.x[:-1]
         rows[1] = members.length
-        rows[2] = members.stiffness
-        np.negative(self.waves, out=rows[3])
-        np.multiply(beta, short, out=rows[4])
-        np.negative(beta, out=rows[5])
-        self.rows = rows.reshape(6, size)
+        np.negative(self.waves, out=rows[2])
+        np.multiply(beta, short, out=rows[3])
+        np.negative(beta, out=rows[4])
+        if derivatives == 4:
+            rows[5] = members.stiffness
+        self.rows = rows.reshape(-1, size)
         self.left, self.length = self.rows[0], self.rows[1]
         # d where short, c where not (and 0 for the other basis), (basis, shape, member)
         source = np.empty((2, 4, n_shapes, n))
@@ -487,7 +489,7 @@ class _EulerRows:
         # the scales s, then 1.0 where the transfer basis, 0.0 where not
         scales = np.array([*(s.reference for s in shapes), *(s.short for s in shapes)])
         n_shapes = len(shapes)
-        return cls(shapes[0].chain, np.array([s.omega for s in shapes]),
+        return cls(shapes[0].chain, np.array([s.omega * s.omega for s in shapes]),
                    np.array([s.coefficients for s in shapes]), scales[n_shapes:],
                    scales[:n_shapes], derivatives)
 
@@ -496,8 +498,8 @@ class _EulerRows:
         a function of x' [m], and the rows' left ends [m] and lengths [m] (``derivatives``
         at most those of the `table`)."""
         rows = self.rows.take(k, axis=1)
-        left, length, minus_nu = rows[0], rows[1], rows[3]
-        series_beta, minus_beta = rows[4], rows[5]
+        left, length, minus_nu = rows[0], rows[1], rows[2]
+        series_beta, minus_beta = rows[3], rows[4]
         coefficients = self.table[:derivatives].take(k, axis=2)
         basis = np.empty(coefficients.shape[1:])
         basis[0] = 1.0  # (beta x')^0; without powers, the slot of cos
@@ -534,7 +536,7 @@ class _EulerRows:
         out = np.empty((4, len(flat)))
         values(xi, out)
         w, theta, curvature, third = out
-        ei = self.rows[2, k]
+        ei = self.rows[5, k]
         return tuple(v[: x.size].reshape(x.shape) for v in (w, theta, ei * curvature, ei * third))
 
     def deflection(self, k: np.ndarray, x: np.ndarray) -> np.ndarray:
