@@ -397,7 +397,7 @@ def _newton(
             state, moved = seen[t], xis[t + 1]
             at(xi, state)
             step = state[1] / state[2]
-            moved[...] = xi
+            moved[...] = xi  # (stays there after a step beyond reach, or infinite)
             np.subtract(xi, step, out=moved, where=np.abs(step) <= reach)
             np.minimum(np.maximum(moved, zero, out=moved), length, out=moved)
             if t > 2 or t == _NEWTON_STEPS - 1:  # which points moved, at every step yet
