@@ -126,3 +126,24 @@ def test_shapes_from_the_final_brackets_matrices(monkeypatch: pytest.MonkeyPatch
         w, v = shape.deflection(x), other.deflection(x)
         np.testing.assert_allclose(w * np.sign(w @ v), v, rtol=0, atol=1e-12 * np.abs(v).max())
         assert shape.modal_mass == pytest.approx(1.0, rel=1e-12)
+
+
+def test_one_basis_per_member_kind_in_a_refinement(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The paper's beam: mode 1's bracket would take the transfer basis (nu 0.43..1.0 on
+    its members) and modes 2, 3 the exponential one; with `shoot.NU_ONE_BASIS` every
+    member kind takes the exponential one in all three, and the frequencies stay those
+    of the per-bracket bases to a few ulps (and within 8 eps of a 60-digit determinant:
+    test_exact_regressions.py::test_roots_to_the_last_digits)."""
+    chain = build_chain(paper_beam())
+    found = roots.find_roots(chain, 0, 1, 3, 1e-12)
+    assert found.bases is not None
+    assert not found.bases.any()  # (kinds, modes): the exponential basis everywhere
+    at_roots = shoot.short_mask(chain, found.omega)  # (each root's own choice mixes)
+    assert at_roots[:, 0].any() and not at_roots[:, 1:].any()
+    one = modal_analysis(paper_beam(), "exact", 3)
+    monkeypatch.setattr(shoot, "NU_ONE_BASIS", np.inf)  # each bracket's own basis
+    each = modal_analysis(paper_beam(), "exact", 3)
+    assert_same_roots(one.omega, each.omega)
+    for x, y in zip(one.shapes, each.shapes, strict=True):
+        grid = np.linspace(0.0, paper_beam().length, 201)
+        assert np.max(np.abs(x.deflection(grid) - y.deflection(grid))) <= 1e-14

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import SolverError
-from .shoot import log_det, short_mask
+from .shoot import log_det, refinement_mask
 from .sweep import MemberChain, SweepResult, count_trials
 
 __all__ = ["Roots", "bisect", "bracket_values", "brent", "find_roots", "refine"]
@@ -66,7 +66,7 @@ class Roots:
     #: A(omega) of each mode as a full matrix, where the last round left it at hand
     #: (`_systems_at_roots`), in the basis ``bases[:, mode]``; else None
     systems: list[np.ndarray | None] | None = None
-    #: the refinement's basis of each mode (`.shoot.short_mask`, (kinds, n)), if known
+    #: the refinement's basis of each mode (`.shoot.refinement_mask`, (kinds, n)), if known
     bases: np.ndarray | None = None
 
 
@@ -700,7 +700,7 @@ def _refine(
         # serve as a, b themselves)
         a, b = (x_lo, x_hi) if m == n else (x_lo[idx], x_hi[idx])
         # one basis per mode for the whole refinement, so the determinant is continuous
-        short = short_mask(chain, 0.5 * (a + b))
+        short = refinement_mask(chain, a, b)
         rounds = m <= ROUNDS_BRACKETS
         inner: tuple[np.ndarray, np.ndarray] | None = None
         if rounds:  # the ends with the first round's points, in one call

@@ -9,6 +9,10 @@ Every member carries four unknown coefficients of the exact solution of
 - ``nu > NU_TRANSFER``: ``a cos(beta x) + b sin(beta x) + c exp(-beta x) +
   e exp(-beta (l - x))``, whose four functions stay of size one at any nu.
 
+A refinement keeps each bracket's basis throughout (`refinement_mask`), and where its
+brackets would mix the two for a member kind it takes the exponential one for all of
+them, as long as that kind's nu is at least `NU_ONE_BASIS`.
+
 Continuity of w and theta, balance of moment and shear (with the node's springs and
 masses) and the end conditions make a square system A(omega) c = 0 of size 4 N with
 five sub- and super-diagonals. It has no poles and no growing terms; its determinant
@@ -41,7 +45,9 @@ __all__ = [
     "log_det",
     "node_scales",
     "null_vectors",
+    "NU_ONE_BASIS",
     "reference_length",
+    "refinement_mask",
     "short_mask",
     "timoshenko_end_states",
 ]
@@ -59,6 +65,29 @@ def short_mask(chain: MemberChain, omega: np.ndarray) -> np.ndarray:
     if chain.kind_members.timoshenko:  # |S2| <= S_SERIES: exp(A) has entries <= e^2
         return np.asarray(chain.kind_members.waves(np.asarray(omega, dtype=float)) ** 2 <= S_SERIES)
     return chain.kind_members.nu(np.asarray(omega, dtype=float)) <= NU_TRANSFER
+
+
+#: a member kind whose brackets would take both bases in one refinement takes the
+#: exponential one in all of them where its nu is at least this at every bracket's lower
+#: end (Euler-Bernoulli members): a determinant call then builds one basis, not two. The
+#: exponential basis keeps the frequencies within 2 ulps of a 40-digit determinant's
+#: down to nu = 0.15 (docs/exact.md, section 4).
+NU_ONE_BASIS = 0.25
+
+
+def refinement_mask(chain: MemberChain, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """The basis of each bracket [lower, upper] for its whole refinement, (kinds, n):
+    `short_mask` at the midpoints, then one basis per member kind where `NU_ONE_BASIS`
+    allows it."""
+    short = short_mask(chain, 0.5 * (lower + upper))
+    kinds = chain.kind_members
+    if kinds.timoshenko or kinds.loaded or chain.members.buckling or short.shape[1] < 2:
+        return short
+    mixed = np.logical_or.reduce(short, axis=1) & ~np.logical_and.reduce(short, axis=1)
+    if not np.count_nonzero(mixed):
+        return short
+    low = np.min(kinds.nu(np.asarray(lower, dtype=float)), axis=1)
+    return np.asarray(short & ~(mixed & (low >= NU_ONE_BASIS))[:, None])
 
 
 class Basis:
