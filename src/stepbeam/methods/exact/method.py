@@ -463,16 +463,15 @@ def _shapes(
     at_hand = roots.systems
     systems = None if at_hand is None else [at_hand[g[0]] if len(g) == 1 else None
                                             for g in groups]
-    if systems is not None and roots.bases is not None:  # in their refinement's basis
-        if all(a is not None for a in systems):  # (every mode's: no basis to choose)
-            short_kinds = roots.bases.take([g[0] for g in groups], axis=1)
-        else:
-            short_kinds = short_mask(chain, omega)
-            for t, group in enumerate(groups):
-                if systems[t] is not None:
-                    short_kinds[:, t] = roots.bases[:, group[0]]
+    bases = roots.bases if systems is not None else None  # (their refinement's basis)
+    if bases is not None and all(a is not None for a in systems or ()):
+        short_kinds = bases.take([g[0] for g in groups], axis=1)  # (no basis to choose)
     else:
         short_kinds = short_mask(chain, omega)
+        if bases is not None and systems is not None:
+            for t, group in enumerate(groups):
+                if systems[t] is not None:
+                    short_kinds[:, t] = bases[:, group[0]]
     null = null_vectors(chain, omega, short_kinds, [len(g) for g in groups], systems=systems)
     for t, group in enumerate(groups):
         vectors = null[t]
