@@ -103,6 +103,17 @@ def test_plot_load_frequency(capsys, tmp_path):
     assert status == 2 and "below the critical load factor" in err
 
 
+def test_tower_plot_reaches_near_buckling(capsys, tmp_path):
+    """The README's tower plot up to 46 times its weight (lambda_cr = 47.19), where the
+    coarsest levels of the gravity refinement buckle and the tower does not."""
+    pytest.importorskip("matplotlib")
+    figure = tmp_path / "tower.png"
+    status, out, err = run(capsys, "plot", "load-frequency", str(EXAMPLES / "tower.toml"),
+                           "-o", str(figure), "--levels", "2", "--max-factor", "46")
+    assert status == 0, err
+    assert figure.stat().st_size > 1000 and "wrote" in out
+
+
 def test_tower_example_buckles_under_a_multiple_of_its_weight():
     """The tower: exact and FEM agree on its frequencies and its critical gravity factor."""
     tower = load_beam(EXAMPLES / "tower.toml")

@@ -188,6 +188,33 @@ def test_greenhill() -> None:
     assert details["observed_order"] == pytest.approx(2.0, abs=0.01)  # h^2, as expected
 
 
+@pytest.mark.parametrize("fraction", [0.8, 0.99])
+def test_gravity_below_the_critical_load_where_coarse_levels_buckle(fraction: float) -> None:
+    """Greenhill's column at 0.8 and 0.99 of its critical weight. One member at its
+    midpoint force (half the weight) buckles at 0.63 of it (2.467 / 3.919, Euler's
+    clamped-free load over half of Greenhill's), and finer levels up to 0.99: such levels
+    are passed over, not taken for the beam's instability. The frequencies are those of
+    cubic finite elements with the exact geometric stiffness of a linear N (another
+    method, converged to ~1e-8 at 100 elements)."""
+    column = replace(Beam([unit()]).with_supports("clamped", "free"),
+                     gravity=fraction * 7.8373474389)
+    exact_result = modal_analysis(column, "exact", 2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (its rounding note on mode 2 at 100 elements)
+        fem = modal_analysis(column, "fem", 2, elements=100)
+    np.testing.assert_allclose(exact_result.omega, fem.omega, rtol=1e-7)
+    refinement = exact_result.info.details["gravity_refinement"]
+    assert refinement["last_change"] <= 1e-12
+    assert refinement["observed_order"] == pytest.approx(2.0, abs=0.01)
+
+
+def test_gravity_beyond_the_critical_load_is_refused() -> None:
+    column = replace(Beam([unit()]).with_supports("clamped", "free"),
+                     gravity=1.01 * 7.8373474389)
+    with pytest.raises(BeamError, match=r"lambda_cr = 0\.990099"):
+        modal_analysis(column, "exact", 2)
+
+
 def test_gravity_cap_warns(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(loads, "MAX_LEVEL", 2)
     beam = replace(Beam([unit()]).with_supports("clamped", "free"), gravity=1.0)

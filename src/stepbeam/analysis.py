@@ -272,9 +272,16 @@ def _unstable_message(beam: Beam, method: str, options: dict[str, Any], reason: 
         first = buckling_analysis(beam, method, 1, **options).load_factors[0]
     except BeamError:  # no buckling solver, or none found: the method's reason stands
         return f"the beam buckles under its axial forces ({reason}): no free vibration"
+    value = f"{first:.6g}" if abs(first - 1.0) > 1e-5 else f"{first:.12g}"  # (not "1")
+    if first > 1.0:  # refused, but below the critical load: too close to it to resolve
+        return (
+            f"the beam is within {first - 1.0:.2g} of its first critical load (lambda_cr = "
+            f"{value} of its axial forces) and the method cannot resolve its stability "
+            f"there ({reason}): no modal analysis this close to buckling"
+        )
     return (
         "compressive axial force above the first critical load: the beam buckles at load "
-        f"factor lambda_cr = {first:.6g} of its axial forces ({reason}); a modal analysis "
+        f"factor lambda_cr = {value} of its axial forces ({reason}); a modal analysis "
         "needs lambda_cr > 1"
     )
 

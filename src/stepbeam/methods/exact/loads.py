@@ -12,7 +12,10 @@ point masses), ``2^level`` members per segment, level = 0, 1, 2, ... The eigenva
 these approximations converge as h^2 (h the members' length; the midpoint rule's error
 expands in even powers of h), so the sequence is extrapolated by Richardson's rule
 (Romberg's table in h^2) until two successive extrapolations differ by less than the
-tolerance (`converge`); the levels used and the last change go to ``info.details``.
+tolerance (`converge`); the levels used and the last change go to ``info.details``. A
+coarse level can buckle where the beam does not (a standing column's one member at its
+midpoint force buckles at 0.63 of Greenhill's load): such a level is passed over, the table
+starting at the first stable level after it, and only the finest level's refusal stands.
 """
 
 from __future__ import annotations
@@ -153,21 +156,31 @@ def converge(
     raw: list[np.ndarray] = []
     change = math.inf
     last: Any = None
+    level = 0
     for level in range(MAX_LEVEL + 1):
-        values, last = solve(constant_force_beam(beam, 2**level))
+        try:
+            values, last = solve(constant_force_beam(beam, 2**level))
+        except UnstableError:
+            # this level's midpoint forces buckle it, the beam itself may not be: finer
+            # levels decide (the table starts again after it)
+            if level == MAX_LEVEL:
+                raise
+            table.clear()
+            raw.clear()
+            continue
         raw.append(values)
         row = [values]
-        for j in range(1, level + 1):
+        for j in range(1, len(table) + 1):
             factor = 4.0**j
             row.append(row[j - 1] + (row[j - 1] - table[-1][j - 1]) / (factor - 1.0))
         table.append(row)
-        if level >= 1:
+        if len(table) >= 2:
             best, previous = row[-1], table[-2][-1]
             scale = np.maximum(np.abs(best), np.finfo(float).tiny)
             change = float(np.max(np.abs(best - previous) / scale))
             # two agreeing extrapolations, and the raw sequence's own next correction
             # (about its last difference / 3) already small: the expansion holds
-            if change <= tolerance and level >= 2:
+            if change <= tolerance and len(table) >= 3:
                 break
     order = math.nan
     if len(raw) >= 3:
@@ -181,7 +194,7 @@ def converge(
         values=table[-1][-1],
         last=last,
         levels=len(raw),
-        members=2 ** (len(raw) - 1),
+        members=2**level,
         change=change,
         order=order,
         converged=change <= tolerance,
@@ -259,10 +272,14 @@ def solve_loaded(
     from .roots import Roots, find_roots
 
     if n_modes <= n_low:  # nothing to find: only the stability check
-        base = constant_force_beam(stiff, 1) if stiff.has_varying_axial_force else stiff
-        chain0 = build_chain(base)
-        if not buckling:
-            check_stable(chain0, n_low)
+
+        def check(beam: Beam) -> tuple[np.ndarray, MemberChain]:
+            chain = build_chain(beam)
+            if not buckling:
+                check_stable(chain, n_low)
+            return np.zeros(1), chain  # (no values: under gravity, the levels `solve` takes)
+
+        chain0 = converge(stiff, tolerance, check).last
         return LoadedSolution([], [], {"members": chain0.n_members}, 0,
                               chain0.degrees_of_freedom, np.zeros(0))
 
