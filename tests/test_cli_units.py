@@ -98,6 +98,27 @@ def test_csv_and_json_of_compare_and_convergence_carry_units(capsys):
     assert json.loads(out)["units"] == {"lambda": "1", "error_percent": "%", "time": "s"}
 
 
+def test_convergence_csv_cells_are_numbers(capsys):
+    """Every cell of the convergence CSV is a number (or empty, or a row's label), its
+    errors those of its own lambdas against its exact row (numpy's repr leaked there)."""
+    for method, rows_flag in (("rmb", "--divisions"), ("fem", "--elements")):
+        status, out, _ = run(capsys, "convergence", "--method", method, rows_flag, "1,2,4",
+                             "--format", "csv")
+        assert status == 0
+        rows = list(csv.DictReader(io.StringIO(out)))
+        for row in rows:
+            for key, cell in row.items():
+                if key != "divisions" and cell != "":
+                    float(cell)
+        exact = next(r for r in rows if r["divisions"] == "exact")
+        for row in rows:
+            if row["divisions"].isdigit():
+                for k in (1, 2, 3):
+                    lam, ref = float(row[f"lambda_{k}"]), float(exact[f"lambda_{k}"])
+                    assert float(row[f"error_percent_{k}"]) == pytest.approx(
+                        100.0 * (lam - ref) / ref, rel=1e-12)
+
+
 def test_a_unit_mistake_is_a_warning_line_not_a_refusal(capsys, tmp_path):
     """The issue's case: diameter = 40 with lengths in m gave f1 = 278 725 Hz silently."""
     path = tmp_path / "beam.toml"

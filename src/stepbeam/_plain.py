@@ -1,4 +1,4 @@
-"""Small value conventions every layer shares: frozen arrays, the error of eq. (16), JSON.
+"""Value conventions every layer shares: frozen arrays, eq. (16)'s error, JSON, CSV cells.
 
 One definition of each, so that results, studies, reports and the command line agree.
 """
@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["error_percent", "frozen_array", "plain", "relative_error"]
+__all__ = ["csv_cell", "error_percent", "frozen_array", "plain", "relative_error"]
 
 
 def frozen_array(values: Any, dtype: Any = float) -> np.ndarray:
@@ -63,4 +63,19 @@ def plain(value: Any) -> Any:
         value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
         return None if math.isnan(value) else str(value)
+    return value
+
+
+def csv_cell(value: Any) -> Any:
+    """A CSV cell: floats (numpy's too) in shortest round-trip digits, numpy ints as ints.
+
+    Anything else is returned as it is.
+
+    >>> [csv_cell(v) for v in (np.float64(0.1), np.int64(3), "exact", 2)]
+    ['0.1', 3, 'exact', 2]
+    """
+    if isinstance(value, float | np.floating):
+        return repr(float(value))
+    if isinstance(value, np.integer):
+        return int(value)
     return value

@@ -18,7 +18,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from .._plain import plain
+from .._plain import csv_cell, plain
 from ..analysis import DEFAULT_MODES, option_specs
 from ..beamfile import load_beam_file, paper_beam
 from ..errors import BeamError, PlausibilityWarning
@@ -193,11 +193,12 @@ def to_json(data: Any) -> str:
 
 
 def to_csv(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
+    """CSV text, every cell by `stepbeam._plain.csv_cell`."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)
     for row in rows:
-        writer.writerow([repr(v) if isinstance(v, float) else v for v in row])
+        writer.writerow([csv_cell(v) for v in row])
     return buffer.getvalue()
 
 

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from ... import __version__
+from ..._plain import csv_cell
 from ...errors import BeamError
 
 __all__ = [
@@ -288,7 +289,7 @@ class Store:
             writer = csv.writer(handle, lineterminator="\n")
             writer.writerow(columns)
             for i in range(len(chunk.index)):
-                writer.writerow([_cell(data[c][i]) for c in columns])
+                writer.writerow([csv_cell(data[c][i]) for c in columns])
 
     def read(self, number: int) -> Chunk:
         """Read chunk ``number`` back from its part file.
@@ -350,14 +351,6 @@ class Store:
             else:
                 out[name] = np.array([float(c) for c in cells], dtype=float)
         return out
-
-
-def _cell(value: Any) -> Any:
-    if isinstance(value, float | np.floating):
-        return repr(float(value))
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
 
 
 def manifest_for(study_dict: Mapping[str, Any], *, study_hash: str, beam_hash: str,
