@@ -9,18 +9,23 @@ from __future__ import annotations
 
 import itertools
 import json
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from stepbeam import BeamError, paper_beam
+from stepbeam import STEEL, Beam, BeamError, Circle, PointMass, Segment, load_beam, paper_beam
 from stepbeam.cli import main
 from stepbeam.study.convergence import (
     MAX_STUDY_DOFS,
     THEORETICAL_ORDER,
     ConvergenceStudy,
     convergence_study,
+    mirror_symmetric,
 )
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 KINDS = ("clamped", "pinned", "free", "sliding")
 
@@ -89,6 +94,35 @@ def test_theoretical_orders_hold_on_every_support_pair(left: str, right: str) ->
         # mode 3 with Simpson's disposition: 0.78, which the flags then report)
         first = study.observed_order[np.isfinite(study.observed_order)][0]
         assert first == pytest.approx(THEORETICAL_ORDER[(method, value)], abs=0.4)
+
+
+def test_a_mirror_symmetric_beam_converges_at_order_4_and_is_not_flagged() -> None:
+    """The paper's disposition on beams that are their own mirror image: the leading
+    error, odd under x -> L - x, cancels (docs/rmb.md, section 8), so the order is 4, not
+    3, and the Richardson rows extrapolate with 4: unflagged and closer to the exact
+    values than the finest rows. The same beams cut asymmetrically keep order 3."""
+    shaft = load_beam(EXAMPLES / "shaft.toml")  # bearings, a disc at mid-span
+    steps = [Segment(0.3, Circle(0.03), STEEL), Segment(0.5, Circle(0.05), STEEL),
+             Segment(0.3, Circle(0.03), STEEL)]
+    clamped = Beam(steps, "clamped", "clamped")
+    for beam in (shaft, clamped):
+        assert mirror_symmetric(beam)
+        study = convergence_study(beam, "rmb", 3, divisions=[2, 4, 8, 16])
+        assert study.theoretical_order == 4
+        np.testing.assert_allclose(study.observed_order_finest, 4.0, atol=0.2)
+        assert study.richardson_flags == (None, None, None)
+        assert study.exact is not None and study.richardson is not None
+        assert np.all(np.abs(study.richardson - study.exact)
+                      < np.abs(study.lam[-1] - study.exact))
+    lopsided = Beam([*steps[:2], Segment(0.4, Circle(0.035), STEEL)], "clamped", "clamped")
+    assert not mirror_symmetric(lopsided)
+    assert not mirror_symmetric(replace(clamped, gravity=9.81))
+    assert not mirror_symmetric(clamped.with_supports("clamped", "pinned"))
+    assert not mirror_symmetric(replace(clamped, masses=(PointMass(0.5, 1.0),)))
+    assert mirror_symmetric(replace(clamped, masses=(PointMass(0.55, 1.0),)))
+    study = convergence_study(lopsided, "rmb", 2, divisions=[4, 8, 16])
+    assert study.theoretical_order == 3
+    np.testing.assert_allclose(study.observed_order_finest, 3.0, atol=0.2)
 
 
 def test_an_unbounded_study_is_refused_before_it_runs(capsys: pytest.CaptureFixture[str]) -> None:

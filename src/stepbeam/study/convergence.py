@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
@@ -33,7 +33,7 @@ import numpy as np
 from .._plain import error_percent, frozen_array, plain, relative_error
 from ..analysis import DEFAULT_MODES, modal_analysis
 from ..errors import BeamError
-from ..model import Beam
+from ..model import Beam, PointMass, Spring
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -43,9 +43,11 @@ __all__ = [
     "DEFAULT_STEPS",
     "MAX_STUDY_DOFS",
     "ORDER_BAND",
+    "SYMMETRIC_ORDER",
     "THEORETICAL_ORDER",
     "ConvergenceStudy",
     "convergence_study",
+    "mirror_symmetric",
     "study_cost",
 ]
 
@@ -59,6 +61,8 @@ _DISCRETIZATION = {"rmb": "divisions", "fem": "elements"}
 #: Simpson's disposition 4; Hermite FEM with the consistent mass 4 (omega^2 ~ h^4, and
 #: lambda ~ omega^(1/2) has the same order), with the lumped mass 2. Measured on the
 #: paper's beam with all 16 pairs of classical end conditions (tests/test_convergence_flags.py).
+#: A beam that is its own mirror image (`mirror_symmetric`) gains an order with the
+#: paper's disposition (`SYMMETRIC_ORDER`).
 THEORETICAL_ORDER: dict[tuple[str, str], int] = {
     ("rmb", "paper"): 3,
     ("rmb", "simpson"): 4,
@@ -66,6 +70,12 @@ THEORETICAL_ORDER: dict[tuple[str, str], int] = {
     ("fem", "lumped"): 2,
 }
 _ORDER_OPTION = {"rmb": ("disposition", "paper"), "fem": ("mass", "consistent")}
+#: RMB with the paper's disposition on a beam that is its own mirror image: order 4, the
+#: leading error of its one-sided particle layout being odd under x -> L - x and
+#: cancelling between the two halves (measured 3.95-4.25 on symmetric stepped beams:
+#: clamped, pinned with two masses, free-free, the shaft example with its disc and
+#: bearings, under axial force and on a foundation; tests/test_convergence_flags.py)
+SYMMETRIC_ORDER = 4
 
 #: A Richardson value is trusted only where the observed order is within this of the
 #: theoretical order.
@@ -85,6 +95,33 @@ _DOFS_PER_DIVISION = {
     ("fem", "consistent"): 2,
     ("fem", "lumped"): 2,
 }
+
+
+def mirror_symmetric(beam: Beam) -> bool:
+    """Whether ``beam`` is its own mirror image (x -> L - x), segment by segment.
+
+    The same segments in reverse order, the same support at both ends, and its masses and
+    springs at mirrored positions (to 1e-9 of its length); a beam under gravity is not
+    (its axial force varies one way). A uniform beam cut unevenly is not either: the
+    divisions of its segments are not mirrored.
+    """
+    if beam.gravity or beam.left != beam.right or beam.segments != beam.segments[::-1]:
+        return False
+    mirror = beam.reversed()
+    tolerance = 1e-9 * beam.length
+    pairs: tuple[tuple[Sequence[PointMass | Spring], Sequence[PointMass | Spring]], ...] = (
+        (beam.masses, mirror.masses), (beam.springs, mirror.springs))
+    for own, mirrored in pairs:
+        if len(own) != len(mirrored):
+            return False
+        ours = sorted(own, key=lambda item: item.position)
+        theirs = sorted(mirrored, key=lambda item: item.position)
+        for a, b in zip(ours, theirs, strict=True):
+            if abs(a.position - b.position) > tolerance or replace(a, position=0.0) != replace(
+                b, position=0.0
+            ):
+                return False
+    return True
 
 
 @dataclass(frozen=True)
@@ -200,7 +237,10 @@ class ConvergenceStudy:
             return None
         name, default = _ORDER_OPTION[self.method]
         used = self.row_options[-1] if self.row_options else self.options
-        return THEORETICAL_ORDER.get((self.method, str(used.get(name, default))))
+        option = str(used.get(name, default))
+        if (self.method, option) == ("rmb", "paper") and mirror_symmetric(self.beam):
+            return SYMMETRIC_ORDER
+        return THEORETICAL_ORDER.get((self.method, option))
 
     @property
     def richardson_order(self) -> int | None:
