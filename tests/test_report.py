@@ -204,3 +204,24 @@ def test_the_report_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     assert "must end in .html, .htm, .md, .markdown" in capsys.readouterr().err
     with pytest.raises(ValueError, match="report format"):
         write_report(paper_beam(), tmp_path / "r.txt")
+
+
+def test_the_beam_section_numbers_its_tables_as_they_appear_and_ends_forces_inside() -> None:
+    """The tower (a head mass, no springs, gravity): tables 1.1 .. 1.4 without a gap, and
+    each segment's axial force range taken inside it: the top segment ends at minus the
+    head's weight m g (the mass at the free end adds its weight beyond it), the bottom one
+    starts at minus the whole weight."""
+    from stepbeam import load_beam
+    from stepbeam.post._document import Table
+    from stepbeam.post.report import _beam_section
+
+    tower = load_beam(Path(__file__).resolve().parent.parent / "examples" / "tower.toml")
+    tables = [b for b in _beam_section(tower, figures=False) if isinstance(b, Table)]
+    assert [t.caption.split()[1] for t in tables] == ["1.1", "1.2", "1.3", "1.4"]
+    forces = tables[-1]
+    assert forces.caption.startswith("Table 1.4  Axial force")
+    g = tower.gravity
+    low, high = (float(v) for v in forces.rows[-1][2].split(" … "))
+    assert high == pytest.approx(-2000.0 * g, rel=1e-6)  # the head mass, 2 t
+    low, _ = (float(v) for v in forces.rows[0][2].split(" … "))
+    assert low == pytest.approx(-tower.total_mass * g, rel=1e-6)

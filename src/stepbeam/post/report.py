@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import datetime
 import hashlib
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -226,21 +227,25 @@ _THEORY_TEXT: dict[str, tuple[str, str]] = {
 
 
 # ---------------------------------------------------------------------------- sections
-def _loads_blocks(beam: Beam, number: int) -> list[Block]:
-    """The axial forces and foundations of the beam, where it has any."""
+def _loads_blocks(beam: Beam, number: int, table: int) -> list[Block]:
+    """The axial forces and foundations of the beam, where it has any (table ``table``).
+
+    ``number`` is the section's number.
+    """
     if not beam.loadings:
         return []
     blocks: list[Block] = []
     rows = []
     for n, (seg, x0) in enumerate(zip(beam.segments, beam.boundaries, strict=False), 1):
-        ends = beam.axial_force(np.array([x0 + 1e-9 * seg.length, x0 + seg.length]))
+        # (inside the segment: a point mass at an end adds its weight beyond it)
+        ends = beam.axial_force(np.array([x0 + 1e-9 * seg.length, x0 + (1 - 1e-9) * seg.length]))
         rows.append([
             str(n), f"{seg.axial_force:.6g}", f"{ends[0]:.6g} … {ends[1]:.6g}",
             f"{seg.foundation:.6g}", f"{seg.foundation_shear:.6g}",
         ])
     blocks.append(Table(
         ["segment", "own N [N]", "N(x) along it [N]", "Winkler k [N/m²]", "Pasternak k_G [N]"],
-        rows, caption=f"Table {number}.5  Axial force (tension > 0, a dead load along the "
+        rows, caption=f"Table {number}.{table}  Axial force (tension > 0, a dead load along the "
         "undeformed axis) and elastic foundation of each segment", align="<",
     ))
     if beam.gravity > 0.0:
@@ -264,6 +269,7 @@ def _beam_section(beam: Beam, figures: bool, number: int = 1) -> list[Block]:
             "area I about the bending axis) and material (Young's modulus E, density ρ)."
         ),
     ]
+    tables = itertools.count(1)  # the tables of this section, numbered as they appear
     rows = []
     for n, (seg, x0) in enumerate(zip(beam.segments, beam.boundaries, strict=False), 1):
         rows.append([
@@ -276,7 +282,8 @@ def _beam_section(beam: Beam, figures: bool, number: int = 1) -> list[Block]:
     blocks.append(Table(
         ["segment", "x [m]", "length [m]", "section", "A [m²]", "I [m⁴]", "E [GPa]",
          "ρ [kg/m³]", "EI [N·m²]", "ρA [kg/m]", "mass [kg]"],
-        rows, caption=f"Table {number}.1  Segments (from the left end)", align="<<><",
+        rows, caption=f"Table {number}.{next(tables)}  Segments (from the left end)",
+        align="<<><",
     ))
     supports = [
         [side, f"{x:.6g}", support_label(s.translational, s.rotational).split(" (")[0],
@@ -285,27 +292,28 @@ def _beam_section(beam: Beam, figures: bool, number: int = 1) -> list[Block]:
     ]
     blocks.append(Table(
         ["end", "x [m]", "support", "k_t [N/m]", "k_r [N·m/rad]"], supports,
-        caption=f"Table {number}.2  End supports: translational and rotational spring stiffness "
-        "(0 = free, ∞ = rigid)", align="<><",
+        caption=f"Table {number}.{next(tables)}  End supports: translational and rotational "
+        "spring stiffness (0 = free, ∞ = rigid)", align="<><",
     ))
     if beam.masses:
         blocks.append(Table(
             ["mass", "x [m]", "m [kg]", "J [kg·m²]"],
             [[str(n), f"{m.position:.6g}", f"{m.mass:.5g}", f"{m.rotary_inertia:.5g}"]
              for n, m in enumerate(beam.masses, 1)],
-            caption=f"Table {number}.3  Point masses (J: rotary inertia about the bending axis)",
+            caption=f"Table {number}.{next(tables)}  Point masses (J: rotary inertia about the "
+            "bending axis)",
         ))
     if beam.springs:
         blocks.append(Table(
             ["spring", "x [m]", "k_t [N/m]", "k_r [N·m/rad]"],
             [[str(n), f"{s.position:.6g}", _g(s.translational), _g(s.rotational)]
              for n, s in enumerate(beam.springs, 1)],
-            caption=f"Table {number}.4  Intermediate springs and supports to the ground "
-            "(∞ = rigid)",
+            caption=f"Table {number}.{next(tables)}  Intermediate springs and supports to the "
+            "ground (∞ = rigid)",
         ))
     if not beam.masses and not beam.springs:
         blocks.append(Paragraph("No point masses and no intermediate springs or supports."))
-    blocks += _loads_blocks(beam, number)
+    blocks += _loads_blocks(beam, number, next(tables))
     blocks.append(Paragraph(
         f"Frequencies are given as the non-dimensional frequency coefficient {LAMBDA}, with "
         f"segment 1's ρ₁A₁ = {first.mass_per_length:.6g} kg/m and E₁I₁ = "
