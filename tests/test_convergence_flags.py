@@ -61,6 +61,20 @@ def test_without_the_exact_values_the_jump_criterion_still_holds() -> None:
     assert study.richardson_flags == ("the extrapolation moves more than the last difference",)
 
 
+def test_without_the_exact_values_any_steps_give_the_order() -> None:
+    """lambda = 2 + 0.1 p^-3 and 4 - 0.3 p^-4.5 at p = 1, 2, 3 (steps not in a constant
+    ratio): the orders from the rows' differences are 3 and 4.5; at p = 1, 2, 4 the
+    closed form log(d1 / d2) / log 2 gives the same."""
+    for steps in ((1, 2, 3), (1, 2, 4)):
+        lam = [[2.0 + 0.1 * p**-3.0, 4.0 - 0.3 * p**-4.5] for p in steps]
+        study = ConvergenceStudy(
+            beam=paper_beam(), method="rmb", divisions=np.array(steps), lam=np.array(lam),
+            degrees_of_freedom=np.array([24, 48, 72]), times=np.zeros(3), exact=None,
+            row_options=({"disposition": "paper"},) * 3,
+        )
+        np.testing.assert_allclose(study.observed_order, [3.0, 4.5], rtol=1e-9)
+
+
 def test_table1_stays_unflagged(capsys: pytest.CaptureFixture[str]) -> None:
     study = convergence_study(paper_beam(), "rmb", 3, divisions=[1, 2, 3])
     assert study.richardson_flags == (None, None, None)

@@ -97,6 +97,31 @@ _DOFS_PER_DIVISION = {
 }
 
 
+#: the orders `_difference_order` looks for a solution in
+_ORDER_RANGE = (1e-3, 40.0)
+
+
+def _difference_order(a: float, b: float, c: float, ratio: float) -> float:
+    """The order q of lambda(p) = lambda_inf + C p^-q from three rows p = a < b < c.
+
+    ``ratio`` is their differences' |lambda(b) - lambda(a)| / |lambda(c) - lambda(b)|. The
+    root of (a^-q - b^-q) / (b^-q - c^-q) = ratio, which increases with q from
+    ln(b/a) / ln(c/b) at q -> 0 (Brent's method, `scipy.optimize.brentq`); NaN where
+    ``ratio`` is not finite or no order in `_ORDER_RANGE` fits it.
+    """
+    if not math.isfinite(ratio) or ratio <= 0.0:
+        return math.nan
+    from scipy.optimize import brentq
+
+    def gap(q: float) -> float:
+        return float((a**-q - b**-q) / (b**-q - c**-q) - ratio)
+
+    low, high = _ORDER_RANGE
+    if not gap(low) < 0.0 < gap(high):
+        return math.nan
+    return float(brentq(gap, low, high, xtol=1e-12, rtol=1e-12))
+
+
 def mirror_symmetric(beam: Beam) -> bool:
     """Whether ``beam`` is its own mirror image (x -> L - x), segment by segment.
 
@@ -197,7 +222,8 @@ class ConvergenceStudy:
         """Order between each row and the previous one, shape (n_rows, n_modes); NaN for row 1.
 
         From the errors against the exact solution where it is known (and both errors are
-        above `ROUNDING_FLOOR`), else from three successive rows.
+        above `ROUNDING_FLOOR`), else from the differences of three successive rows (any
+        steps: `_difference_order`).
         """
         p = self.divisions.astype(float)
         out = np.full(self.lam.shape, np.nan)
@@ -213,9 +239,14 @@ class ConvergenceStudy:
             d1 = np.abs(self.lam[i - 1] - self.lam[i - 2])
             d2 = np.abs(self.lam[i] - self.lam[i - 1])
             r1, r2 = p[i - 1] / p[i - 2], p[i] / p[i - 1]
-            ok = (d2 > ROUNDING_FLOOR * np.abs(self.lam[i])) & (d1 > 0) & np.isclose(r1, r2)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                order = np.log(d1 / d2) / np.log(r2)
+            ok = (d2 > ROUNDING_FLOOR * np.abs(self.lam[i])) & (d1 > 0)
+            if np.isclose(r1, r2):  # steps in a constant ratio: the order in closed form
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    order = np.log(d1 / d2) / np.log(r2)
+            else:
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    order = np.array([_difference_order(p[i - 2], p[i - 1], p[i], q)
+                                      for q in d1 / d2])
             out[i] = np.where(ok, order, np.nan)
         return frozen_array(out)
 
