@@ -114,8 +114,9 @@ def solve(
         earlier m/6, 2m/3, m/6 at 0, l/2, l of its ref. [6].
     formulation : {"auto", "paper", "fast"}
         "paper": the dense eqs. (9)-(15), checked for rounding (it warns or refuses
-        where it loses digits; Euler-Bernoulli beams only); "fast": compliance sweeps
-        and Lanczos, exact at any size; "auto": "fast".
+        where it loses digits; the paper's chain: Euler-Bernoulli, clamped at the left
+        end, point masses without rotary inertia); "fast": compliance sweeps and
+        Lanczos, exact at any size, every beam; "auto": "fast".
     normalization : {"max", "mass"}
         Unit maximum deflection, or unit modal mass.
     geometric : {"consistent", "link"}
