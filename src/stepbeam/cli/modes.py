@@ -50,8 +50,9 @@ def register(sub: Any) -> None:
         "are printed in the beam file's length unit or --units; the shapes are in SI: with the "
         "default normalization the mode is scaled to a peak deflection of 1 (m), so the "
         "deflection is relative to the peak, the slope in rad, M in N*m and V in N for that "
-        "motion; with --normalization mass they are per sqrt(kg) of modal mass. --format csv "
-        "writes one row per mode and x.",
+        "motion; with --normalization mass they are per sqrt(kg) of modal mass. The table "
+        "(default) shows the deflections; --format csv (one row per mode and x) and --format "
+        "json give all four quantities.",
     )
     add_beam_argument(parser)
     add_theory_argument(parser)
