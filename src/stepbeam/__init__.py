@@ -1,4 +1,4 @@
-"""stepbeam: natural frequencies and mode shapes of stepped Euler-Bernoulli beams.
+"""stepbeam: natural frequencies, mode shapes and buckling loads of stepped beams.
 
 Three methods behind one front door, `modal_analysis`:
 

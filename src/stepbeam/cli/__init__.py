@@ -36,8 +36,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="stepbeam",
         description=(
-            "Natural frequencies and mode shapes of stepped Euler-Bernoulli beams: "
-            "the rigid multibody method of Salinic & Nikolic (2013), the exact "
+            "Natural frequencies, mode shapes and buckling loads of stepped beams "
+            "(Euler-Bernoulli, Rayleigh, Timoshenko): the rigid multibody method of "
+            "Salinic & Nikolic (2013), the exact "
             "solution and finite elements. With no beam file, every command uses "
             "the paper's three-stepped cantilever."
         ),
