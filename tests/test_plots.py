@@ -287,3 +287,20 @@ def test_inline_svg_has_no_prologue_and_prefixed_ids() -> None:
     refs = [v for el in root.iter() for v in el.attrib.values() if "url(#" in v]
     assert all("url(#fig-beam-" in v for v in refs)
     assert "<text" in text  # text stays text (searchable, small)
+
+
+def test_a_plot_given_the_wrong_object_says_which_it_wants() -> None:
+    """A beam where a result belongs (an AttributeError on ``n_modes`` before)."""
+    from stepbeam import BeamError, modal_analysis
+    from stepbeam.post.plots import load_frequency_plot
+
+    beam = paper_beam()
+    with pytest.raises(BeamError, match="result must be a ModalResult, got Beam"):
+        mode_shapes_plot(beam)  # type: ignore[arg-type]
+    result = modal_analysis(beam, "fem", 2)
+    with pytest.raises(BeamError, match="others must be a ModalResult, got Beam"):
+        mode_shapes_plot(result, others=[beam])  # type: ignore[list-item]
+    with pytest.raises(BeamError, match="beam must be a Beam, got ModalResult"):
+        beam_plot(result)  # type: ignore[arg-type]
+    with pytest.raises(BeamError, match="curve must be a LoadFrequencyCurve, got Beam"):
+        load_frequency_plot(beam)  # type: ignore[arg-type]

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import AccuracyWarning, BeamError, UnstableError
+from .errors import AccuracyWarning, BeamError, UnstableError, check_instance
 from .methods import BUCKLING, METHOD_LOADINGS, METHODS
 from .model import Beam
 from .results import BucklingResult, ModalResult
@@ -252,8 +252,7 @@ def modal_analysis(
     'exact'
     """
     solver, n_modes = checked_call(method, n_modes, options)
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
     check_loadings(beam, method)
     start = time.perf_counter()
     try:
@@ -321,8 +320,7 @@ def buckling_analysis(
     gravity); springs, supports and foundations do.
     """
     _, n_modes = checked_call(method, n_modes, options)
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
     if not beam.has_axial_force:
         raise BeamError(
             "buckling: the beam carries no axial force, so it has no buckling load; give a "

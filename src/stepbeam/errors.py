@@ -8,6 +8,7 @@ __all__ = [
     "PlausibilityWarning",
     "SolverError",
     "UnstableError",
+    "check_instance",
 ]
 
 
@@ -48,3 +49,17 @@ class PlausibilityWarning(UserWarning):
     holds). The input is used as given; the text names the field, the value and
     the likely mistake.
     """
+
+
+def check_instance(name: str, value: object, kind: type | tuple[type, ...]) -> None:
+    """Raise `BeamError` naming ``name`` unless ``value`` is a ``kind``.
+
+    >>> check_instance("length", "2 m", float)
+    Traceback (most recent call last):
+    ...
+    stepbeam.errors.BeamError: length must be a float, got str
+    """
+    if not isinstance(value, kind):
+        kinds = kind if isinstance(kind, tuple) else (kind,)
+        wanted = " or ".join(k.__name__ for k in kinds)
+        raise BeamError(f"{name} must be a {wanted}, got {type(value).__name__}")

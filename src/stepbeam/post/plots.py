@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any, Literal, Protocol
 import numpy as np
 
 from .._plain import error_percent
-from ..errors import BeamError, SolverError
+from ..errors import BeamError, SolverError, check_instance
 from ..model import Beam
 from ..results import ModalResult, ModeShape
 from ._mpl import new_axes, new_figure, root_figure
@@ -111,6 +111,7 @@ def beam_plot(beam: Beam, ax: Axes | None = None, *, depth_scale: float | None =
     >>> fig.axes[0].get_title(loc="left")
     'Three-stepped cantilever (Salinic & Nikolic 2013)'
     """
+    check_instance("beam", beam, Beam)
     created = ax is None
     fig, ax = new_axes(ax, (8.0, 3.2))
     length = beam.length
@@ -339,6 +340,9 @@ def mode_shapes_plot(
     >>> len(fig.axes)
     3
     """
+    check_instance("result", result, ModalResult)
+    for other in others:
+        check_instance("others", other, ModalResult)
     if modes is None:
         numbers = list(range(1, result.n_modes + 1))
     else:
@@ -581,6 +585,9 @@ def load_frequency_plot(curve: LoadFrequencyCurve, ax: Axes | None = None) -> Fi
         One line per mode; the critical load factor lambda_cr (where the first
         frequency reaches zero) as a dashed vertical line.
     """
+    from ..study.load_frequency import LoadFrequencyCurve
+
+    check_instance("curve", curve, LoadFrequencyCurve)
     created = ax is None
     fig, ax = new_axes(ax, (7.0, 4.5))
     frequency = curve.frequency

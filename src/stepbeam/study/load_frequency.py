@@ -22,7 +22,7 @@ from ..analysis import (
     checked_call,
     modal_analysis,
 )
-from ..errors import AccuracyWarning, BeamError
+from ..errors import AccuracyWarning, BeamError, check_instance
 from ..model import Beam
 from ..model._checks import positive
 
@@ -140,8 +140,7 @@ def load_frequency_curve(
     ((3,), (3, 2))
     """
     _, n_modes = checked_call(method, n_modes, options)
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
     if isinstance(levels, bool) or not isinstance(levels, int | np.integer) or not (
         2 <= levels <= MAX_LEVELS
     ):

@@ -53,7 +53,7 @@ import numpy as np
 
 from .._plain import frozen_array, plain
 from ..analysis import DEFAULT_METHOD, DEFAULT_MODES, checked_call, modal_analysis
-from ..errors import AccuracyWarning, BeamError
+from ..errors import AccuracyWarning, BeamError, check_instance
 from ..methods.fem import FEMModeShape, discrete_model
 from ..methods.fem.loaded import foundation_matrices, geometric_matrices
 from ..methods.rmb import discrete_chain
@@ -228,8 +228,7 @@ def frequency_sensitivities(
     See docs/sensitivity.md.
     """
     checked_call(method, n_modes, options)
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
     if not isinstance(parameters, Mapping):
         raise BeamError(
             "parameters must be a mapping name -> (p0, function p -> Beam), got "

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import BeamError, SolverError
+from ...errors import BeamError, SolverError, check_instance
 from ...model import Beam
 from ...results import BucklingResult, SolverInfo
 from .._common import check_choice, check_count, check_theory
@@ -108,8 +108,7 @@ def buckle(
     """
     from .loads import solve_loaded
 
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
     check_theory(beam, "exact", THEORIES)
     n_modes = check_count("n_modes", n_modes)
     check_choice("normalization", normalization, ("max", "mass"))

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import BeamError, SolverError
+from ...errors import BeamError, SolverError, check_instance
 from ...model import THEORIES as MODEL_THEORIES
 from ...model import Beam, Segment
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
@@ -297,8 +297,7 @@ def _checked(
     check_theory(beam, "exact", THEORIES)
     n_modes = check_count("n_modes", n_modes)
     tol = check_options(normalization, tolerance)
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
 
     _check_scales(beam, n_modes)
     members = len(split_at_attachments(beam).segments)

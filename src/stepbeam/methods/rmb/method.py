@@ -39,7 +39,7 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from ...errors import BeamError, SolverError, UnstableError
+from ...errors import BeamError, SolverError, UnstableError, check_instance
 from ...model import THEORIES as MODEL_THEORIES
 from ...model import Beam
 from ...results import ModalResult, ModeShape, Normalization, SolverInfo
@@ -414,6 +414,5 @@ def particle_chain(
     beam: Beam, divisions: int = 3, disposition: Disposition = "paper"
 ) -> ParticleChain:
     """The discrete RMB model of ``beam`` (particles, joints, springs), for inspection."""
-    if not isinstance(beam, Beam):
-        raise BeamError(f"beam must be a Beam, got {type(beam).__name__}")
+    check_instance("beam", beam, Beam)
     return build_chain(beam, check_count("divisions", divisions), disposition)
