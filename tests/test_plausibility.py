@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import re
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -136,3 +137,23 @@ def test_modes_shorter_than_the_depth():
     assert "(also modes 12): its half-wavelength in segment 1, 0.0909 m, is shorter than the " \
            "section's depth 0.095 m" in texts[0]
     assert mode_warnings(beam, omega[:10]) == []
+
+
+def test_weight_carried_at_a_free_end_of_a_supported_beam_is_flagged() -> None:
+    """Gravity towards the free end of a cantilever: by default that end carries the
+    weight (compression), where a hanging beam is in tension from its support."""
+    from stepbeam import STEEL, Beam, Circle, PointMass, Segment
+
+    segment = Segment(2.0, Circle(0.02), STEEL)
+    hanging = Beam([segment], left="clamped", right="free", gravity=9.81,
+                   gravity_direction="to_right", masses=[PointMass(2.0, 50.0)])
+    (text,) = beam_warnings(hanging)
+    assert text.startswith("gravity: the weight is carried at the right end")
+    assert 'axial_support = "left"' in text
+    assert hanging.axial_force(1.0) < 0.0  # the default: compression, as the text says
+    held = replace(hanging, axial_support="left")
+    assert beam_warnings(held) == [] and held.axial_force(1.0) > 0.0  # tension from the clamp
+    standing = replace(hanging, gravity_direction="to_left")  # the weight on the clamp
+    assert beam_warnings(standing) == []
+    free_free = hanging.with_supports("free", "free")  # nothing else could carry it
+    assert beam_warnings(free_free) == []

@@ -21,6 +21,9 @@ The rules
   the frequencies by about 1 % or more (for a pinned-pinned steel beam of circular
   section at length / diameter 10, Timoshenko theory lowers the first frequency by
   about 1.2 %: 1/2 (pi r / L)^2 (1 + E / (kappa G)) with r = d / 4, kappa = 0.9).
+- Gravity whose weight, by default, is carried at the end it points to, where that end
+  is free and the other is not: most often a beam hanging from the other end, whose
+  weight puts it in tension (``axial_support`` names the carrying end).
 - After a solve: a mode whose half-wavelength pi / k, with the segment wavenumber
   k = (omega^2 rho A / (E I))^(1/4), is shorter than the segment's depth.
 
@@ -202,7 +205,25 @@ def beam_warnings(beam: Beam, units: UnitSystem | None = None) -> list[str]:
                     f"{units.from_si(d, 'length'):g} {lu}) is below {SLENDERNESS:g}: "
                     + _TIMOSHENKO
                 )
+    out += _hanging_warnings(beam)
     return out
+
+
+def _hanging_warnings(beam: Beam) -> list[str]:
+    """The weight carried, by default, at a free end while the other end is supported."""
+    if not beam.gravity or beam.axial_support is not None:
+        return []
+    end = beam.weight_carried_at
+    other = "right" if end == "left" else "left"
+    carrier, held = (beam.left, beam.right) if end == "left" else (beam.right, beam.left)
+    free = carrier.translational == 0.0 and carrier.rotational == 0.0
+    if not free or (held.translational == 0.0 and held.rotational == 0.0):
+        return []
+    return [
+        f"gravity: the weight is carried at the {end} end, where gravity points, and that "
+        f"end is free: a beam hanging from its {other} end is in tension; give "
+        f"axial_support = \"{other}\" in [loads] (axial_support=\"{other}\" in Python) if it does"
+    ]
 
 
 def mode_warnings(
