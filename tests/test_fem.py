@@ -389,3 +389,10 @@ def test_million_elements_per_segment(beam):
     reference = exact_omega2(beam, result.omega**2)
     error = np.abs(result.omega**2 / reference - 1)
     assert np.all(error < result.info.details["rounding_error"])
+
+
+def test_the_eigensolver_option_states_the_dense_limit() -> None:
+    """The option's help (from the docstring) gives the limit the code uses."""
+    from stepbeam.methods.fem import eigen, method
+
+    assert f"dense up to {eigen.DENSE_LIMIT}\n" in (method.solve.__doc__ or "")

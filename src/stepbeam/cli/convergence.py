@@ -54,7 +54,8 @@ def register(sub: Any) -> None:
 
 
 def _err(value: float) -> str:
-    return f"{value:#.2g}%"
+    """An error in percent to 2 significant digits, trailing zeros kept (1.0%, -10%)."""
+    return f"{value:#.2g}".rstrip(".") + "%"
 
 
 def format_study(study: ConvergenceStudy, form: str, digits: int) -> str:

@@ -18,10 +18,9 @@ from ._common import (
     add_theory_argument,
     add_units_argument,
     beam_and_units,
-    fail,
     fixed,
+    int_at_least,
     method_options,
-    positive_int,
     to_csv,
     to_json,
     to_table,
@@ -66,7 +65,7 @@ def register(sub: Any) -> None:
     add_units_argument(parser)
     parser.add_argument(
         "--points",
-        type=positive_int,
+        type=int_at_least(2),
         default=101,
         help="sample points along the beam (default 101)",
     )
@@ -120,8 +119,6 @@ def format_modes(
 
 
 def run(args: argparse.Namespace) -> int:
-    if args.points < 2:
-        raise fail(f"--points must be at least 2, got {args.points}")
     beam, units = beam_and_units(args.beam, args.units, args.theory)
     options = method_options(args, args.method)
     result = modal_analysis(beam, args.method, args.modes, **options)

@@ -108,8 +108,8 @@ def solve(
         Consistent mass (eigenvalue error ~ h^4, from above) or lumped mass
         (rho A h / 2 on the deflections, no rotary inertia; error ~ h^2, from below).
     eigensolver : {"auto", "dense", "sparse"}
-        Dense ``eigh`` or Lanczos ``eigsh``; ``"auto"`` takes dense up to
-        ``DENSE_LIMIT`` mass-carrying unknowns (the measured crossover).
+        Dense ``eigh`` or Lanczos ``eigsh``; ``"auto"`` takes dense up to 200
+        mass-carrying unknowns (`.eigen.DENSE_LIMIT`, the measured crossover).
 
     Returns
     -------

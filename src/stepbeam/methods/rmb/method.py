@@ -121,8 +121,8 @@ def solve(
         Unit maximum deflection, or unit modal mass.
     geometric : {"consistent", "link"}
         The stiffness of an axial force (`rmb.loads`): the rigid links' plus the joint
-        terms that make it exact for the pieces' static shape (default; it keeps the
-        method's order of convergence), or the rigid links' alone (order 2).
+        terms that make it exact for the pieces' static shape (it keeps the method's
+        order of convergence), or the rigid links' alone (order 2).
 
     Returns
     -------
