@@ -232,6 +232,10 @@ def test_the_mm_example_matches_the_same_shaft_in_si_and_fem():
         ({}, ("length = 0.3\n", 'length = "300 MPa"\n'), "segment 1: length: '300 MPa' is not a length"),
         ({}, ("length = 0.3\n", 'length = "300 parsecs of"\n'), "segment 1: length: cannot read '300 parsecs of'"),
         ({}, ("length = 0.3\n", 'length = "300"\n'), "segment 1: length: write a number without quotes"),
+        # a decimal comma: pint reads "1,2 m" as 12 m and "0,5 m" as 0 m
+        ({}, ("length = 0.3\n", 'length = "0,3 m"\n'),
+         "segment 1: length: a comma is not read in a number (write a decimal point"),
+        ({}, ("length = 0.3\n", 'length = "1,2 m"\n'), "got '1,2 m'"),
         ("mm", ("length = 300\n", "length = -300\n"),
          "segment 1: length must be a finite number > 0 [m], got -0.3 (the file's -300.0 mm)"),
         ("mm", ("density = 7.85e-6", "density = 7850.0"),

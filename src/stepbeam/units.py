@@ -213,6 +213,11 @@ def parse_quantity(text: str, kind: str, field: str) -> float:
         return math.inf
     if _NUMBER.match(text):
         raise BeamError(f"{field}: write a number without quotes, or with a unit, got {text!r}")
+    if "," in text:  # pint reads "1,2 m" as 12 m and "0,5 m" as 0 m
+        raise BeamError(
+            f"{field}: a comma is not read in a number (write a decimal point, no thousands "
+            f"separator: \"1.2 m\"), got {text!r}"
+        )
     try:
         import pint
     except ImportError:  # pragma: no cover - depends on the environment
