@@ -210,3 +210,17 @@ def test_a_method_without_a_theory_refuses_it_and_compare_leaves_it_out(monkeypa
     comparison = compare_methods(beam, 2, elements=20)
     assert comparison.methods == ("exact", "fem")
     assert comparison.skipped == {"rmb": "does not model theory 'timoshenko'"}
+
+
+def test_a_shear_modulus_below_a_third_of_e_asks_for_the_shear_coefficient() -> None:
+    """G < E / 3 (wood, fibre composites) gives nu = E / (2 G) - 1 > 0.5, where Cowper's
+    coefficient is not defined: the message says so (it was "segment 1: " and nothing)."""
+    composite = Material(2.1e11, 7850.0, shear_modulus=1e10)
+    with pytest.raises(BeamError) as info:
+        Beam([Segment(1.0, Circle(0.02), composite)], theory="timoshenko")
+    text = str(info.value)
+    assert text.startswith("segment 1: the shear coefficient of a circle (Cowper 1966)")
+    assert "shear_modulus = 1e+10 Pa" in text and "E / (2 G) - 1 = 9.5" in text
+    given = Beam([Segment(1.0, Circle(0.02, shear_coefficient=0.9), composite)],
+                 theory="timoshenko")
+    assert given.segments[0].shear_stiffness == pytest.approx(0.9 * 1e10 * math.pi * 1e-4)

@@ -140,8 +140,27 @@ class Segment:
 
     @property
     def shear_coefficient(self) -> float | None:
-        """kappa [-] of the section (given, or Cowper's with the material's nu), or None."""
-        return shear_factor(self.section, self.material.effective_poisson_ratio)
+        """kappa [-] of the section (given, or Cowper's with the material's nu), or None.
+
+        Raises
+        ------
+        BeamError
+            Where Cowper's coefficient would need a Poisson's ratio outside (-1, 0.5]: a
+            shear modulus below E / 3, as of wood or fibre composites, gives
+            nu = E / (2 G) - 1 > 0.5 (the section's ``shear_coefficient`` is then needed).
+        """
+        nu = self.material.effective_poisson_ratio
+        try:
+            return shear_factor(self.section, nu)
+        except BeamError:
+            g = self.material.shear_modulus
+            raise BeamError(
+                f"segment: the shear coefficient of a {type(self.section).__name__.lower()} "
+                "(Cowper 1966) needs Poisson's ratio in (-1, 0.5], but shear_modulus = "
+                f"{g:g} Pa with youngs_modulus = {self.material.youngs_modulus:g} Pa gives "
+                f"E / (2 G) - 1 = {nu:.4g} (an anisotropic material?): give the section's "
+                "shear_coefficient or shear_area"
+            ) from None
 
     @property
     def shear_stiffness(self) -> float:
@@ -431,7 +450,9 @@ class Beam:
                     in_range(f"segment {number}", "shear_stiffness kappa G A",
                              segment.shear_stiffness, "N")
                 except BeamError as err:
-                    _, _, rest = str(err).partition(": ")
+                    text = str(err)
+                    rest = text.removeprefix("segment: ") if text.startswith("segment: ") else (
+                        text.partition(": ")[2] or text)
                     raise BeamError(f"segment {number}: {rest}") from None
         object.__setattr__(
             self, "gravity", non_negative("loads", "gravity", self.gravity, "m/s^2")
