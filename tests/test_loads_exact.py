@@ -468,3 +468,16 @@ def test_loadings_declared() -> None:
         beam = Beam([unit(axial_force=2.0)], springs=(Spring(0.5, 10.0, 0.0),)).with_supports(
             "pinned", "pinned")
         assert modal_analysis(beam, "exact", 2).omega[0] > 0
+
+
+def test_a_refinement_beyond_the_time_cap_is_refused_before_it_is_built() -> None:
+    """1e16 N of tension on a 50 mm steel column (a string of 1.3 million series
+    members for 3 modes), and 10^9 buckling loads: refused at once, naming the count."""
+    steel = Material(2.1e11, 7850.0)
+    column = Beam([Segment(1.0, GenericSection(area=2e-3, second_moment=3e-7), steel,
+                           axial_force=1e16)]).with_supports("pinned", "pinned")
+    with pytest.raises(BeamError, match=r"cut into \d+ members for 3 modes .* cap of 60 s"):
+        modal_analysis(column, "exact", 3)
+    compressed = replace(column, segments=(replace(column.segments[0], axial_force=-1e3),))
+    with pytest.raises(BeamError, match=r"for 1000000000 modes"):
+        buckle(compressed, 10**9)

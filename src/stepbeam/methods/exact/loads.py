@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ...errors import SolverError, UnstableError
+from ...errors import BeamError, SolverError, UnstableError
 from ...model import Beam
 from .loaded import refinement
 from .shape import ExactModeShape
@@ -89,11 +89,33 @@ def upper_trial(chain: MemberChain, last: int) -> float:
     raise SolverError(f"exact: no trial above eigenvalue {last} found (reached {upper:g})")
 
 
-def refined_chain(chain: MemberChain, top: float) -> MemberChain:
-    """``chain`` with its members cut in 2^j pieces, each short at the trial ``top``."""
+#: time of a loaded solve per member of its refined chain, and per mode and member [s],
+#: measured: 3 modes of the two-span example under 1e12 N of tension (10240 members) in
+#: 5.3 s, 500 buckling loads of a pinned column (1024 members) in 20 s
+_SECONDS_PER_LOADED_MEMBER = 4.0e-4
+_SECONDS_PER_MODE_LOADED_MEMBER = 3.8e-5
+
+
+def refined_chain(chain: MemberChain, top: float, modes: int = 1) -> MemberChain:
+    """``chain`` with its members cut in 2^j pieces, each short at the trial ``top``.
+
+    Raises `BeamError` before building it where ``modes`` modes of it would take more
+    than `.method.MAX_SECONDS` (a huge axial force, or very many modes).
+    """
+    from .method import MAX_SECONDS
+
     pieces = refinement(chain.kind_members.loaded_parameters(np.array([top])))[:, 0]
     if np.all(pieces == 1):
         return chain
+    members = int(np.sum(pieces[chain.kinds]))
+    seconds = members * (_SECONDS_PER_LOADED_MEMBER + _SECONDS_PER_MODE_LOADED_MEMBER * modes)
+    if seconds > MAX_SECONDS:
+        raise BeamError(
+            f"exact: the axial forces and foundations need the beam cut into {members} "
+            f"members for {modes} mode{'s' if modes > 1 else ''} (about {seconds:.3g} s, more "
+            f"than the cap of {MAX_SECONDS:g} s): ask for fewer modes, check the loads' size, "
+            "or use method 'fem'"
+        )
     return subdivided(chain, pieces[chain.kinds])
 
 
@@ -208,7 +230,7 @@ def chain_for(beam: Beam, buckling: bool, last: int) -> tuple[MemberChain, float
     """
     chain = build_chain(beam, buckling)
     top = upper_trial(chain, last)
-    return refined_chain(chain, top), top
+    return refined_chain(chain, top, last), top
 
 
 @dataclass
@@ -238,7 +260,7 @@ def hinted_roots(
     from .roots import find_roots
 
     lo, hi = guess * (1.0 - width), guess * (1.0 + width)
-    chain = refined_chain(build_chain(beam), float(np.max(hi)))
+    chain = refined_chain(build_chain(beam), float(np.max(hi)), n_modes)
     probe = stability_probe(chain, n_low)
     trials = np.concatenate([[probe], lo, hi])
     counted = count_trials(chain, trials)
