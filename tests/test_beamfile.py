@@ -105,6 +105,32 @@ def test_not_toml(tmp_path):
         load_beam(tmp_path / "missing.toml")
 
 
+def test_only_a_regular_toml_file_of_a_sane_size_is_read(tmp_path, monkeypatch):
+    """A directory, a pipe (reading it would block), a device (it never ends), a file
+    above the size cap and TOML nested past Python's recursion limit: one line each."""
+    import os
+
+    import stepbeam.beamfile as beamfile
+
+    with pytest.raises(BeamError, match="it is a directory"):
+        load_beam(tmp_path)
+    fifo = tmp_path / "pipe.toml"
+    os.mkfifo(fifo)
+    with pytest.raises(BeamError, match="pipe.toml: cannot read beam file .not a regular file"):
+        load_beam(fifo)
+    with pytest.raises(BeamError, match="not a regular file"):
+        load_beam("/dev/zero")
+    deep = write(tmp_path, "a = " + "[" * 2000 + "]" * 2000 + "\n")
+    with pytest.raises(BeamError, match="nested too deeply"):
+        load_beam(deep)
+    monkeypatch.setattr(beamfile, "MAX_FILE_BYTES", 10)
+    with pytest.raises(BeamError, match=r"bytes, more than 0 MiB"):
+        load_beam(write(tmp_path, "title = 'more than ten bytes'\n"))
+    for wrong in (None, 5, b"beam.toml", ["beam.toml"]):
+        with pytest.raises(BeamError, match="beam file must be a file path"):
+            load_beam(wrong)  # type: ignore[arg-type]
+
+
 def test_missing_material(tmp_path):
     text = LAYOUT.replace("youngs_modulus = 2.068e11      # Pa\n", "")
     with pytest.raises(BeamError, match="segment 1: missing key 'youngs_modulus'"):

@@ -70,7 +70,9 @@ material or a section that looks like a unit mistake, a stubby segment, gives a
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 import tomllib
 import warnings
 from collections.abc import Callable, Mapping
@@ -471,17 +473,50 @@ def _mass(
         raise read.relabel(err, where) from None
 
 
-def _read_toml(path: Path) -> dict[str, Any]:
+#: the largest input file read [bytes]: a beam or study file is a few kilobytes
+MAX_FILE_BYTES = 16 * 1024 * 1024
+
+
+def _read_toml(path: Path, kind: str = "beam") -> dict[str, Any]:
+    """The TOML of a ``kind`` ("beam", "study") file, or a `BeamError` naming the file.
+
+    Only a regular file is read (a pipe would block, a device never end), of at most
+    `MAX_FILE_BYTES`; a leading byte-order mark is skipped.
+    """
+    try:
+        info = path.stat()
+    except OSError as err:
+        raise BeamError(f"{path}: cannot read {kind} file ({err.strerror or err})") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise BeamError(f"{path}: cannot read {kind} file (it is a directory)")
+    if not stat.S_ISREG(info.st_mode):
+        raise BeamError(f"{path}: cannot read {kind} file (not a regular file)")
+    if info.st_size > MAX_FILE_BYTES:
+        raise BeamError(
+            f"{path}: not a TOML {kind} file ({info.st_size} bytes, more than "
+            f"{MAX_FILE_BYTES // (1024 * 1024)} MiB)"
+        )
     try:
         text = path.read_bytes()
     except OSError as err:
-        raise BeamError(f"{path}: cannot read beam file ({err.strerror or err})") from None
+        raise BeamError(f"{path}: cannot read {kind} file ({err.strerror or err})") from None
     try:
         return tomllib.loads(text.decode("utf-8-sig"))  # a leading BOM is not TOML's
     except UnicodeDecodeError:
-        raise BeamError(f"{path}: not a TOML beam file (not UTF-8 text)") from None
+        raise BeamError(f"{path}: not a TOML {kind} file (not UTF-8 text)") from None
     except tomllib.TOMLDecodeError as err:
         raise BeamError(f"{path}: not valid TOML: {err}") from None
+    except RecursionError:
+        raise BeamError(
+            f"{path}: not a TOML {kind} file (arrays or tables nested too deeply)"
+        ) from None
+
+
+def as_path(path: object, what: str = "path") -> Path:
+    """``path`` (a str or os.PathLike) as a Path, or a `BeamError` naming ``what``."""
+    if isinstance(path, str | os.PathLike) and not isinstance(path, bytes):
+        return Path(path)
+    raise BeamError(f"{what} must be a file path (str or Path), got {type(path).__name__}")
 
 
 def load_beam_file(path: str | Path, *, check: bool = True) -> tuple[Beam, UnitSystem]:
@@ -509,7 +544,7 @@ def load_beam_file(path: str | Path, *, check: bool = True) -> tuple[Beam, UnitS
     PlausibilityWarning
         One per finding, starting with the file name.
     """
-    path = Path(path)
+    path = as_path(path, "beam file")
     data = _read_toml(path)
     try:
         beam, units = beam_and_units_from_dict(data)

@@ -32,7 +32,6 @@ import hashlib
 import json
 import math
 import numbers
-import tomllib
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
@@ -42,7 +41,7 @@ from typing import Any
 import numpy as np
 
 from ...analysis import DEFAULT_METHOD, DEFAULT_MODES, checked_call, option_specs
-from ...beamfile import _read_toml, beam_and_units_from_dict
+from ...beamfile import _read_toml, as_path, beam_and_units_from_dict
 from ...errors import BeamError, PlausibilityWarning
 from ...methods._common import check_count
 from ...methods.exact.method import check_options as check_exact_options
@@ -501,17 +500,8 @@ class Study:
         PlausibilityWarning
             For the base beam, as `stepbeam.load_beam_file` does.
         """
-        path = Path(path)
-        try:
-            text = path.read_bytes()
-        except OSError as err:
-            raise BeamError(f"{path}: cannot read study file ({err.strerror or err})") from None
-        try:
-            data = tomllib.loads(text.decode("utf-8-sig"))
-        except UnicodeDecodeError:
-            raise BeamError(f"{path}: not a TOML study file (not UTF-8 text)") from None
-        except tomllib.TOMLDecodeError as err:
-            raise BeamError(f"{path}: not valid TOML: {err}") from None
+        path = as_path(path, "study file")
+        data = _read_toml(path, "study")
         try:
             return cls.from_dict(data, base=path.parent)
         except BeamError as err:
