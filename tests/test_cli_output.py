@@ -75,8 +75,15 @@ def test_unwritable_output_path_is_refused_first(args, message):
 
 @pytest.mark.parametrize("command", [["report"], ["plot", "modes"], ["plot", "convergence"]])
 def test_output_path_is_checked_before_any_work(tmp_path, monkeypatch, capsys, command):
+    import importlib
+
     import stepbeam.analysis
     import stepbeam.study.convergence
+
+    # the command modules, imported before the patch: one first imported under it (the
+    # command line loads them as it builds its parser) would keep `no_work` for good
+    for name in ("convergence", "modes", "plot", "report", "solve"):
+        importlib.import_module(f"stepbeam.cli.{name}")
 
     def no_work(*args, **kwargs):
         raise AssertionError("computed before checking the output path")
@@ -161,8 +168,13 @@ def test_memory_refusal_from_a_method_is_one_line_exit_2(monkeypatch, capsys):
          "expected a number > 0"),
         (["solve", "--method", "exact", "--tolerance", "infinity"], "expected a number > 0"),
         (["plot", "beam", "-o", "b.png", "--dpi", "nan"], "argument --dpi: expected a number > 0"),
-        (["plot", "beam", "-o", "b.png", "--dpi", "1e9"], "argument --dpi: expected a number > 0 "
-         "and <= 1200"),
+        (["plot", "beam", "-o", "b.png", "--dpi", "1e9"], "argument --dpi: expected a number "
+         "from 10 to 1200"),
+        # below these, matplotlib or its fonts fail (an empty image, an invalid ppem)
+        (["plot", "beam", "-o", "b.png", "--dpi", "1.5"], "argument --dpi: expected a number "
+         "from 10 to 1200, got '1.5'"),
+        (["plot", "beam", "-o", "b.png", "--size", "1e-3x1e-3"], "argument --size: expected "
+         "sizes in [1, 100] inches"),
         (["plot", "beam", "-o", "b.png", "--size", "\u0668x4"], "argument --size: expected WxH"),
     ],
 )

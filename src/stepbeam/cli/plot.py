@@ -131,29 +131,36 @@ def _size(text: str) -> tuple[float, float]:
         raise argparse.ArgumentTypeError(
             f"expected WxH in inches like 8x4.5, got {text!r}"
         ) from None
-    if not (0 < width <= 100 and 0 < height <= 100):
-        raise argparse.ArgumentTypeError(f"expected sizes in (0, 100] inches, got {text!r}")
+    if not (MIN_INCHES <= width <= 100 and MIN_INCHES <= height <= 100):
+        raise argparse.ArgumentTypeError(
+            f"expected sizes in [{MIN_INCHES:g}, 100] inches, got {text!r}"
+        )
     return width, height
 
 
-#: Highest resolution [dots per inch] and most pixels along a side of a figure.
-MAX_DPI = 1200.0
-MAX_PIXELS = 16000
+#: Resolution [dots per inch], figure sides [inches] and pixels along a side of a figure:
+#: the ranges accepted (below them matplotlib and its fonts cannot draw a figure)
+MIN_DPI, MAX_DPI = 10.0, 1200.0
+MIN_INCHES = 1.0
+MIN_PIXELS, MAX_PIXELS = 50, 16000
 
 
 def _dpi(text: str) -> float:
     value = positive_float(text)
-    if value > MAX_DPI:
-        raise argparse.ArgumentTypeError(f"expected a number > 0 and <= {MAX_DPI:g}, got {text!r}")
+    if not MIN_DPI <= value <= MAX_DPI:
+        raise argparse.ArgumentTypeError(
+            f"expected a number from {MIN_DPI:g} to {MAX_DPI:g}, got {text!r}"
+        )
     return value
 
 
 def _check_pixels(size: tuple[float, float], dpi: float) -> None:
     pixels = max(size) * dpi
-    if pixels > MAX_PIXELS:
+    least = min(size) * dpi
+    if pixels > MAX_PIXELS or least < MIN_PIXELS:
         raise fail(
-            f"--size {size[0]:g}x{size[1]:g} at --dpi {dpi:g} is {pixels:.0f} pixels wide; "
-            f"at most {MAX_PIXELS}"
+            f"--size {size[0]:g}x{size[1]:g} at --dpi {dpi:g} is {least:.0f} by {pixels:.0f} "
+            f"pixels; each side must have {MIN_PIXELS} to {MAX_PIXELS}"
         )
 
 
