@@ -147,3 +147,18 @@ def test_one_basis_per_member_kind_in_a_refinement(monkeypatch: pytest.MonkeyPat
     for x, y in zip(one.shapes, each.shapes, strict=True):
         grid = np.linspace(0.0, paper_beam().length, 201)
         assert np.max(np.abs(x.deflection(grid) - y.deflection(grid))) <= 1e-14
+
+
+def test_the_peak_search_in_batches_finds_what_one_search_finds(monkeypatch) -> None:
+    """Many shapes are searched in batches of `PEAK_BATCH` samples (the search of 5000
+    modes of the paper's beam wanted 9 GB at once): batches of a few shapes give every
+    shape the same peak, bit for bit."""
+    from stepbeam.methods.exact import shape as shape_module
+
+    beam = paper_beam()
+    whole = modal_analysis(beam, "exact", 12)
+    monkeypatch.setattr(shape_module, "PEAK_BATCH", 60)
+    shapes = list(modal_analysis(beam, "exact", 12, normalization="mass").shapes)
+    assert len(shape_module._peak_batches(shapes)) > 3
+    batched = modal_analysis(beam, "exact", 12)
+    assert [s.scale for s in batched.shapes] == [s.scale for s in whole.shapes]

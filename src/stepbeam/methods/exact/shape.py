@@ -270,10 +270,42 @@ def find_peaks(shapes: list[ExactModeShape]) -> list[tuple[np.ndarray, np.ndarra
     return out
 
 
+#: samples of one peak search at most (`prime_peaks` splits the shapes into searches of
+#: this size: the search keeps some 30 numbers a sample, 50 MB at this size)
+PEAK_BATCH = 200_000
+
+
+def _peak_batches(shapes: list[ExactModeShape]) -> list[list[ExactModeShape]]:
+    """Consecutive groups of ``shapes`` whose samples (`_search`) add up to at most
+    `PEAK_BATCH` (a shape with more is a group of its own)."""
+    members = shapes[0].chain.members
+    waves = members.waves(np.array([s._trial for s in shapes]))  # (members, shapes)
+    counts = np.maximum(3, np.ceil(waves * _SAMPLES_PER_RADIAN) + 2).sum(axis=0).tolist()
+    batches: list[list[ExactModeShape]] = [[]]
+    total = 0.0
+    for shape, count in zip(shapes, counts, strict=True):
+        if batches[-1] and total + count > PEAK_BATCH:
+            batches.append([])
+            total = 0.0
+        batches[-1].append(shape)
+        total += count
+    return batches
+
+
 def prime_peaks(shapes: list[ExactModeShape]) -> None:
     """Prime the ``"max"`` normalization of shapes of one chain from one search: every
     shape's `ModeShape._peak` (Euler-Bernoulli), or its ``_peaks`` (Rayleigh and
-    Timoshenko, whose `ExactModeShape._samples` looks at psi too)."""
+    Timoshenko, whose `ExactModeShape._samples` looks at psi too).
+
+    Many shapes are searched in batches of `PEAK_BATCH` samples (what a shape finds does
+    not depend on the others searched with it).
+    """
+    if len(shapes) > 1:
+        batches = _peak_batches(shapes)
+        if len(batches) > 1:
+            for batch in batches:
+                prime_peaks(batch)
+            return
     if shapes[0].chain.kind_members.timoshenko:
         for shape, peaks in zip(shapes, find_peaks(shapes), strict=True):
             shape.__dict__["_peaks"] = peaks  # where the cached_property keeps its value
