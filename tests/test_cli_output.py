@@ -175,6 +175,9 @@ def test_memory_refusal_from_a_method_is_one_line_exit_2(monkeypatch, capsys):
          "from 10 to 1200, got '1.5'"),
         (["plot", "beam", "-o", "b.png", "--size", "1e-3x1e-3"], "argument --size: expected "
          "sizes in [1, 100] inches"),
+        (["modes", "--points", "1000000000"], "argument --points: expected an integer from 2 "
+         "to 100001"),
+        (["modes", "--points", "1"], "argument --points: expected an integer from 2"),
         (["plot", "beam", "-o", "b.png", "--size", "\u0668x4"], "argument --size: expected WxH"),
     ],
 )

@@ -39,6 +39,10 @@ _CSV_NAMES = {
 }
 
 
+
+#: the most sample points of `stepbeam modes` (4 quantities a mode and point)
+MAX_POINTS = 100_001
+
 def register(sub: Any) -> None:
     parser = sub.add_parser(
         "modes",
@@ -65,9 +69,9 @@ def register(sub: Any) -> None:
     add_units_argument(parser)
     parser.add_argument(
         "--points",
-        type=int_at_least(2),
+        type=int_at_least(2, MAX_POINTS),
         default=101,
-        help="sample points along the beam (default 101)",
+        help=f"sample points along the beam, at most {MAX_POINTS} (default 101)",
     )
     add_method_arguments(parser)
     add_format_argument(parser)
