@@ -44,6 +44,18 @@ def run(capsys, *args):
     return status, out, err
 
 
+def test_a_sweep_that_solves_no_design_exits_1(tmp_path, capsys):
+    """Every design refused (an option too large for any of them): the summary, then one
+    error line, and exit status 1, not 0."""
+    text = GRID.replace("values = [0.01, 0.02, -0.02]", "values = [0.01, 0.02]").replace(
+        "modes = 2", 'modes = 2\nmethod = "rmb"\noptions = { divisions = 1000000000 }')
+    status, out, err = run(capsys, "sweep", str(write_study(tmp_path, text)))
+    assert status == 1
+    assert "0 solved, 2 failed" in out
+    assert err.startswith("stepbeam: error: no design was solved (first failure: design 0:")
+    assert len(err.strip().splitlines()) == 1
+
+
 def test_sweep_prints_a_summary_and_writes_the_output(tmp_path, capsys):
     status, out, err = run(capsys, "sweep", str(write_study(tmp_path, GRID)))
     assert status == 0, err

@@ -7,6 +7,8 @@ import sys
 import time
 from typing import Any
 
+import numpy as np
+
 from ..study.design import Study, StudyResult, sweep
 from ._common import fail, fmt, positive_int, to_json, to_table, write
 
@@ -61,6 +63,10 @@ def run(args: argparse.Namespace) -> int:
     elapsed = time.monotonic() - start
     write(_json(result, args.study, elapsed) if args.json else _table(result, args.study,
                                                                         study, elapsed))
+    if result.n_designs and bool(np.all(result.failed)):  # nothing solved: not a success
+        print(f"stepbeam: error: no design was solved ({_first_failure(result)})",
+              file=sys.stderr, flush=True)
+        return 1
     return 0
 
 
