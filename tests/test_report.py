@@ -192,6 +192,24 @@ def test_without_figures_and_with_a_failing_method_the_report_still_tells_its_st
     assert "The FEM convergence study failed" in text
     header = table(page, "Table 2.1")[0]
     assert not any(h.startswith("λ FEM") for h in header)
+    assert "RMB: the rigid multibody method of Šalinić &amp; Nikolić (2013). Each segment is cut " \
+        "into p = 3 divisions" in text
+
+
+def test_a_failed_method_s_description_names_no_value(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """The RMB failed, so its divisions are unknown: "cut into p divisions", not
+    "p = p" (and FEM's elements, likewise, "N")."""
+    def failing(beam, n_modes, **options):  # type: ignore[no-untyped-def]
+        raise SolverError("did not converge")
+
+    monkeypatch.setitem(stepbeam.methods.METHODS, "rmb", failing)
+    monkeypatch.setitem(stepbeam.methods.METHODS, "fem", failing)
+    path = tmp_path / "report.md"
+    write_report(paper_beam(), path, figures=False, **OPTIONS)
+    text = path.read_text(encoding="utf-8")
+    assert "Each segment is cut into p divisions;" in text and "p = p" not in text
+    assert "N elements per segment" in text
 
 
 def test_the_report_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -336,7 +336,8 @@ def _beam_section(beam: Beam, figures: bool, number: int = 1) -> list[Block]:
 
 def _methods_text(runs: Sequence[_Run]) -> list[Block]:
     opts = {r.method: r.result.info.options if r.result else r.options for r in runs}
-    p = opts.get("rmb", {}).get("divisions", "p")
+    divisions = opts.get("rmb", {}).get("divisions")  # (None where the method failed)
+    p = "p" if divisions is None else f"p = {divisions}"
     n = opts.get("fem", {}).get("elements", "N")
     mass = opts.get("fem", {}).get("mass", "consistent")
     return [Items([
@@ -345,7 +346,7 @@ def _methods_text(runs: Sequence[_Run]) -> list[Block]:
         "the Wittrick–Williams count, so no frequency is missed. It is the reference (the exact "
         "values of the paper's Table 1 come from Naguleswaran 2002).",
         f"RMB: the rigid multibody method of Šalinić & Nikolić (2013). Each segment is cut into "
-        f"p = {p} divisions; each division's mass is replaced by three equimomental particles "
+        f"{p} divisions; each division's mass is replaced by three equimomental particles "
         "(Routh: 5m/9, m/3, m/9 at ℓ/4, 3ℓ/4, ℓ) on massless rigid bodies joined by prismatic and "
         "revolute joints with springs 12EI/a³ and EI/a; the eigenvalues of the reduced "
         "equations of motion are ω².",
