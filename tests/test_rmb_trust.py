@@ -164,3 +164,18 @@ def test_overflow_is_a_clean_error():
                 beam, segments=tuple(dataclasses.replace(s, material=material) for s in beam.segments)
             )
             modal_analysis(absurd, "rmb", 3, divisions=3, formulation=formulation)
+
+
+def test_a_mode_rounding_leaves_no_digit_of_is_refused() -> None:
+    """A 1e30 kg mass (and 1e30 kg m^2) inside the two-span example: omega^2 of mode 3 is
+    2e16 times mode 1's, and the flexibility form's rounding bound for it is 2e2 relative.
+    That is no frequency (it printed 3.9e-6 Hz with a warning, where the exact method
+    gives 26 Hz): a `SolverError`."""
+    from pathlib import Path
+
+    from stepbeam import PointMass, SolverError, load_beam
+
+    two_span = load_beam(Path(__file__).resolve().parent.parent / "examples" / "two_span.toml")
+    heavy = dataclasses.replace(two_span, masses=(PointMass(0.9, 1e30, 1e30),))
+    with pytest.raises(SolverError, match=r"mode 3: .* no digit is left"):
+        modal_analysis(heavy, "rmb", 3)

@@ -242,6 +242,16 @@ def solve(
                 "supports is beyond the force method in double precision; the exact method "
                 "solves such beams"
             )
+        hopeless = np.flatnonzero(np.asarray(fast.rounding) > TRUST_LIMIT)
+        if len(hopeless):  # (a frequency off by more than the limit is no result)
+            k = int(hopeless[0])
+            raise SolverError(
+                f"rmb: mode {n_low + k + 1}: omega^2 is {omega2[k] / omega2[0]:.3g} times that "
+                f"of the first elastic mode, so rounding limits it to about "
+                f"{fast.rounding[k]:.1e} relative, beyond {TRUST_LIMIT:g}: no digit is left; "
+                "the model's masses or stiffnesses span too many decades for double precision "
+                "(the exact method solves such beams)"
+            )
         for k, err in enumerate(fast.rounding):
             if err > _WARN_ROUNDING and fast.support_rounding[k] > 0.5 * err:
                 warnings.append(
