@@ -158,6 +158,7 @@ def test_the_peak_search_in_batches_finds_what_one_search_finds(monkeypatch) -> 
     beam = paper_beam()
     whole = modal_analysis(beam, "exact", 12)
     monkeypatch.setattr(shape_module, "PEAK_BATCH", 60)
+    monkeypatch.setattr(shape_module, "PEAK_SHAPES", 2)
     shapes = list(modal_analysis(beam, "exact", 12, normalization="mass").shapes)
     assert len(shape_module._peak_batches(shapes)) > 3
     batched = modal_analysis(beam, "exact", 12)

@@ -159,8 +159,15 @@ def test_ctrl_c_on_a_local_cluster_is_one_line(tmp_path):
     out = tmp_path / "mc.parquet"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(
         [SRC, *filter(None, [os.environ.get("PYTHONPATH")])])}
+    # `python -m stepbeam` as from a terminal, with Python's SIGINT handler: a test run
+    # started in the background (a shell's `&` without job control) ignores SIGINT, and
+    # a child inherits an ignored signal (it then ran the whole study and exited 0)
+    as_from_a_terminal = ("import runpy, signal, sys; "
+                          "signal.signal(signal.SIGINT, signal.default_int_handler); "
+                          "sys.argv[0] = 'stepbeam'; runpy.run_module('stepbeam', "
+                          "run_name='__main__', alter_sys=True)")
     proc = subprocess.Popen(
-        [sys.executable, "-m", "stepbeam", "sweep", str(toml), "-o", str(out),
+        [sys.executable, "-c", as_from_a_terminal, "sweep", str(toml), "-o", str(out),
          "--workers", "2"],
         env=env, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         start_new_session=True, text=True)

@@ -271,8 +271,10 @@ def find_peaks(shapes: list[ExactModeShape]) -> list[tuple[np.ndarray, np.ndarra
 
 
 #: samples of one peak search at most (`prime_peaks` splits the shapes into searches of
-#: this size: the search keeps some 30 numbers a sample, 50 MB at this size)
+#: this size: the search keeps some 30 numbers a sample, 50 MB at this size), for more
+#: than `PEAK_SHAPES` shapes (fewer are searched at once, as one design's few modes)
 PEAK_BATCH = 200_000
+PEAK_SHAPES = 64
 
 
 def _peak_batches(shapes: list[ExactModeShape]) -> list[list[ExactModeShape]]:
@@ -297,10 +299,10 @@ def prime_peaks(shapes: list[ExactModeShape]) -> None:
     shape's `ModeShape._peak` (Euler-Bernoulli), or its ``_peaks`` (Rayleigh and
     Timoshenko, whose `ExactModeShape._samples` looks at psi too).
 
-    Many shapes are searched in batches of `PEAK_BATCH` samples (what a shape finds does
-    not depend on the others searched with it).
+    More than `PEAK_SHAPES` shapes are searched in batches of `PEAK_BATCH` samples (what
+    a shape finds does not depend on the others searched with it).
     """
-    if len(shapes) > 1:
+    if len(shapes) > PEAK_SHAPES:
         batches = _peak_batches(shapes)
         if len(batches) > 1:
             for batch in batches:
