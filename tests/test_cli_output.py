@@ -178,6 +178,8 @@ def test_memory_refusal_from_a_method_is_one_line_exit_2(monkeypatch, capsys):
         (["modes", "--points", "1000000000"], "argument --points: expected an integer from 2 "
          "to 100001"),
         (["modes", "--points", "1"], "argument --points: expected an integer from 2"),
+        (["convergence", "--digits", "30"], "argument --digits: expected an integer from 1 "
+         "to 15, got '30'"),
         (["plot", "beam", "-o", "b.png", "--size", "\u0668x4"], "argument --size: expected WxH"),
     ],
 )

@@ -56,6 +56,19 @@ def test_a_sweep_that_solves_no_design_exits_1(tmp_path, capsys):
     assert len(err.strip().splitlines()) == 1
 
 
+def test_more_local_workers_than_4_per_core_are_refused(tmp_path, capsys):
+    """1000 workers on this machine ran out of threads after a minute (and leaked
+    semaphores): refused before any is started."""
+    import os
+
+    too_many = str(4 * (os.cpu_count() or 1) + 1)
+    status, _, err = run(capsys, "sweep", str(write_study(tmp_path, GRID)), "--workers",
+                         too_many)
+    assert status == 2
+    assert err.strip() == (f"stepbeam: error: --workers: at most {int(too_many) - 1} (4 per "
+                           f"core of this machine), got {too_many}")
+
+
 def test_sweep_prints_a_summary_and_writes_the_output(tmp_path, capsys):
     status, out, err = run(capsys, "sweep", str(write_study(tmp_path, GRID)))
     assert status == 0, err

@@ -15,8 +15,8 @@ from ._common import (
     add_refinement_arguments,
     add_theory_argument,
     beam_from_argument,
+    int_at_least,
     method_options,
-    positive_int,
     refinement,
     to_csv,
     to_json,
@@ -41,9 +41,9 @@ def register(sub: Any) -> None:
     add_modes_argument(parser)
     parser.add_argument(
         "--digits",
-        type=positive_int,
+        type=int_at_least(1, 15),
         default=5,
-        help="decimals of lambda in the table (default 5, as in the paper)",
+        help="decimals of lambda in the table, 1 to 15 (default 5, as in the paper)",
     )
     parser.add_argument(
         "--no-exact", action="store_true", help="skip the exact reference (orders from differences)"

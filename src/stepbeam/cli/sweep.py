@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from typing import Any
@@ -42,9 +43,17 @@ def register(sub: Any) -> None:
     parser.set_defaults(run=run)
 
 
+#: local Dask workers per core of this machine at most (more only share the cores)
+WORKERS_PER_CORE = 4
+
+
 def run(args: argparse.Namespace) -> int:
     if args.workers is not None and args.scheduler is not None:
         raise fail("give --workers or --scheduler, not both")
+    most = WORKERS_PER_CORE * (os.cpu_count() or 1)
+    if args.workers is not None and args.workers > most:
+        raise fail(f"--workers: at most {most} ({WORKERS_PER_CORE} per core of this "
+                   f"machine), got {args.workers}")
     study = Study.from_file(args.study)
     if args.output is not None:
         study = study.with_output(args.output)
