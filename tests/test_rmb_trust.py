@@ -179,3 +179,18 @@ def test_a_mode_rounding_leaves_no_digit_of_is_refused() -> None:
     heavy = dataclasses.replace(two_span, masses=(PointMass(0.9, 1e30, 1e30),))
     with pytest.raises(SolverError, match=r"mode 3: .* no digit is left"):
         modal_analysis(heavy, "rmb", 3)
+
+
+def test_an_address_space_limit_is_memory_not_available(monkeypatch):
+    """Under ``ulimit -v`` (RLIMIT_AS) the memory available is the limit less what the
+    process maps, whatever the machine has free (the guard passed, then numpy raised)."""
+    import resource
+
+    mapped = int(open("/proc/self/statm", encoding="ascii").read().split()[0]) * 4096
+    monkeypatch.setattr(resource, "getrlimit", lambda which: (mapped + 2**30, -1))
+    assert common.available_memory() is not None
+    assert common.available_memory() <= 2**30 + 2**20  # (a page size of 4096 or more)
+    with pytest.raises(BeamError, match=r"GiB is available to this process"):
+        modal_analysis(paper_beam(), "rmb", 3, divisions=10_000_000)
+    monkeypatch.setattr(resource, "getrlimit", lambda which: (resource.RLIM_INFINITY, -1))
+    assert common._address_space_left() is None

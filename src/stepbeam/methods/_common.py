@@ -335,7 +335,19 @@ def soft_restraints(beam: Beam, normalization: Normalization) -> tuple[Beam, lis
 
 
 def available_memory() -> int | None:
-    """Memory the system can give this process now [bytes] (``MemAvailable``), if known."""
+    """Memory the system can give this process now [bytes], if known.
+
+    The system's ``MemAvailable``, or less where this process's address space is limited
+    (``ulimit -v``, ``RLIMIT_AS``): the limit less what the process already maps.
+    """
+    system = _system_memory()
+    limited = _address_space_left()
+    if system is None or limited is None:
+        return system if limited is None else limited
+    return min(system, limited)
+
+
+def _system_memory() -> int | None:
     try:
         with open("/proc/meminfo", encoding="ascii") as f:
             for line in f:
@@ -347,6 +359,21 @@ def available_memory() -> int | None:
         return int(os.sysconf("SC_AVPHYS_PAGES")) * int(os.sysconf("SC_PAGE_SIZE"))
     except (AttributeError, OSError, ValueError):
         return None
+
+
+def _address_space_left() -> int | None:
+    """``RLIMIT_AS`` less this process's mapped size [bytes]; None without a limit."""
+    try:
+        import resource
+
+        soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+        if soft == resource.RLIM_INFINITY or soft < 0:
+            return None
+        with open("/proc/self/statm", encoding="ascii") as f:
+            mapped = int(f.read().split()[0]) * int(os.sysconf("SC_PAGE_SIZE"))
+    except (ImportError, OSError, ValueError, IndexError):
+        return None
+    return max(0, int(soft) - mapped)
 
 
 #: a computation below this peak memory [bytes] is never refused (nor the system asked)
@@ -375,7 +402,7 @@ def require_memory(estimate: float, what: str) -> None:
     if available is not None and estimate > available:
         raise BeamError(
             f"{what} needs about {_gib(estimate)} of memory; "
-            f"this machine has {_gib(available)} available"
+            f"{_gib(available)} is available to this process"
         )
 
 
