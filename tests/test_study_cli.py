@@ -69,6 +69,30 @@ def test_more_local_workers_than_4_per_core_are_refused(tmp_path, capsys):
                            f"core of this machine), got {too_many}")
 
 
+@pytest.mark.parametrize(("key", "value", "wanted"), [
+    ("chunk_size", 0, "an integer >= 1"), ("chunk_size", "x", "an integer >= 1"),
+    ("parameters", None, "a list of parameter paths"), ("study", None, "a table (the study)"),
+    ("n_designs", -1, "an integer >= 0"),
+])
+def test_a_corrupt_manifest_is_one_line_and_overwrite_replaces_it(tmp_path, capsys, key,
+                                                                  value, wanted):
+    """Each of these gave a traceback (ZeroDivisionError, ValueError, TypeError,
+    AttributeError) or, for n_designs = -1, "0 designs" and exit 0."""
+    study = str(write_study(tmp_path, GRID.replace(", -0.02]", "]")))
+    assert run(capsys, "sweep", study)[0] == 0
+    manifest = tmp_path / "out.csv" / "_manifest.json"
+    data = json.loads(manifest.read_text())
+    manifest.write_text(json.dumps({**data, key: value}))
+    for command in (["sweep", study], ["plot", "sweep", str(tmp_path / "out.csv"), "-o",
+                                       str(tmp_path / "p.png")]):
+        status, _, err = run(capsys, *command)
+        assert status == 2
+        assert f"_manifest.json: {key} must be {wanted}, got {value!r}" in err
+        assert len(err.strip().splitlines()) == 1
+    status, out, _ = run(capsys, "sweep", study, "--overwrite")
+    assert status == 0 and "2 solved, 0 failed" in out
+
+
 def test_sweep_prints_a_summary_and_writes_the_output(tmp_path, capsys):
     status, out, err = run(capsys, "sweep", str(write_study(tmp_path, GRID)))
     assert status == 0, err

@@ -137,7 +137,8 @@ class Store:
         default = fresh.pop("default_chunk_size")
         if path.exists() and not path.is_dir():
             raise BeamError(f"{path}: exists and is not a study output folder")
-        old = cls._manifest(path) if path.is_dir() else None
+        # (a corrupt manifest of ours is replaced with overwrite, else refused)
+        old = cls._manifest(path, check=not overwrite) if path.is_dir() else None
         if path.is_dir() and old is None and any(path.iterdir()):
             raise BeamError(
                 f"{path}: a folder that is not a study output (no {MANIFEST}); not writing "
@@ -189,7 +190,7 @@ class Store:
         return cls(path, old)
 
     @staticmethod
-    def _manifest(path: Path) -> dict[str, Any] | None:
+    def _manifest(path: Path, check: bool = True) -> dict[str, Any] | None:
         file = path / MANIFEST
         if not file.is_file():
             return None
@@ -199,6 +200,8 @@ class Store:
             raise BeamError(f"{file}: unreadable manifest ({err})") from None
         if not isinstance(data, dict) or data.get("format") != _FORMAT:
             raise BeamError(f"{file}: not the manifest of a stepbeam study")
+        if check:
+            _check_manifest(file, data)
         return data
 
     def _remove(self, *, temporary_only: bool) -> None:
@@ -351,6 +354,37 @@ class Store:
             else:
                 out[name] = np.array([float(c) for c in cells], dtype=float)
         return out
+
+
+#: what each entry of a manifest must be (a hand-edited or corrupt one is refused)
+_MANIFEST_ENTRIES: dict[str, tuple[str, Any]] = {
+    "chunk_size": ("an integer >= 1", lambda v: _integer(v) and v >= 1),
+    "n_designs": ("an integer >= 0", lambda v: _integer(v) and v >= 0),
+    "modes": ("an integer >= 1", lambda v: _integer(v) and v >= 1),
+    "parameters": ("a list of parameter paths",
+                   lambda v: isinstance(v, list) and all(isinstance(x, str) for x in v)),
+    "study": ("a table (the study)", lambda v: isinstance(v, dict)),
+    "sensitivities": ("true or false", lambda v: isinstance(v, bool)),
+}
+
+
+def _integer(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _check_manifest(file: Path, data: Mapping[str, Any]) -> None:
+    """Refuse a manifest whose entries are not what `manifest_for` writes."""
+    for key, (wanted, ok) in _MANIFEST_ENTRIES.items():
+        if key == "chunk_size" and key not in data:
+            continue  # (filled in when the output is created)
+        value = data.get(key)
+        if key == "sensitivities" and key not in data:
+            continue
+        if not ok(value):
+            raise BeamError(
+                f"{file}: {key} must be {wanted}, got {value!r} (a hand-edited or corrupt "
+                "manifest: remove the output, or run with --overwrite)"
+            )
 
 
 def manifest_for(study_dict: Mapping[str, Any], *, study_hash: str, beam_hash: str,
