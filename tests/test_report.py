@@ -243,3 +243,13 @@ def test_the_beam_section_numbers_its_tables_as_they_appear_and_ends_forces_insi
     assert high == pytest.approx(-2000.0 * g, rel=1e-6)  # the head mass, 2 t
     low, _ = (float(v) for v in forces.rows[0][2].split(" … "))
     assert low == pytest.approx(-tower.total_mass * g, rel=1e-6)
+
+
+def test_a_report_path_of_the_wrong_kind_is_a_beam_error(tmp_path: Path) -> None:
+    """None gave pathlib's TypeError, a .docx a bare ValueError (`BeamError` is one)."""
+    from stepbeam import BeamError
+
+    with pytest.raises(BeamError, match="the report's path must be a file path"):
+        write_report(paper_beam(), None)  # type: ignore[arg-type]
+    with pytest.raises(BeamError, match=r"the file name must end in \.html, \.htm, \.md"):
+        write_report(paper_beam(), tmp_path / "report.docx")

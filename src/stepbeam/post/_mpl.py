@@ -13,6 +13,8 @@ import re
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar, cast
 
+from ..errors import BeamError
+
 T = TypeVar("T")
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -88,13 +90,18 @@ def figure_format(path: str | Path) -> str:
 
 
 def format_by_suffix(path: str | Path, formats: dict[str, T], what: str) -> T:
-    """``formats[suffix of path]``, or a ValueError naming the path and the known suffixes."""
-    suffix = Path(path).suffix.lower()
+    """``formats[suffix of path]``, else a `BeamError` (a ValueError) naming the path.
+
+    The message gives the known suffixes; a path that is not a str or Path is refused too.
+    """
+    from ..beamfile import as_path
+
+    suffix = as_path(path, f"the {what}'s path").suffix.lower()
     try:
         return formats[suffix]
     except KeyError:
         known = ", ".join(formats)
-        raise ValueError(
+        raise BeamError(
             f"cannot tell the {what} format of {str(path)!r}: the file name must end in {known}"
         ) from None
 
