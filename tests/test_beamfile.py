@@ -76,7 +76,7 @@ def test_paper_beam_is_built_in():
         (("length = 0.4\n", "lenght = 0.4\n"), "segment 4: unknown key 'lenght'"),
         (('shape = "circle"', 'shape = "hexagon"'), "segment 1: section.shape: must be one of circle"),
         (("diameter = 0.03 }", "diameter = -0.03 }"), "segment 1: section: diameter must be a finite number > 0"),
-        (("density = 7850.0 ", "density = 'heavy' "), "segment 1: density must be a finite number > 0 [kg/m^3], got 'heavy'"),
+        (("density = 7850.0 ", "density = 'heavy' "), "material: density must be a finite number > 0 [kg/m^3], got 'heavy'"),
         (("position = 2.0", "position = 2.5"), "mass 1: position must lie on the beam"),
         (("translational = inf", "translational = -1.0"), "spring 1: translational must be a number >= 0"),
         (("[material]", "[materials]"), "beam file: unknown key 'materials'"),
@@ -243,9 +243,9 @@ def test_titles_round_trip(tmp_path, title):
         (("diameter = 0.03 }", "diameter = 1e200 }"), "segment 1: section: diameter must lie in "
          "the physically meaningful range 1e-9 .. 1e6 [m], got 1e+200"),
         (("diameter = 0.03 }", "diameter = 1e-200 }"), "segment 1: section: diameter must lie in"),
-        (("density = 7850.0 ", "density = 1e-300 "), "segment 1: density must lie in the "
+        (("density = 7850.0 ", "density = 1e-300 "), "material: density must lie in the "
          "physically meaningful range 0.001 .. 1e6 [kg/m^3], got 1e-300"),
-        (("youngs_modulus = 2.068e11", "youngs_modulus = 1e300"), "segment 1: youngs_modulus "
+        (("youngs_modulus = 2.068e11", "youngs_modulus = 1e300"), "material: youngs_modulus "
          "must lie in the physically meaningful range 1 .. 1e14 [Pa]"),
         (("mass = 0.5", "mass = 1e40"), "mass 1: mass must lie in the physically meaningful "
          "range 0 .. 1e30 [kg]"),
@@ -259,3 +259,13 @@ def test_absurd_magnitudes_are_refused(tmp_path, edit, message):
     with pytest.raises(BeamError) as info:
         load_beam(path)
     assert message in str(info.value)
+
+
+def test_a_material_value_is_named_where_it_was_written(tmp_path):
+    """A bad value of the [material] table is "material: ...", one of a segment's own
+    material keys "segment N: ..." (both were "segment 1: ...")."""
+    with pytest.raises(BeamError, match=r"beam.toml: material: density must be a finite"):
+        load_beam(write(tmp_path, LAYOUT.replace("density = 7850.0 ", "density = -1.0 ")))
+    own = LAYOUT.replace("density = 2700.0", "density = -2.0")  # the second segment's own
+    with pytest.raises(BeamError, match=r"beam.toml: segment 2: density must be a finite"):
+        load_beam(write(tmp_path, own))

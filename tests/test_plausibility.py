@@ -73,7 +73,7 @@ def test_youngs_modulus_in_gpa_and_density_in_g_per_cm3(tmp_path):
 
 def test_values_beyond_the_model_s_range_are_refused_with_the_same_hint(tmp_path):
     with pytest.raises(BeamError, match=re.escape(
-            "segment 1: density must lie in the physically meaningful range 0.001 .. 1e6 "
+            "material: density must lie in the physically meaningful range 0.001 .. 1e6 "
             "[kg/m^3], got 7.85e-09: did you mean t/mm^3? write density = \"7.85e-09 t/mm^3\", "
             "or, if the whole file is in mm, N, t, declare [units] system = 'N-mm-t'")):
         load_beam_file(edited(tmp_path, ("density = 7850.0", "density = 7.85e-9")))

@@ -239,7 +239,7 @@ def test_the_mm_example_matches_the_same_shaft_in_si_and_fem():
         ("mm", ("length = 300\n", "length = -300\n"),
          "segment 1: length must be a finite number > 0 [m], got -0.3 (the file's -300.0 mm)"),
         ("mm", ("density = 7.85e-6", "density = 7850.0"),
-         "segment 1: density must lie in the physically meaningful range 0.001 .. 1e6 [kg/m^3], "
+         "material: density must lie in the physically meaningful range 0.001 .. 1e6 [kg/m^3], "
          "got 7850000000000.0 (the file's 7850.0 kg/mm^3)"),
     ],
 )

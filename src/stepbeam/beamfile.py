@@ -373,7 +373,10 @@ def beam_and_units_from_dict(data: Mapping[str, Any]) -> tuple[Beam, UnitSystem]
                 values.get("poisson_ratio"), values.get("shear_modulus"),
             )
         except BeamError as err:
-            raise read.relabel(err, where) from None
+            # a value of the [material] table is named there, not in the first segment
+            blamed = [k for k in props if re.search(rf"\b{k}\b", str(err))]
+            origin = "material" if blamed and all(k not in own for k in blamed) else where
+            raise read.relabel(err, origin) from None
         section = _section(table["section"], f"{where}: section", read)
         read.start()
         length = read.convert(table["length"], "length", f"{where}: length")
