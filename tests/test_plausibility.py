@@ -57,7 +57,7 @@ def test_youngs_modulus_in_mpa_in_an_si_file(tmp_path):
     texts = caught(edited(tmp_path, ("youngs_modulus = 2.068e11", "youngs_modulus = 206800")))
     assert len(texts) == 1
     assert texts[0].endswith(
-        "beam.toml: segments 1, 2, 3, 4: youngs_modulus = 206800 Pa is outside the range of "
+        "beam.toml: segments 1-4: youngs_modulus = 206800 Pa is outside the range of "
         "engineering materials (1e+08 .. 1.2e+12 Pa): did you mean MPa? write youngs_modulus = "
         "\"206800 MPa\", or, if the whole file is in mm, N, t, declare [units] system = 'N-mm-t'"
     )
@@ -92,7 +92,7 @@ def test_a_modulus_in_gpa_in_an_n_mm_t_file(tmp_path):
     path.write_text((EXAMPLES / "shaft_mm.toml").read_text().replace(
         "youngs_modulus = 210000.0 ", "youngs_modulus = 21 "))
     assert caught(path) == [
-        f"{path}: segments 1, 2, 3: youngs_modulus = 21 N/mm^2 is outside the range of "
+        f"{path}: segments 1-3: youngs_modulus = 21 N/mm^2 is outside the range of "
         "engineering materials (1e+08 .. 1.2e+12 Pa): did you mean GPa? write youngs_modulus = "
         "\"21 GPa\""
     ]
@@ -157,3 +157,16 @@ def test_weight_carried_at_a_free_end_of_a_supported_beam_is_flagged() -> None:
     assert beam_warnings(standing) == []
     free_free = hanging.with_supports("free", "free")  # nothing else could carry it
     assert beam_warnings(free_free) == []
+
+
+def test_many_stubby_segments_are_one_warning() -> None:
+    """A slender beam cut into 10 000 pieces of 1 mm (each below length/depth 10) gave
+    10 000 warnings; more than three stubby segments are named in one, in runs."""
+    from stepbeam import STEEL
+
+    pieces = Beam([Segment(0.001, Circle(0.02), STEEL)] * 10_000)
+    (text,) = beam_warnings(pieces)
+    assert text.startswith("segments 1-10000: length/depth from 0.05 to 0.05 is below 10")
+    three = Beam([Segment(0.1, Circle(0.02), STEEL)] * 3 + [Segment(1.0, Circle(0.02), STEEL)])
+    assert [t.split(":")[0] for t in beam_warnings(three)] == [
+        "segment 1", "segment 2", "segment 3"]

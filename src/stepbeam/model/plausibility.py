@@ -87,9 +87,32 @@ def _unit(units: UnitSystem, kind: str) -> str:
     return _SI_NAMES[kind] if units.is_si else units.unit_name(kind)
 
 
-def _numbers(items: list[int]) -> str:
-    word = "segment" if len(items) == 1 else "segments"
-    return f"{word} {', '.join(map(str, items))}"
+def _numbers(items: list[int], word: str = "segment") -> str:
+    """``"segment 3"``, ``"segments 1-4, 7"``: numbers in runs (ascending)."""
+    return f"{word if len(items) == 1 else word + 's'} {_runs(items)}"
+
+
+def _runs(items: list[int]) -> str:
+    """Ascending numbers, runs of three or more written first-last: ``"1-4, 7, 9, 10"``."""
+    parts: list[str] = []
+    start = previous = None
+    for item in [*items, None]:
+        if item is not None and previous is not None and item == previous + 1:
+            previous = item
+            continue
+        if start is not None:
+            if start == previous:
+                parts.append(str(start))
+            elif previous == start + 1:
+                parts += [str(start), str(previous)]
+            else:
+                parts.append(f"{start}-{previous}")
+        start = previous = item
+    return ", ".join(parts)
+
+
+#: more stubby segments than this are named in one warning, not one each
+_STUBBY_EACH = 3
 
 
 def _material_text(kind: str, value: float, units: UnitSystem) -> str | None:
@@ -196,15 +219,23 @@ def beam_warnings(beam: Beam, units: UnitSystem | None = None) -> list[str]:
             f"{reason}: {hint}"
         )
     elif beam.theory != "timoshenko":  # a unit mistake is not a stubby beam
-        for number, (segment, d) in enumerate(zip(beam.segments, depths, strict=True), 1):
-            ratio = segment.length / d
-            if ratio < SLENDERNESS:
-                out.append(
-                    f"segment {number}: length/depth = {ratio:.3g} "
-                    f"({units.from_si(segment.length, 'length'):g} {lu} / "
-                    f"{units.from_si(d, 'length'):g} {lu}) is below {SLENDERNESS:g}: "
-                    + _TIMOSHENKO
-                )
+        stubby = [(number, segment.length / d, segment.length, d) for number, (segment, d)
+                  in enumerate(zip(beam.segments, depths, strict=True), 1)
+                  if segment.length / d < SLENDERNESS]
+        if len(stubby) > _STUBBY_EACH:  # one line for all (a beam cut in many short pieces)
+            ratios = [r for _, r, _, _ in stubby]
+            out.append(
+                f"{_numbers([n for n, _, _, _ in stubby])}: length/depth from "
+                f"{min(ratios):.3g} to {max(ratios):.3g} is below {SLENDERNESS:g}: "
+                + _TIMOSHENKO
+            )
+        for number, ratio, length_i, d in stubby if len(stubby) <= _STUBBY_EACH else ():
+            out.append(
+                f"segment {number}: length/depth = {ratio:.3g} "
+                f"({units.from_si(length_i, 'length'):g} {lu} / "
+                f"{units.from_si(d, 'length'):g} {lu}) is below {SLENDERNESS:g}: "
+                + _TIMOSHENKO
+            )
     out += _hanging_warnings(beam)
     return out
 
@@ -268,7 +299,7 @@ def mode_warnings(
         return []
     number, w, seg, half, depth = found[0]
     others = [f[0] for f in found[1:]]
-    more = f" (also modes {', '.join(map(str, others))})" if others else ""
+    more = f" (also modes {_runs(others)})" if others else ""
     return [
         f"mode {number} (f = {w / (2 * math.pi):.6g} Hz){more}: its half-wavelength in segment "
         f"{seg}, {units.from_si(half, 'length'):.3g} {lu}, is shorter than the section's depth "
