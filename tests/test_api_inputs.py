@@ -8,6 +8,8 @@ tip for max normalization of the first cantilever mode).
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -43,9 +45,12 @@ def test_evaluation_off_the_beam_is_refused(first_shape, quantity, x):
 
 
 @pytest.mark.parametrize("quantity", QUANTITIES)
-def test_evaluation_of_non_numbers_is_refused(first_shape, quantity):
-    with pytest.raises(BeamError, match=r"x must be a number or an array of numbers \[m\]"):
-        getattr(first_shape, quantity)("middle")
+@pytest.mark.parametrize("x", ["middle", None, [0.5, None]])
+def test_evaluation_of_non_numbers_is_refused(first_shape, quantity, x):
+    """(None, which numpy turns into NaN, was reported as "got nan")."""
+    with pytest.raises(BeamError, match=r"x must be a number or an array of numbers \[m\], "
+                       r"got " + re.escape(repr(x))):
+        getattr(first_shape, quantity)(x)
 
 
 def test_the_ends_within_the_node_tolerance_are_the_ends(first_shape):

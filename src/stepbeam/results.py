@@ -107,6 +107,8 @@ class ModeShape:
         """
         try:
             at = np.asarray(x, dtype=float)
+            if np.isnan(at).any() and any(v is None for v in np.asarray(x, dtype=object).flat):
+                raise TypeError  # (None converts to NaN)
         except (TypeError, ValueError):
             shown = repr(x) if len(repr(x)) <= 80 else repr(x)[:77] + "..."
             raise BeamError(f"x must be a number or an array of numbers [m], got {shown}") from None
