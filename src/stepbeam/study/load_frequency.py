@@ -157,7 +157,7 @@ def load_frequency_curve(
         if critical is None:
             raise BeamError(
                 "load-frequency: every axial force is tensile, so the beam does not buckle: "
-                "give max_factor, the largest load factor"
+                "give max_factor (--max-factor), the largest load factor"
             )
         top, endpoint = critical, False
     else:
