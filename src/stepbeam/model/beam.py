@@ -451,8 +451,7 @@ class Beam:
                              segment.shear_stiffness, "N")
                 except BeamError as err:
                     text = str(err)
-                    rest = text.removeprefix("segment: ") if text.startswith("segment: ") else (
-                        text.partition(": ")[2] or text)
+                    rest = text.partition(": ")[2] or text  # (a message without a label whole)
                     raise BeamError(f"segment {number}: {rest}") from None
         object.__setattr__(
             self, "gravity", non_negative("loads", "gravity", self.gravity, "m/s^2")

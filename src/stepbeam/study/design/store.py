@@ -367,6 +367,10 @@ _MANIFEST_ENTRIES: dict[str, tuple[str, Any]] = {
     "sensitivities": ("true or false", lambda v: isinstance(v, bool)),
 }
 
+#: entries a manifest may lack (chunk_size is filled in when the output is created;
+#: sensitivities came later)
+_MANIFEST_OPTIONAL = frozenset({"chunk_size", "sensitivities"})
+
 
 def _integer(value: Any) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
@@ -375,11 +379,9 @@ def _integer(value: Any) -> bool:
 def _check_manifest(file: Path, data: Mapping[str, Any]) -> None:
     """Refuse a manifest whose entries are not what `manifest_for` writes."""
     for key, (wanted, ok) in _MANIFEST_ENTRIES.items():
-        if key == "chunk_size" and key not in data:
-            continue  # (filled in when the output is created)
-        value = data.get(key)
-        if key == "sensitivities" and key not in data:
+        if key in _MANIFEST_OPTIONAL and key not in data:
             continue
+        value = data.get(key)
         if not ok(value):
             raise BeamError(
                 f"{file}: {key} must be {wanted}, got {value!r} (a hand-edited or corrupt "
